@@ -1,0 +1,29 @@
+#pragma once
+#include <cstdarg>
+#include <string>
+#include <vector>
+
+namespace cfddem {
+
+/// printf-style formatting into a std::string.
+std::string strformat(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/// Joins items with a separator.
+std::string join(const std::vector<std::string>& items, const std::string& sep);
+
+/// Shortest decimal text that round-trips a double ("%.17g" trimmed).
+std::string formatDouble(double v);
+
+/// Human-readable duration, e.g. "1 h 02 min", "12.3 s".
+std::string formatDuration(double seconds);
+
+/// Reads a whole file; throws std::runtime_error naming the file on failure.
+std::string readFile(const std::string& path);
+
+/// Writes a whole file atomically enough for logs (no rename); throws on failure.
+void writeFile(const std::string& path, const std::string& data);
+
+/// Last `n` lines of a file (empty when it cannot be read).
+std::string tailFile(const std::string& path, int n);
+
+}  // namespace cfddem

@@ -1,0 +1,91 @@
+#include "cfddem/common/Strings.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <cstring>
+#include <cerrno>
+
+#include "cfddem/common/Assert.hpp"
+
+namespace cfddem {
+
+void invariantFailed(const char* expr, const char* file, int line, const std::string& msg) {
+  throw InvariantError(strformat("invariant violated: %s (%s:%d): %s", expr, file, line, msg.c_str()));
+}
+
+std::string strformat(const char* fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  va_list ap2;
+  va_copy(ap2, ap);
+  const int n = std::vsnprintf(nullptr, 0, fmt, ap);
+  va_end(ap);
+  std::string out;
+  if (n > 0) {
+    out.resize(static_cast<size_t>(n) + 1);
+    std::vsnprintf(out.data(), out.size(), fmt, ap2);
+    out.resize(static_cast<size_t>(n));
+  }
+  va_end(ap2);
+  return out;
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i) out += sep;
+    out += items[i];
+  }
+  return out;
+}
+
+std::string formatDouble(double v) {
+  for (int prec = 6; prec <= 17; ++prec) {
+    std::string s = strformat("%.*g", prec, v);
+    if (std::strtod(s.c_str(), nullptr) == v) return s;
+  }
+  return strformat("%.17g", v);
+}
+
+std::string formatDuration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  if (s < 60) return strformat("%.1f s", s);
+  if (s < 3600) return strformat("%d min %02d s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  return strformat("%d h %02d min", static_cast<int>(s / 3600), (static_cast<int>(s) % 3600) / 60);
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(strformat("cannot read '%s': %s", path.c_str(), std::strerror(errno)));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void writeFile(const std::string& path, const std::string& data) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error(strformat("cannot write '%s': %s", path.c_str(), std::strerror(errno)));
+  out << data;
+  if (!out) throw std::runtime_error(strformat("write to '%s' failed", path.c_str()));
+}
+
+std::string tailFile(const std::string& path, int n) {
+  std::ifstream in(path);
+  if (!in) return {};
+  std::deque<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    lines.push_back(line);
+    if (static_cast<int>(lines.size()) > n) lines.pop_front();
+  }
+  std::string out;
+  for (auto& l : lines) out += l + "\n";
+  return out;
+}
+
+}  // namespace cfddem

@@ -1,0 +1,1 @@
+# dem_core and dem_service (see dem_service/README or issue 3)

@@ -1,0 +1,1 @@
+# fluid_core and fluid_service

@@ -1,0 +1,331 @@
+#include "ConfigNode.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "cfddem/common/Strings.hpp"
+
+namespace cfddem::orch {
+namespace {
+
+std::string joinProblems(const std::vector<std::string>& p) {
+  std::string s = p.size() == 1 ? "invalid configuration:\n" : strformat("invalid configuration (%zu problems):\n", p.size());
+  for (const auto& x : p) s += "  " + x + "\n";
+  return s;
+}
+
+std::string scalarText(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "null";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "?";
+}
+
+size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+}  // namespace
+
+ConfigError::ConfigError(const std::vector<std::string>& problems)
+    : std::runtime_error(joinProblems(problems)), problems_(problems) {}
+
+bool Range::contains(double v) const {
+  if (loOpen ? !(v > lo) : !(v >= lo)) return false;
+  if (hiOpen ? !(v < hi) : !(v <= hi)) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  const bool hasLo = std::isfinite(lo), hasHi = std::isfinite(hi);
+  if (hasLo && !hasHi) return strformat("a number %s %s", loOpen ? ">" : ">=", formatDouble(lo).c_str());
+  if (!hasLo && hasHi) return strformat("a number %s %s", hiOpen ? "<" : "<=", formatDouble(hi).c_str());
+  if (hasLo && hasHi)
+    return strformat("a number in %s%s, %s%s", loOpen ? "(" : "[", formatDouble(lo).c_str(), formatDouble(hi).c_str(),
+                     hiOpen ? ")" : "]");
+  return "a finite number";
+}
+
+ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<ConfigContext> ctx)
+    : node_(std::move(node)), path_(std::move(path)), ctx_(std::move(ctx)) {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
+    ctx_->problems.push_back(strformat("%s%s: expected a mapping of keys, got %s", where(node_).c_str(),
+                                       path_.empty() ? "(top level)" : path_.c_str(), scalarText(node_).c_str()));
+}
+
+ConfigNode::ConfigNode(ConfigNode&& o) noexcept
+    : node_(std::move(o.node_)), path_(std::move(o.path_)), ctx_(std::move(o.ctx_)), used_(std::move(o.used_)),
+      finished_(o.finished_) {
+  o.finished_ = true;
+}
+
+ConfigNode::~ConfigNode() {
+  if (!finished_) finish();
+}
+
+std::string ConfigNode::where(const YAML::Node& n) const {
+  const auto m = n.Mark();
+  if (m.is_null()) return ctx_->file + ": ";
+  return strformat("%s:%d:%d: ", ctx_->file.c_str(), m.line + 1, m.column + 1);
+}
+
+std::string ConfigNode::keyPath(const std::string& key) const {
+  if (key.empty()) return path_.empty() ? "(top level)" : path_;
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+void ConfigNode::problem(const std::string& key, const std::string& message) const {
+  YAML::Node n = (!key.empty() && node_.IsMap() && node_[key]) ? node_[key] : node_;
+  ctx_->problems.push_back(where(n) + keyPath(key) + ": " + message);
+}
+
+bool ConfigNode::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
+
+YAML::Node ConfigNode::lookup(const std::string& key, bool required) {
+  used_.insert(key);
+  if (!node_.IsMap()) {
+    if (required) ctx_->problems.push_back(where(node_) + keyPath(key) + ": missing (required)");
+    return YAML::Node();
+  }
+  YAML::Node n = node_[key];
+  if (!n.IsDefined()) {
+    if (required) ctx_->problems.push_back(where(node_) + keyPath(key) + ": missing (required)");
+    return YAML::Node();
+  }
+  return n;
+}
+
+std::optional<double> ConfigNode::parseNumber(const YAML::Node& n) const {
+  if (!n.IsScalar()) return std::nullopt;
+  const std::string& s = n.Scalar();
+  if (s.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+double ConfigNode::number(const std::string& key, Range r) {
+  YAML::Node n = lookup(key, true);
+  if (!n.IsDefined()) return 0.0;
+  auto v = parseNumber(n);
+  if (!v) {
+    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected " + r.describe());
+    return 0.0;
+  }
+  if (!r.contains(*v)) {
+    ctx_->problems.push_back(where(n) + keyPath(key) + ": " + formatDouble(*v) + " is out of range; expected " +
+                             r.describe());
+  }
+  return *v;
+}
+
+double ConfigNode::number(const std::string& key, double fallback, Range r) {
+  if (!has(key)) {
+    used_.insert(key);
+    return fallback;
+  }
+  return number(key, r);
+}
+
+int64_t ConfigNode::integer(const std::string& key, int64_t lo, int64_t hi) {
+  YAML::Node n = lookup(key, true);
+  if (!n.IsDefined()) return lo;
+  auto v = parseNumber(n);
+  const std::string expected = strformat("an integer in [%lld, %lld]", static_cast<long long>(lo), static_cast<long long>(hi));
+  if (!v || std::floor(*v) != *v || std::fabs(*v) > 9.0e15) {
+    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected " + expected);
+    return lo;
+  }
+  const auto i = static_cast<int64_t>(*v);
+  if (i < lo || i > hi) {
+    ctx_->problems.push_back(where(n) + keyPath(key) + ": " + std::to_string(i) + " is out of range; expected " + expected);
+    return lo;
+  }
+  return i;
+}
+
+int64_t ConfigNode::integer(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) {
+  if (!has(key)) {
+    used_.insert(key);
+    return fallback;
+  }
+  return integer(key, lo, hi);
+}
+
+bool ConfigNode::boolean(const std::string& key, bool fallback) {
+  if (!has(key)) {
+    used_.insert(key);
+    return fallback;
+  }
+  YAML::Node n = lookup(key, true);
+  if (n.IsScalar()) {
+    const std::string s = n.Scalar();
+    if (s == "true" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "no" || s == "off") return false;
+  }
+  ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected true or false");
+  return fallback;
+}
+
+std::string ConfigNode::text(const std::string& key) {
+  YAML::Node n = lookup(key, true);
+  if (!n.IsDefined()) return {};
+  if (!n.IsScalar()) {
+    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected a string");
+    return {};
+  }
+  return n.Scalar();
+}
+
+std::string ConfigNode::text(const std::string& key, const std::string& fallback) {
+  if (!has(key)) {
+    used_.insert(key);
+    return fallback;
+  }
+  return text(key);
+}
+
+std::string ConfigNode::choice(const std::string& key, const std::vector<std::string>& allowed) {
+  YAML::Node n = lookup(key, true);
+  if (!n.IsDefined()) return allowed.front();
+  const std::string v = n.IsScalar() ? n.Scalar() : std::string();
+  for (const auto& a : allowed)
+    if (a == v) return v;
+  ctx_->problems.push_back(where(n) + keyPath(key) + ": unknown " + scalarText(n) + "; expected " + join(allowed, "|"));
+  return allowed.front();
+}
+
+std::string ConfigNode::choice(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& allowed) {
+  if (!has(key)) {
+    used_.insert(key);
+    return fallback;
+  }
+  return choice(key, allowed);
+}
+
+std::vector<double> ConfigNode::numbers(const std::string& key, Range r) {
+  YAML::Node n = lookup(key, true);
+  std::vector<double> out;
+  if (!n.IsDefined()) return out;
+  if (!n.IsSequence()) {
+    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected a list of numbers");
+    return out;
+  }
+  for (size_t i = 0; i < n.size(); ++i) {
+    auto v = parseNumber(n[i]);
+    const std::string p = keyPath(key) + strformat("[%zu]", i);
+    if (!v) {
+      ctx_->problems.push_back(where(n[i]) + p + ": got " + scalarText(n[i]) + "; expected " + r.describe());
+      out.push_back(0.0);
+    } else {
+      if (!r.contains(*v))
+        ctx_->problems.push_back(where(n[i]) + p + ": " + formatDouble(*v) + " is out of range; expected " + r.describe());
+      out.push_back(*v);
+    }
+  }
+  return out;
+}
+
+std::array<double, 3> ConfigNode::vec3(const std::string& key, Range r) {
+  auto v = numbers(key, r);
+  if (v.size() != 3) {
+    if (has(key) && node_[key].IsSequence())
+      ctx_->problems.push_back(where(node_[key]) + keyPath(key) + strformat(": has %zu entries; expected [x, y, z]", v.size()));
+    return {0, 0, 0};
+  }
+  return {v[0], v[1], v[2]};
+}
+
+std::array<double, 3> ConfigNode::vec3(const std::string& key, std::array<double, 3> fallback, Range r) {
+  if (!has(key)) {
+    used_.insert(key);
+    return fallback;
+  }
+  return vec3(key, r);
+}
+
+std::vector<std::string> ConfigNode::texts(const std::string& key) {
+  YAML::Node n = lookup(key, true);
+  std::vector<std::string> out;
+  if (!n.IsDefined()) return out;
+  if (!n.IsSequence()) {
+    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected a list of strings");
+    return out;
+  }
+  for (size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar()) {
+      ctx_->problems.push_back(where(n[i]) + keyPath(key) + strformat("[%zu]", i) + ": expected a string");
+      continue;
+    }
+    out.push_back(n[i].Scalar());
+  }
+  return out;
+}
+
+ConfigNode ConfigNode::child(const std::string& key) {
+  YAML::Node n = lookup(key, true);
+  return ConfigNode(n, keyPath(key), ctx_);
+}
+
+ConfigNode ConfigNode::childOrEmpty(const std::string& key) {
+  YAML::Node n = lookup(key, false);
+  return ConfigNode(n, keyPath(key), ctx_);
+}
+
+std::vector<ConfigNode> ConfigNode::list(const std::string& key) {
+  YAML::Node n = lookup(key, true);
+  std::vector<ConfigNode> out;
+  if (!n.IsDefined()) return out;
+  if (!n.IsSequence()) {
+    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected a list");
+    return out;
+  }
+  out.reserve(n.size());
+  for (size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], keyPath(key) + strformat("[%zu]", i), ctx_);
+  return out;
+}
+
+void ConfigNode::finish() {
+  finished_ = true;
+  if (!node_.IsMap()) return;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string k = it->first.IsScalar() ? it->first.Scalar() : std::string("?");
+    if (used_.count(k)) continue;
+    std::string hint;
+    size_t best = 3;
+    for (const auto& u : used_) {
+      const size_t d = editDistance(k, u);
+      if (d < best) {
+        best = d;
+        hint = "; did you mean '" + u + "'?";
+      }
+    }
+    std::string known = join(std::vector<std::string>(used_.begin(), used_.end()), ", ");
+    ctx_->problems.push_back(where(it->first) + keyPath(k) + ": unknown key" +
+                             (hint.empty() ? "; known keys here: " + known : hint));
+  }
+}
+
+YAML::Node loadYamlFile(const std::string& file) {
+  try {
+    return YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError({file + ": cannot open the file"});
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({strformat("%s:%d:%d: YAML syntax error: %s", file.c_str(), e.mark.line + 1, e.mark.column + 1,
+                                 e.msg.c_str())});
+  }
+}
+
+}  // namespace cfddem::orch

@@ -1,0 +1,104 @@
+#pragma once
+// A YAML reader that knows where it is: every value is read through a ConfigNode that
+// carries its key path, so every error names the file, line, key path, the value found
+// and what was expected (style.md lesson 2). Errors are collected, not thrown one by one,
+// so a user sees all of them at once; unknown keys are errors too.
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cfddem::orch {
+
+/// All problems found in a config file, one per line.
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(const std::vector<std::string>& problems);
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
+};
+
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool loOpen = false;
+  bool hiOpen = false;
+  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Range nonNegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+  static Range closed(double a, double b) { return {a, b, false, false}; }
+  static Range openClosed(double a, double b) { return {a, b, true, false}; }
+  static Range open(double a, double b) { return {a, b, true, true}; }
+  bool contains(double v) const;
+  std::string describe() const;
+};
+
+struct ConfigContext {
+  std::string file;
+  std::vector<std::string> problems;
+};
+
+class ConfigNode {
+ public:
+  ConfigNode(YAML::Node node, std::string path, std::shared_ptr<ConfigContext> ctx);
+  ~ConfigNode();
+  ConfigNode(ConfigNode&& other) noexcept;
+  ConfigNode(const ConfigNode&) = delete;
+  ConfigNode& operator=(const ConfigNode&) = delete;
+  ConfigNode& operator=(ConfigNode&&) = delete;
+
+  const std::string& path() const { return path_; }
+  bool has(const std::string& key) const;
+
+  double number(const std::string& key, Range r = {});
+  double number(const std::string& key, double fallback, Range r);
+  int64_t integer(const std::string& key, int64_t lo, int64_t hi);
+  int64_t integer(const std::string& key, int64_t fallback, int64_t lo, int64_t hi);
+  bool boolean(const std::string& key, bool fallback);
+  std::string text(const std::string& key);
+  std::string text(const std::string& key, const std::string& fallback);
+  std::string choice(const std::string& key, const std::vector<std::string>& allowed);
+  std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed);
+  std::array<double, 3> vec3(const std::string& key, Range r = {});
+  std::array<double, 3> vec3(const std::string& key, std::array<double, 3> fallback, Range r);
+  std::vector<double> numbers(const std::string& key, Range r = {});
+  std::vector<std::string> texts(const std::string& key);
+
+  /// Required mapping child.
+  ConfigNode child(const std::string& key);
+  /// Optional mapping child (an empty node when absent, so defaults apply).
+  ConfigNode childOrEmpty(const std::string& key);
+  /// Required sequence of mappings.
+  std::vector<ConfigNode> list(const std::string& key);
+
+  /// Reports a problem at this node's key `key` (or at the node itself when empty).
+  void problem(const std::string& key, const std::string& message) const;
+  /// Reports every key of this mapping that nobody read. Called by the destructor too.
+  void finish();
+
+  ConfigContext& context() const { return *ctx_; }
+
+ private:
+  YAML::Node lookup(const std::string& key, bool required);
+  std::string where(const YAML::Node& n) const;
+  std::string keyPath(const std::string& key) const;
+  std::optional<double> parseNumber(const YAML::Node& n) const;
+
+  YAML::Node node_;
+  std::string path_;
+  std::shared_ptr<ConfigContext> ctx_;
+  std::set<std::string> used_;
+  bool finished_ = false;
+};
+
+/// Parses a YAML file; syntax errors become ConfigError naming file and line.
+YAML::Node loadYamlFile(const std::string& file);
+
+}  // namespace cfddem::orch

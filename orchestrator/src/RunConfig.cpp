@@ -1,0 +1,394 @@
+#include "RunConfig.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "ConfigNode.hpp"
+#include "cfddem/common/Sha256.hpp"
+#include "cfddem/common/Strings.hpp"
+
+namespace cfddem::orch {
+namespace {
+
+constexpr int64_t kMaxCells = 4096;
+constexpr int64_t kMaxThreads = 256;
+constexpr int64_t kMaxInt = int64_t{1} << 53;
+
+pb::Vec3 toVec3(const std::array<double, 3>& a) {
+  pb::Vec3 v;
+  v.set_x(a[0]);
+  v.set_y(a[1]);
+  v.set_z(a[2]);
+  return v;
+}
+
+/// n = a / b when that ratio is an integer to round-off; 0 otherwise.
+uint64_t integerRatio(double a, double b) {
+  if (!(a > 0) || !(b > 0)) return 0;
+  const double r = a / b;
+  const double n = std::round(r);
+  if (n < 1 || std::fabs(r - n) > 1e-9 * n) return 0;
+  return static_cast<uint64_t>(n);
+}
+
+void readMaterial(ConfigNode node, pb::Material& m, const std::string& fallbackName) {
+  m.set_name(node.text("name", fallbackName));
+  m.set_density(node.number("density", Range::positive()));
+  m.set_shear_modulus(node.number("shear_modulus", Range::positive()));
+  m.set_poisson_ratio(node.number("poisson_ratio", Range::open(-1.0, 0.5)));
+}
+
+void readInteraction(ConfigNode node, pb::InteractionParams& p) {
+  p.set_restitution(node.number("restitution", Range::openClosed(0.0, 1.0)));
+  p.set_sliding_friction(node.number("sliding_friction", Range::nonNegative()));
+  p.set_rolling_friction(node.number("rolling_friction", Range::nonNegative()));
+  p.set_surface_energy(node.number("surface_energy", 0.0, Range::nonNegative()));
+  p.set_rolling_damping(node.number("rolling_damping", 0.3, Range::nonNegative()));
+}
+
+struct Geometry {
+  std::array<double, 3> lo{}, hi{};
+  std::string fluidSides, particleSides;
+  std::vector<std::array<double, 3>> centres;
+  std::vector<double> radii;
+};
+
+/// Grains must sit inside the domain and leave throats a particle can pass (case.md).
+void checkGrains(ConfigNode& grainsNode, const Geometry& g, double particleDiameter) {
+  const size_t n = g.radii.size();
+  for (size_t i = 0; i < n; ++i) {
+    const auto& c = g.centres[i];
+    const double r = g.radii[i];
+    const std::string key = strformat("spheres[%zu]", i);
+    for (int a = 0; a < 3; ++a) {
+      if (c[a] < g.lo[a] || c[a] > g.hi[a]) {
+        grainsNode.problem(key, strformat("centre %s lies outside the domain along %c", formatDouble(c[a]).c_str(), "xyz"[a]));
+      }
+    }
+    if (c[2] - r <= g.lo[2] || c[2] + r >= g.hi[2])
+      grainsNode.problem(key, "grain cuts the inlet or outlet plane; keep it inside the domain along z");
+    // Images across the side faces: mirror images for symmetry planes, shifted copies
+    // for periodic sides. The gap to each image must let a particle through.
+    for (int a = 0; a < 2; ++a) {
+      const double L = g.hi[a] - g.lo[a];
+      double gaps[2];
+      if (g.fluidSides == "periodic") {
+        gaps[0] = gaps[1] = L - 2 * r;
+      } else {
+        gaps[0] = 2 * (c[a] - g.lo[a]) - 2 * r;
+        gaps[1] = 2 * (g.hi[a] - c[a]) - 2 * r;
+      }
+      for (double gap : gaps)
+        if (gap <= particleDiameter)
+          grainsNode.problem(key, strformat("the throat between this grain and its image across the %c faces is %s m, "
+                                            "not wider than a particle (%s m)",
+                                            "xy"[a], formatDouble(gap).c_str(), formatDouble(particleDiameter).c_str()));
+    }
+    for (size_t j = i + 1; j < n; ++j) {
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a) d2 += (c[a] - g.centres[j][a]) * (c[a] - g.centres[j][a]);
+      const double gap = std::sqrt(d2) - r - g.radii[j];
+      if (gap <= particleDiameter && gap > -1e-30)
+        grainsNode.problem(key, strformat("gap to spheres[%zu] is %s m, not wider than a particle", j,
+                                          formatDouble(gap).c_str()));
+      if (gap <= -1e-30)
+        grainsNode.problem(key, strformat("overlaps spheres[%zu]", j));
+    }
+  }
+}
+
+void fillDomain(pb::Domain& d, const Geometry& g) {
+  *d.mutable_lo() = toVec3(g.lo);
+  *d.mutable_hi() = toVec3(g.hi);
+  const bool fper = g.fluidSides == "periodic";
+  const bool pper = g.particleSides == "periodic";
+  for (int f = 0; f < 4; ++f) {
+    d.add_fluid_boundary(fper ? pb::BOUNDARY_KIND_PERIODIC : pb::BOUNDARY_KIND_SYMMETRY);
+    d.add_particle_boundary(pper ? pb::BOUNDARY_KIND_PERIODIC : pb::BOUNDARY_KIND_SYMMETRY);
+  }
+  d.add_fluid_boundary(pb::BOUNDARY_KIND_INLET);
+  d.add_fluid_boundary(pb::BOUNDARY_KIND_OUTLET);
+  d.add_particle_boundary(pb::BOUNDARY_KIND_INLET);
+  d.add_particle_boundary(pb::BOUNDARY_KIND_OUTLET);
+}
+
+void fillObstacles(pb::Obstacles& o, const Geometry& g, const std::string& material) {
+  o.set_material(material);
+  for (size_t i = 0; i < g.radii.size(); ++i) {
+    for (int a = 0; a < 3; ++a) o.add_centre(g.centres[i][a]);
+    o.add_radius(g.radii[i]);
+  }
+}
+
+void readAxis(ConfigNode& grid, const char* cellsKey, const char* stretchKey, const std::string& kind,
+              pb::GridAxis& axis) {
+  axis.set_cells(static_cast<uint32_t>(grid.integer(cellsKey, 2, kMaxCells)));
+  axis.set_stretch(grid.number(stretchKey, 1.0, Range::closed(1.0, 100.0)));
+  axis.set_stretch_kind(axis.stretch() == 1.0 ? "uniform" : kind);
+}
+
+std::string hashInputs(const RunConfig& rc) {
+  std::string blob;
+  std::string a, b;
+  rc.fluidConfigure.SerializeToString(&a);  // deterministic for our messages (no maps)
+  rc.demConfigure.SerializeToString(&b);
+  blob += "fluid:" + sha256Hex(a) + "\n";
+  blob += "dem:" + sha256Hex(b) + "\n";
+  blob += "scheme:" + rc.scheme + "\n";
+  blob += "dt_fluid:" + formatDouble(rc.dtFluid) + "\n";
+  blob += "dt_dem:" + formatDouble(rc.dtDem) + "\n";
+  blob += "seed:" + std::to_string(rc.seed) + "\n";
+  return sha256Hex(blob);
+}
+
+}  // namespace
+
+RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
+  YAML::Node rootYaml;
+  try {
+    rootYaml = YAML::Load(yamlText);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({strformat("%s:%d:%d: YAML syntax error: %s", file.c_str(), e.mark.line + 1, e.mark.column + 1,
+                                 e.msg.c_str())});
+  }
+  auto ctx = std::make_shared<ConfigContext>();
+  ctx->file = file;
+  RunConfig rc;
+  rc.file = file;
+  rc.yamlText = yamlText;
+  rc.directory = std::filesystem::path(file).parent_path().string();
+  if (!rootYaml.IsMap()) throw ConfigError({file + ": expected a mapping of sections at the top level"});
+
+  Geometry geo;
+  {
+    ConfigNode root(rootYaml, "", ctx);
+
+    // ---- run and time
+    {
+      ConfigNode run = root.child("run");
+      rc.name = run.text("name", std::filesystem::path(file).stem().string());
+      const double endTime = run.number("end_time", Range::positive());
+      rc.seed = static_cast<uint64_t>(run.integer("seed", 1, 0, kMaxInt));
+      ConfigNode time = root.child("time");
+      rc.dtFluid = time.number("dt_fluid", Range::positive());
+      rc.dtDem = time.number("dt_dem", Range::positive());
+      if (rc.dtFluid > 0 && rc.dtDem > 0) {
+        rc.substeps = static_cast<uint32_t>(integerRatio(rc.dtFluid, rc.dtDem));
+        if (rc.substeps == 0)
+          time.problem("dt_dem", strformat("dt_fluid / dt_dem = %s / %s = %s is not an integer; expected dt_dem to "
+                                           "divide dt_fluid exactly (physics.md 5)",
+                                           formatDouble(rc.dtFluid).c_str(), formatDouble(rc.dtDem).c_str(),
+                                           formatDouble(rc.dtFluid / rc.dtDem).c_str()));
+        if (endTime > 0) {
+          rc.windows = integerRatio(endTime, rc.dtFluid);
+          if (rc.windows == 0)
+            run.problem("end_time", strformat("%s is not a whole number of fluid steps of %s s",
+                                              formatDouble(endTime).c_str(), formatDouble(rc.dtFluid).c_str()));
+        }
+      }
+    }
+
+    {
+      ConfigNode coupling = root.childOrEmpty("coupling");
+      rc.scheme = coupling.choice("scheme", "serial", {"serial", "parallel"});
+    }
+
+    // ---- services
+    {
+      ConfigNode services = root.child("services");
+      for (const char* kind : {"fluid", "dem"}) {
+        ConfigNode s = services.child(kind);
+        ServiceLaunch& l = std::string(kind) == "fluid" ? rc.fluid : rc.dem;
+        l.command = s.texts("command");
+        if (s.has("command") && l.command.empty()) s.problem("command", "is empty; expected [executable, args...]");
+        l.endpoint = s.text("endpoint", "ipc");
+        if (l.endpoint != "ipc" && l.endpoint != "tcp" && l.endpoint.rfind("ipc://", 0) != 0 &&
+            l.endpoint.rfind("tcp://", 0) != 0)
+          s.problem("endpoint", "unknown '" + l.endpoint + "'; expected ipc|tcp|ipc://PATH|tcp://HOST:PORT");
+      }
+    }
+
+    {
+      ConfigNode cp = root.childOrEmpty("checkpoint");
+      rc.checkpointEvery = static_cast<uint64_t>(cp.integer("every_windows", 0, 0, kMaxInt));
+      rc.checkpointKeep = static_cast<uint32_t>(cp.integer("keep", 3, 1, 1000));
+    }
+    {
+      ConfigNode sv = root.childOrEmpty("supervision");
+      rc.replyTimeout = sv.number("reply_timeout", 120.0, Range::positive());
+      rc.startupTimeout = sv.number("startup_timeout", 30.0, Range::positive());
+      rc.maxFailures = static_cast<uint32_t>(sv.integer("max_consecutive_failures", 3, 1, 100));
+      rc.shutdownGrace = sv.number("shutdown_grace", 5.0, Range::positive());
+    }
+    {
+      ConfigNode out = root.childOrEmpty("output");
+      rc.diagnosticsEvery = static_cast<uint64_t>(out.integer("diagnostics_every_windows", 100, 1, kMaxInt));
+      rc.snapshotEvery = static_cast<uint64_t>(out.integer("snapshot_every_windows", 0, 0, kMaxInt));
+      rc.progressInterval = out.number("progress_interval", 5.0, Range::positive());
+      rc.plots = out.boolean("plots", true);
+      if (out.has("picture_times")) rc.pictureTimes = out.numbers("picture_times", Range::nonNegative());
+      rc.depositRegionPad = out.number("deposit_region_pad", 0.0, Range::nonNegative());
+      rc.geometricVoxel = out.number("porosity_voxel", 0.0, Range::nonNegative());
+    }
+
+    // ---- geometry shared by both services
+    {
+      ConfigNode domain = root.child("domain");
+      geo.lo = domain.vec3("lo", {0, 0, 0}, Range{});
+      geo.hi = domain.vec3("hi");
+      for (int a = 0; a < 3; ++a)
+        if (!(geo.hi[a] > geo.lo[a]))
+          domain.problem("hi", strformat("hi.%c = %s must exceed lo.%c = %s", "xyz"[a], formatDouble(geo.hi[a]).c_str(),
+                                         "xyz"[a], formatDouble(geo.lo[a]).c_str()));
+      geo.fluidSides = domain.choice("fluid_sides", "symmetry", {"symmetry", "periodic"});
+      geo.particleSides = domain.choice("particle_sides", "reflecting", {"reflecting", "periodic"});
+    }
+    const auto gravity = root.vec3("gravity", {0, 0, 0}, Range{});
+
+    pb::Material particleMat, grainMat, wallMat;
+    {
+      ConfigNode mats = root.child("materials");
+      readMaterial(mats.child("particle"), particleMat, "particle");
+      readMaterial(mats.child("grain"), grainMat, "grain");
+      if (mats.has("wall")) readMaterial(mats.child("wall"), wallMat, "wall");
+      else wallMat = grainMat;
+    }
+
+    pb::Configure& fc = rc.fluidConfigure;
+    pb::Configure& dc = rc.demConfigure;
+    pb::DemSetup& dem = *dc.mutable_dem();
+    pb::FluidSetup& fl = *fc.mutable_fluid();
+
+    // ---- DEM section (read first: the particle diameter checks the grains)
+    {
+      ConfigNode d = root.child("dem");
+      dem.set_particle_diameter(d.number("particle_diameter", Range::positive()));
+      ConfigNode contact = d.childOrEmpty("contact");
+      auto* cm = dem.mutable_contact();
+      cm->set_normal(contact.choice("normal", "jkr", {"jkr", "hertz", "none"}));
+      cm->set_damping(contact.choice("damping", "hertz_mindlin", {"hertz_mindlin", "none"}));
+      cm->set_tangential(contact.choice("tangential", "mindlin", {"mindlin", "none"}));
+      cm->set_rolling(contact.choice("rolling", "cdt", {"cdt", "cdt_relative", "epsd", "epsd2", "none"}));
+      cm->set_rolling_rest_threshold(contact.number("rolling_rest_threshold", 0.0, Range::nonNegative()));
+      readInteraction(d.child("particle_particle"), *dem.mutable_particle_particle());
+      readInteraction(d.child("particle_grain"), *dem.mutable_particle_obstacle());
+      if (d.has("particle_wall")) readInteraction(d.child("particle_wall"), *dem.mutable_particle_wall());
+      else *dem.mutable_particle_wall() = dem.particle_obstacle();
+      if (d.has("walls_z"))
+        for (double z : d.numbers("walls_z", Range{})) dem.add_wall_planes_z(z);
+
+      ConfigNode ins = d.child("insertion");
+      auto* in = dem.mutable_insertion();
+      in->set_plane_z(ins.number("plane_z", Range{}));
+      in->set_rate(ins.number("rate", Range::positive()));
+      in->set_total(static_cast<uint64_t>(ins.integer("total", 0, kMaxInt)));
+      in->set_start_time(ins.number("start_time", 0.0, Range::nonNegative()));
+      in->set_end_time(ins.number("end_time", Range::nonNegative()));
+      *in->mutable_velocity() = toVec3(ins.vec3("velocity", Range{}));
+      in->set_min_gap(ins.number("min_gap", 0.1 * dem.particle_diameter(), Range::nonNegative()));
+      in->set_margin(ins.number("margin", 0.5 * dem.particle_diameter(), Range::nonNegative()));
+      in->set_max_attempts(static_cast<uint32_t>(ins.integer("max_attempts", 200, 1, 1000000)));
+      if (in->end_time() < in->start_time())
+        ins.problem("end_time", "ends before start_time");
+      if (in->plane_z() - 0.5 * dem.particle_diameter() < geo.lo[2] ||
+          in->plane_z() + 0.5 * dem.particle_diameter() > geo.hi[2])
+        ins.problem("plane_z", strformat("%s: particles inserted there would not lie inside the domain along z",
+                                         formatDouble(in->plane_z()).c_str()));
+
+      dem.set_neighbor_skin(d.number("neighbor_skin", 0.1 * dem.particle_diameter(), Range::positive()));
+      dem.set_threads(static_cast<uint32_t>(d.integer("threads", 1, 1, kMaxThreads)));
+      dem.set_drag_integration(d.choice("drag_integration", "exponential", {"exponential", "implicit"}));
+      ConfigNode warn = d.childOrEmpty("warnings");
+      dem.set_rayleigh_fraction_warn(warn.number("rayleigh_fraction", 0.2, Range::openClosed(0.0, 10.0)));
+      dem.set_overlap_warn(warn.number("overlap", 0.05, Range::positive()));
+      dem.set_fluid_forces(d.boolean("fluid_forces", true));
+    }
+
+    // ---- grains
+    {
+      ConfigNode grains = root.childOrEmpty("grains");
+      if (grains.has("spheres")) {
+        for (auto& s : grains.list("spheres")) {
+          geo.centres.push_back(s.vec3("centre"));
+          geo.radii.push_back(s.number("radius", Range::positive()));
+        }
+      }
+      checkGrains(grains, geo, dem.particle_diameter());
+    }
+
+    // ---- fluid section
+    {
+      ConfigNode f = root.child("fluid");
+      fl.set_density(f.number("density", Range::positive()));
+      fl.set_viscosity(f.number("viscosity", Range::positive()));
+      fl.set_inlet_velocity(f.number("inlet_velocity", Range{}));
+      fl.set_outlet_pressure(f.number("outlet_pressure", 0.0, Range{}));
+      fl.set_initial_velocity(f.number("initial_velocity", fl.inlet_velocity(), Range{}));
+      *fl.mutable_mean_pressure_gradient() = toVec3(f.vec3("mean_pressure_gradient", {0, 0, 0}, Range{}));
+      ConfigNode grid = f.child("grid");
+      const std::string kind = grid.choice("stretch_kind", "centre", {"centre", "geometric"});
+      readAxis(grid, "nx", "stretch_x", kind, *fl.mutable_grid_x());
+      readAxis(grid, "ny", "stretch_y", kind, *fl.mutable_grid_y());
+      readAxis(grid, "nz", "stretch_z", kind, *fl.mutable_grid_z());
+      ConfigNode solver = f.childOrEmpty("solver");
+      fl.set_algorithm(solver.choice("algorithm", "piso", {"piso", "simple"}));
+      fl.set_correctors(static_cast<uint32_t>(solver.integer("correctors", 2, 1, 20)));
+      fl.set_outer_iterations(static_cast<uint32_t>(solver.integer("outer_iterations", 1, 1, 1000)));
+      fl.set_pressure_tolerance(solver.number("pressure_tolerance", 1e-6, Range::open(0.0, 1.0)));
+      fl.set_momentum_tolerance(solver.number("momentum_tolerance", 1e-6, Range::open(0.0, 1.0)));
+      fl.set_max_linear_iterations(static_cast<uint32_t>(solver.integer("max_iterations", 200, 1, 100000)));
+      fl.set_threads(static_cast<uint32_t>(solver.integer("threads", 1, 1, kMaxThreads)));
+      fl.set_void_fraction_time(solver.choice("void_fraction_time", "euler", {"euler", "averaged"}));
+      ConfigNode kernel = f.childOrEmpty("kernel");
+      auto* k = fl.mutable_kernel();
+      k->set_bandwidth(kernel.number("bandwidth", dem.particle_diameter(), Range::positive()));
+      k->set_cutoff_sigmas(kernel.number("cutoff", 3.0, Range::closed(1.0, 10.0)));
+      k->set_void_floor(kernel.number("void_floor", 0.2, Range::open(0.0, 1.0)));
+      ConfigNode drag = f.childOrEmpty("drag");
+      auto* dr = fl.mutable_drag();
+      dr->set_law(drag.choice("law", "gidaspow", {"gidaspow", "schiller_naumann", "di_felice", "stokes"}));
+      dr->set_schiller_coefficient(drag.number("schiller_coefficient", 0.15, Range::nonNegative()));
+      dr->set_schiller_exponent(drag.number("schiller_exponent", 0.687, Range::positive()));
+      dr->set_gidaspow_switch(drag.number("gidaspow_switch", 0.8, Range::open(0.0, 1.0)));
+      fl.set_coupling_pairing("model_a");
+    }
+
+    // ---- fill the shared parts
+    fillDomain(*dem.mutable_domain(), geo);
+    fillDomain(*fl.mutable_domain(), geo);
+    *dem.mutable_gravity() = toVec3(gravity);
+    *fl.mutable_gravity() = toVec3(gravity);
+    *dem.mutable_particle_material() = particleMat;
+    *dem.mutable_obstacle_material() = grainMat;
+    *dem.mutable_wall_material() = wallMat;
+    fillObstacles(*dem.mutable_obstacles(), geo, grainMat.name());
+    fillObstacles(*fl.mutable_obstacles(), geo, grainMat.name());
+    fl.set_particle_density(particleMat.density());
+    fl.set_particle_diameter(dem.particle_diameter());
+    dem.set_seed(rc.seed);
+    dem.set_dt_substep(rc.dtDem);
+  }  // every ConfigNode reports its unknown keys here
+  if (!ctx->problems.empty()) throw ConfigError(ctx->problems);
+
+  for (pb::Configure* c : {&rc.fluidConfigure, &rc.demConfigure}) {
+    c->set_dt_fluid(rc.dtFluid);
+    c->set_dt_dem(rc.dtDem);
+    c->set_substeps(rc.substeps);
+    c->set_seed(rc.seed);
+    c->set_case_name(rc.name);
+  }
+  rc.configHash = hashInputs(rc);
+  return rc;
+}
+
+RunConfig loadRunConfig(const std::string& file) {
+  std::string text;
+  try {
+    text = readFile(file);
+  } catch (const std::exception& e) {
+    throw ConfigError({e.what()});
+  }
+  return parseRunConfig(text, file);
+}
+
+}  // namespace cfddem::orch

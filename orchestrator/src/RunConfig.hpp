@@ -1,0 +1,71 @@
+#pragma once
+// The run configuration: the YAML case validated as a whole and turned into the two
+// services' Configure messages plus the orchestrator's own settings. This is the only
+// place that reads YAML; the services get typed protobuf messages.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cfddem/v1/cfddem.pb.h"
+
+namespace cfddem::orch {
+
+namespace pb = ::cfddem::v1;
+
+struct ServiceLaunch {
+  std::vector<std::string> command;  // argv; the orchestrator appends --endpoint ADDRESS
+  std::string endpoint;              // "ipc", "tcp" or a full ZeroMQ address
+};
+
+struct RunConfig {
+  std::string file;
+  std::string directory;  // of the config file, for relative paths
+  std::string yamlText;   // the file as read
+  std::string name;
+
+  double dtFluid = 0;
+  double dtDem = 0;
+  uint32_t substeps = 0;
+  uint64_t windows = 0;
+  uint64_t seed = 0;
+  std::string scheme;  // serial | parallel
+
+  ServiceLaunch fluid;
+  ServiceLaunch dem;
+
+  uint64_t checkpointEvery = 0;
+  uint32_t checkpointKeep = 3;
+
+  double replyTimeout = 120;
+  double startupTimeout = 30;
+  uint32_t maxFailures = 3;
+  double shutdownGrace = 5;
+
+  uint64_t diagnosticsEvery = 100;
+  uint64_t snapshotEvery = 0;
+  std::vector<uint64_t> snapshotWindows;
+  double progressInterval = 5;
+  bool plots = true;
+  std::vector<double> pictureTimes;
+
+  // Analysis settings (deposit statistics), see DepositAnalysis.
+  double depositRegionPad = 0;
+  double geometricVoxel = 0;
+
+  pb::Configure fluidConfigure;
+  pb::Configure demConfigure;
+
+  /// SHA-256 over everything that determines the simulated states: both Configure
+  /// messages, dt, sub-steps, seed and the coupling scheme (not the end time, outputs,
+  /// checkpoint cadence or supervision, which a restarted run may change).
+  std::string configHash;
+
+  double timeOf(uint64_t window) const { return static_cast<double>(window) * dtFluid; }
+};
+
+/// Loads and validates the whole file; throws ConfigError listing every problem found.
+RunConfig loadRunConfig(const std::string& file);
+/// Same, from YAML text (file is used in messages only).
+RunConfig parseRunConfig(const std::string& yamlText, const std::string& file);
+
+}  // namespace cfddem::orch

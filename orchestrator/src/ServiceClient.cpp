@@ -1,0 +1,217 @@
+#include "ServiceClient.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "cfddem/common/Log.hpp"
+#include "cfddem/common/Strings.hpp"
+#include "cfddem/protocol/Codec.hpp"
+#include "cfddem/protocol/Messages.hpp"
+#include "cfddem/protocol/Version.hpp"
+
+namespace cfddem::orch {
+
+namespace fs = std::filesystem;
+using protocol::ProtocolError;
+
+ServiceClient::ServiceClient(std::string name, pb::ServiceKind kind, ServiceLaunch launch, SupervisionSettings s,
+                             std::string logDir, std::string socketDir, std::string exeDir)
+    : name_(std::move(name)), kind_(kind), launch_(std::move(launch)), settings_(s), logDir_(std::move(logDir)),
+      socketDir_(std::move(socketDir)), exeDir_(std::move(exeDir)) {}
+
+ServiceClient::~ServiceClient() {
+  if (child_) kill();
+}
+
+void ServiceClient::fail(ServiceFailure::Kind kind, const std::string& what, bool retryable) {
+  throw ServiceFailure(name_, kind, name_ + " service: " + what, retryable);
+}
+
+std::string ServiceClient::resolveCommand() const {
+  const std::string& cmd = launch_.command.front();
+  if (cmd.find('/') != std::string::npos) return cmd;
+  // A bare name is looked up beside the orchestrator first, then in PATH.
+  const fs::path beside = fs::path(exeDir_) / cmd;
+  if (!exeDir_.empty() && fs::exists(beside)) return beside.string();
+  return cmd;
+}
+
+std::string ServiceClient::endpointFor(int attempt) const {
+  if (launch_.endpoint == "ipc") return "ipc://" + socketDir_ + "/" + name_ + "-" + std::to_string(attempt) + ".sock";
+  if (launch_.endpoint == "tcp") return "tcp://127.0.0.1:*";
+  return launch_.endpoint;
+}
+
+void ServiceClient::start(int attempt) {
+  if (child_) kill();
+  nextSequence_ = 1;
+  const std::string bindAt = endpointFor(attempt);
+  try {
+    channel_ = std::make_unique<protocol::Channel>(protocol::Channel::Mode::Bind, bindAt);
+  } catch (const ProtocolError& e) {
+    fail(ServiceFailure::Kind::Launch, e.what(), false);
+  }
+  std::string connectTo = channel_->endpoint();
+  // A wildcard bind reports 0.0.0.0; a local service connects through loopback.
+  if (connectTo.rfind("tcp://0.0.0.0:", 0) == 0) connectTo = "tcp://127.0.0.1:" + connectTo.substr(14);
+  std::vector<std::string> argv = launch_.command;
+  argv[0] = resolveCommand();
+  argv.push_back("--endpoint");
+  argv.push_back(connectTo);
+  stderrPath_ = logDir_ + "/" + name_ + ".stderr.log";
+  const std::string outPath = logDir_ + "/" + name_ + ".stdout.log";
+  {
+    // Mark where this launch starts in the shared stderr log.
+    FILE* f = std::fopen(stderrPath_.c_str(), "a");
+    if (f) {
+      std::fprintf(f, "----- launch %d: %s\n", attempt, join(argv, " ").c_str());
+      std::fclose(f);
+    }
+  }
+  child_ = std::make_unique<ChildProcess>();
+  try {
+    child_->start(argv, {"CFDDEM_LAUNCH=" + std::to_string(attempt), "CFDDEM_SERVICE=" + name_}, outPath,
+                  stderrPath_);
+  } catch (const std::exception& e) {
+    child_.reset();
+    fail(ServiceFailure::Kind::Launch, std::string("cannot start: ") + e.what(), false);
+  }
+  log::info(strformat("started %s service (pid %d): %s", name_.c_str(), child_->pid(), join(argv, " ").c_str()));
+
+  // Handshake: the service speaks first.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(settings_.startupTimeout);
+  while (true) {
+    if (auto st = child_->exitDescription())
+      fail(ServiceFailure::Kind::Died, "exited during start-up (" + *st + ")\n" + stderrTail());
+    if (std::chrono::steady_clock::now() > deadline)
+      fail(ServiceFailure::Kind::Timeout,
+           strformat("no hello within the start-up timeout of %s s", formatDouble(settings_.startupTimeout).c_str()));
+    std::optional<protocol::pb::Envelope> msg;
+    try {
+      msg = channel_->receive(std::chrono::milliseconds(50));
+    } catch (const ProtocolError& e) {
+      try {
+        channel_->send(protocol::makeError(nullptr, e.code(), e.what()));
+      } catch (...) {
+      }
+      if (e.code() == pb::ERROR_CODE_VERSION_MISMATCH) fail(ServiceFailure::Kind::Version, e.what(), false);
+      fail(ServiceFailure::Kind::Protocol, std::string("sent a bad hello: ") + e.what());
+    }
+    if (!msg) continue;
+    if (!msg->has_hello()) {
+      channel_->send(protocol::makeError(&*msg, pb::ERROR_CODE_UNEXPECTED, "expected hello first"));
+      fail(ServiceFailure::Kind::Protocol, "sent " + protocol::bodyName(*msg) + " before hello");
+    }
+    const auto& h = msg->hello();
+    if (h.kind() != kind_) {
+      const std::string what = strformat("is a '%s' service, expected '%s'", protocol::serviceKindName(h.kind()),
+                                         protocol::serviceKindName(kind_));
+      channel_->send(protocol::makeError(&*msg, pb::ERROR_CODE_INVALID_ARGUMENT, what));
+      fail(ServiceFailure::Kind::Protocol, what, false);
+    }
+    implementation_ = h.implementation();
+    capabilities_.assign(h.capabilities().begin(), h.capabilities().end());
+    auto ack = protocol::makeReply(*msg);
+    ack.mutable_hello_ack()->set_orchestrator(strformat("cfddem orchestrator (protocol %u.%u)", protocol::kMajor,
+                                                        protocol::kMinor));
+    channel_->send(ack);
+    log::info(strformat("%s service is '%s' [%s]", name_.c_str(), implementation_.c_str(),
+                        join(capabilities_, ", ").c_str()));
+    return;
+  }
+}
+
+bool ServiceClient::hasCapability(const std::string& c) const {
+  return std::find(capabilities_.begin(), capabilities_.end(), c) != capabilities_.end();
+}
+
+uint64_t ServiceClient::send(protocol::pb::Envelope env) {
+  const uint64_t seq = nextSequence_++;
+  env.set_sequence(seq);
+  try {
+    channel_->send(env);
+  } catch (const ProtocolError& e) {
+    fail(ServiceFailure::Kind::Protocol, e.what());
+  }
+  return seq;
+}
+
+protocol::pb::Envelope ServiceClient::await(uint64_t sequence, const std::string& what, double timeoutSeconds) {
+  const double timeout = timeoutSeconds > 0 ? timeoutSeconds : settings_.replyTimeout;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  while (true) {
+    std::optional<protocol::pb::Envelope> msg;
+    try {
+      msg = channel_->receive(std::chrono::milliseconds(50));
+    } catch (const ProtocolError& e) {
+      log::error(strformat("%s service sent a bad message while we waited for %s: %s", name_.c_str(), what.c_str(),
+                           e.what()));
+      try {
+        channel_->send(protocol::makeError(nullptr, e.code(), std::string("orchestrator rejected your message: ") + e.what()));
+      } catch (...) {
+      }
+      if (e.code() == pb::ERROR_CODE_VERSION_MISMATCH) fail(ServiceFailure::Kind::Version, e.what(), false);
+      fail(ServiceFailure::Kind::Protocol, strformat("sent a malformed message during %s: %s", what.c_str(), e.what()));
+    }
+    if (msg) {
+      if (msg->reply_to() != sequence) {
+        const std::string detail =
+            strformat("out-of-order reply during %s: %s answers request %llu, expected %llu", what.c_str(),
+                      protocol::bodyName(*msg).c_str(), static_cast<unsigned long long>(msg->reply_to()),
+                      static_cast<unsigned long long>(sequence));
+        try {
+          channel_->send(protocol::makeError(&*msg, pb::ERROR_CODE_OUT_OF_ORDER, detail));
+        } catch (...) {
+        }
+        fail(ServiceFailure::Kind::Protocol, detail);
+      }
+      if (msg->has_error())
+        fail(ServiceFailure::Kind::PeerError,
+             strformat("answered %s with an error (%s): %s", what.c_str(), protocol::errorCodeName(msg->error().code()),
+                       msg->error().message().c_str()),
+             msg->error().code() != pb::ERROR_CODE_INVALID_ARGUMENT);
+      return std::move(*msg);
+    }
+    if (auto st = child_->exitDescription())
+      fail(ServiceFailure::Kind::Died, strformat("died during %s (%s); last lines of its stderr:\n%s", what.c_str(),
+                                                 st->c_str(), stderrTail().c_str()));
+    if (std::chrono::steady_clock::now() > deadline)
+      fail(ServiceFailure::Kind::Timeout,
+           strformat("did not answer %s within %s s (pid %d is %s)", what.c_str(), formatDouble(timeout).c_str(),
+                     child_->pid(), child_->running() ? "still running: hung?" : "gone"));
+  }
+}
+
+protocol::pb::Envelope ServiceClient::call(protocol::pb::Envelope env, const std::string& what,
+                                           double timeoutSeconds) {
+  return await(send(std::move(env)), what, timeoutSeconds);
+}
+
+void ServiceClient::stop(const std::string& reason) {
+  if (!child_) return;
+  if (child_->running() && channel_) {
+    try {
+      auto env = protocol::makeEnvelope(0);
+      env.mutable_shutdown()->set_reason(reason);
+      call(env, "shutdown", settings_.shutdownGrace);
+    } catch (const std::exception& e) {
+      log::warn(strformat("%s service did not acknowledge shutdown: %s", name_.c_str(), e.what()));
+    }
+  }
+  if (!child_->waitExit(settings_.shutdownGrace)) child_->stop(settings_.shutdownGrace);
+  if (auto st = child_->exitDescription()) log::info(strformat("%s service ended (%s)", name_.c_str(), st->c_str()));
+  child_.reset();
+  channel_.reset();
+}
+
+void ServiceClient::kill() {
+  if (child_) child_->kill();
+  child_.reset();
+  channel_.reset();
+}
+
+std::string ServiceClient::stderrTail(int lines) const { return tailFile(stderrPath_, lines); }
+
+}  // namespace cfddem::orch

@@ -1,0 +1,85 @@
+#pragma once
+// The orchestrator's handle on one service: its process, its channel, and request/reply
+// with supervision. Every wait is bounded and watches the process, so a crash, a hang,
+// garbage bytes or an out-of-order reply all end in a ServiceFailure that names the
+// service and what it did.
+#include <chrono>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "ChildProcess.hpp"
+#include "RunConfig.hpp"
+#include "cfddem/protocol/Channel.hpp"
+
+namespace cfddem::orch {
+
+class ServiceFailure : public std::runtime_error {
+ public:
+  enum class Kind { Died, Timeout, Protocol, PeerError, Version, Launch };
+  ServiceFailure(std::string service, Kind kind, const std::string& what, bool retryable)
+      : std::runtime_error(what), service_(std::move(service)), kind_(kind), retryable_(retryable) {}
+  const std::string& service() const { return service_; }
+  Kind kind() const { return kind_; }
+  /// False for faults that a relaunch cannot cure (version mismatch, bad command).
+  bool retryable() const { return retryable_; }
+
+ private:
+  std::string service_;
+  Kind kind_;
+  bool retryable_;
+};
+
+struct SupervisionSettings {
+  double replyTimeout = 120;
+  double startupTimeout = 30;
+  double shutdownGrace = 5;
+};
+
+class ServiceClient {
+ public:
+  /// `name` is "fluid" or "dem"; logs go to `logDir`; ipc sockets live in `socketDir`.
+  ServiceClient(std::string name, pb::ServiceKind kind, ServiceLaunch launch, SupervisionSettings s,
+                std::string logDir, std::string socketDir, std::string exeDir);
+  ~ServiceClient();
+
+  const std::string& name() const { return name_; }
+  /// Launches the process and completes the handshake. `attempt` counts launches (0 first).
+  void start(int attempt);
+  /// Shutdown message, then SIGTERM/SIGKILL after the grace period.
+  void stop(const std::string& reason);
+  /// Immediate SIGKILL (after a failure).
+  void kill();
+  bool started() const { return child_ != nullptr; }
+
+  /// Sends a request, returns its sequence number.
+  uint64_t send(protocol::pb::Envelope env);
+  /// Waits for the reply to `sequence` (timeout: reply timeout unless given).
+  protocol::pb::Envelope await(uint64_t sequence, const std::string& what, double timeoutSeconds = -1);
+  protocol::pb::Envelope call(protocol::pb::Envelope env, const std::string& what, double timeoutSeconds = -1);
+
+  const std::string& implementation() const { return implementation_; }
+  bool hasCapability(const std::string& c) const;
+  /// Last lines of the current process's stderr.
+  std::string stderrTail(int lines = 15) const;
+  pid_t pid() const { return child_ ? child_->pid() : -1; }
+
+ private:
+  [[noreturn]] void fail(ServiceFailure::Kind kind, const std::string& what, bool retryable = true);
+  std::string resolveCommand() const;
+  std::string endpointFor(int attempt) const;
+
+  std::string name_;
+  pb::ServiceKind kind_;
+  ServiceLaunch launch_;
+  SupervisionSettings settings_;
+  std::string logDir_, socketDir_, exeDir_;
+  std::unique_ptr<ChildProcess> child_;
+  std::unique_ptr<protocol::Channel> channel_;
+  uint64_t nextSequence_ = 1;
+  std::string implementation_;
+  std::vector<std::string> capabilities_;
+  std::string stderrPath_;
+};
+
+}  // namespace cfddem::orch

@@ -1,0 +1,99 @@
+// orchestrator: the one command a user runs (architecture.md, "Processes").
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ConfigNode.hpp"
+#include "Orchestrator.hpp"
+#include "RunConfig.hpp"
+#include "cfddem/common/Log.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage:\n"
+    "  orchestrator run CONFIG [--out DIR] [--resume | --restart CHECKPOINT_DIR] [--force] [--quiet]\n"
+    "  orchestrator check CONFIG        validate a configuration and exit\n"
+    "\n"
+    "  run        validates CONFIG, launches the services it names and drives the coupled run.\n"
+    "             Outputs go to DIR (default runs/<run.name>).\n"
+    "  --resume   continue the run in DIR from its newest complete checkpoint\n"
+    "  --restart  continue from the given checkpoint directory\n"
+    "  --force    accept a checkpoint written with a different configuration\n";
+
+std::string exeDir() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : p.parent_path().string();
+}
+
+int usage(const std::string& msg) {
+  if (!msg.empty()) std::fprintf(stderr, "orchestrator: %s\n", msg.c_str());
+  std::fprintf(stderr, "%s", kUsage);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace cfddem;
+  log::setComponent("orchestrator");
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "-h" || args[0] == "--help") return usage(args.empty() ? "missing command" : "");
+  const std::string cmd = args[0];
+  if (cmd != "run" && cmd != "check") return usage("unknown command '" + cmd + "'");
+  if (args.size() < 2) return usage("missing CONFIG");
+  const std::string configPath = args[1];
+  orch::RunOptions opts;
+  opts.exeDir = exeDir();
+  bool haveOut = false;
+  for (size_t i = 2; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--out" && i + 1 < args.size()) {
+      opts.outDir = args[++i];
+      haveOut = true;
+    } else if (a == "--resume") {
+      if (opts.start != orch::RunOptions::Start::Fresh) return usage("--resume and --restart exclude each other");
+      opts.start = orch::RunOptions::Start::Resume;
+    } else if (a == "--restart" && i + 1 < args.size()) {
+      if (opts.start != orch::RunOptions::Start::Fresh) return usage("--resume and --restart exclude each other");
+      opts.start = orch::RunOptions::Start::Restart;
+      opts.restartPath = args[++i];
+    } else if (a == "--force") {
+      opts.force = true;
+    } else if (a == "--quiet") {
+      opts.quiet = true;
+    } else {
+      return usage("unknown or incomplete option '" + a + "'");
+    }
+  }
+  orch::RunConfig cfg;
+  try {
+    cfg = orch::loadRunConfig(configPath);
+  } catch (const orch::ConfigError& e) {
+    std::fprintf(stderr, "%s", e.what());
+    std::fprintf(stderr, "nothing was started.\n");
+    return 2;
+  }
+  if (cmd == "check") {
+    std::printf("%s: valid; %llu windows, %u DEM sub-steps per window, %s coupling, config hash %s\n",
+                configPath.c_str(), static_cast<unsigned long long>(cfg.windows), cfg.substeps, cfg.scheme.c_str(),
+                cfg.configHash.c_str());
+    return 0;
+  }
+  if (!haveOut) opts.outDir = "runs/" + cfg.name;
+  orch::installStopHandlers();
+  try {
+    orch::Orchestrator o(std::move(cfg), opts);
+    return o.run();
+  } catch (const orch::RunError& e) {
+    log::error(e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    log::error(std::string("unexpected error: ") + e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,10 @@
+#pragma once
+#include <cstdint>
+
+namespace cfddem::protocol {
+
+/// Wire protocol version (protocol/proto/cfddem/v1/cfddem.proto). A different major is refused.
+inline constexpr uint32_t kMajor = 1;
+inline constexpr uint32_t kMinor = 0;
+
+}  // namespace cfddem::protocol

@@ -1,0 +1,7 @@
+# Test doubles: mock peers that speak the protocol (style.md lesson 10).
+add_library(mock_faults STATIC mocks/MockFaults.cpp)
+target_link_libraries(mock_faults PUBLIC protocol PRIVATE cfddem_warnings)
+add_executable(mock_dem mocks/MockDem.cpp)
+target_link_libraries(mock_dem PRIVATE mock_faults protocol cfddem_common cfddem_warnings)
+add_executable(mock_fluid mocks/MockFluid.cpp)
+target_link_libraries(mock_fluid PRIVATE mock_faults protocol cfddem_common cfddem_warnings)
