@@ -1,7 +1,38 @@
-# Test doubles: mock peers that speak the protocol (style.md lesson 10).
+# Tests live under tests/: unit/ (label unit), physics/ (label physics), integration/
+# (label integration, real executables as separate processes), fuzz/ (label fuzz).
+include(GoogleTest)
+
+# ---- test doubles: mock peers that speak the protocol (style.md lesson 10)
 add_library(mock_faults STATIC mocks/MockFaults.cpp)
 target_link_libraries(mock_faults PUBLIC protocol PRIVATE cfddem_warnings)
 add_executable(mock_dem mocks/MockDem.cpp)
 target_link_libraries(mock_dem PRIVATE mock_faults protocol cfddem_common cfddem_warnings)
 add_executable(mock_fluid mocks/MockFluid.cpp)
 target_link_libraries(mock_fluid PRIVATE mock_faults protocol cfddem_common cfddem_warnings)
+
+# ---- shared helpers
+add_library(test_support STATIC support/TestSupport.cpp support/XdmfCheck.cpp)
+target_include_directories(test_support PUBLIC support)
+target_link_libraries(test_support PUBLIC cfddem_common yaml-cpp PRIVATE cfddem_warnings)
+target_compile_definitions(test_support PRIVATE
+  CFDDEM_TEST_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  CFDDEM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+function(cfddem_test name label timeout)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE test_support GTest::gtest GTest::gtest_main cfddem_warnings)
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS ${label} TIMEOUT ${timeout}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+cfddem_test(test_protocol unit 60 unit/test_protocol.cpp)
+target_link_libraries(test_protocol PRIVATE protocol)
+cfddem_test(test_config unit 60 unit/test_config.cpp)
+target_link_libraries(test_config PRIVATE orchestrator_core)
+cfddem_test(test_checkpoint_store unit 60 unit/test_checkpoint_store.cpp)
+target_link_libraries(test_checkpoint_store PRIVATE orchestrator_core)
+
+cfddem_test(test_backbone integration 180 integration/test_backbone.cpp)
+target_link_libraries(test_backbone PRIVATE protocol nlohmann_json::nlohmann_json)
+add_dependencies(test_backbone orchestrator mock_dem mock_fluid)

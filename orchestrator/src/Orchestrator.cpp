@@ -473,8 +473,11 @@ int Orchestrator::run() {
                           formatDuration(nowSeconds() - wallStart_).c_str()));
       return 0;
     } catch (const ServiceFailure& f) {
-      killServices();
       log::error(f.what());
+      // Let live peers log the error we sent them and exit; a hung one is killed after 1 s.
+      for (auto* svc : {fluid_.get(), dem_.get()})
+        if (svc) svc->stop("failure: " + f.service() + " service", std::min(1.0, cfg_.shutdownGrace));
+      killServices();
       if (!f.retryable()) {
         writeSummary("failed");
         log::error("this failure cannot be cured by a relaunch; stopping");

@@ -189,18 +189,19 @@ protocol::pb::Envelope ServiceClient::call(protocol::pb::Envelope env, const std
   return await(send(std::move(env)), what, timeoutSeconds);
 }
 
-void ServiceClient::stop(const std::string& reason) {
+void ServiceClient::stop(const std::string& reason, double graceSeconds) {
   if (!child_) return;
+  const double grace = graceSeconds > 0 ? graceSeconds : settings_.shutdownGrace;
   if (child_->running() && channel_) {
     try {
       auto env = protocol::makeEnvelope(0);
       env.mutable_shutdown()->set_reason(reason);
-      call(env, "shutdown", settings_.shutdownGrace);
+      call(env, "shutdown", grace);
     } catch (const std::exception& e) {
       log::warn(strformat("%s service did not acknowledge shutdown: %s", name_.c_str(), e.what()));
     }
   }
-  if (!child_->waitExit(settings_.shutdownGrace)) child_->stop(settings_.shutdownGrace);
+  if (!child_->waitExit(grace)) child_->stop(grace);
   if (auto st = child_->exitDescription()) log::info(strformat("%s service ended (%s)", name_.c_str(), st->c_str()));
   child_.reset();
   channel_.reset();

@@ -46,8 +46,9 @@ class ServiceClient {
   const std::string& name() const { return name_; }
   /// Launches the process and completes the handshake. `attempt` counts launches (0 first).
   void start(int attempt);
-  /// Shutdown message, then SIGTERM/SIGKILL after the grace period.
-  void stop(const std::string& reason);
+  /// Shutdown message, then SIGTERM/SIGKILL after the grace period (default: the
+  /// configured shutdown grace).
+  void stop(const std::string& reason, double graceSeconds = -1);
   /// Immediate SIGKILL (after a failure).
   void kill();
   bool started() const { return child_ != nullptr; }

@@ -1,6 +1,7 @@
-// mock_fluid: a stand-in fluid that speaks the protocol. Returns a prescribed uniform flow
-// (the inlet velocity along +z) with the Stokes drag coefficient 3 pi mu d, and accumulates
-// the momentum the particles give back. State round-trips through HDF5.
+// mock_fluid: a stand-in fluid that speaks the protocol. Returns a prescribed flow along +z,
+// a parabolic profile across x with the inlet velocity as its mean, with the Stokes drag
+// coefficient 3 pi mu d, and accumulates the momentum the particles give back. State
+// round-trips through HDF5.
 #include <chrono>
 #include <cmath>
 
@@ -41,11 +42,13 @@ class MockFluid final : public protocol::ServiceHandler {
     auto* s = done.mutable_samples();
     s->mutable_id()->Reserve(n);
     const double beta = 3.0 * M_PI * f.viscosity() * f.particle_diameter();  // Stokes drag coefficient
+    const double x0 = f.domain().lo().x(), lx = f.domain().hi().x() - x0;
     for (int i = 0; i < n; ++i) {
       s->add_id(p.id(i));
+      const double xi = (p.position(3 * i) - x0) / lx;  // 0..1 across the channel
       s->add_velocity(0.0);
       s->add_velocity(0.0);
-      s->add_velocity(f.inlet_velocity());
+      s->add_velocity(6.0 * f.inlet_velocity() * xi * (1.0 - xi));
       for (int c = 0; c < 3; ++c) s->add_pressure_gradient(0.0);
       s->add_void_fraction(1.0);
       s->add_drag_coefficient(beta);

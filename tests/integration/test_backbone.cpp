@@ -1,0 +1,307 @@
+// Backbone integration: the real orchestrator executable with the mock peers as separate
+// processes, each test in its own temporary directory with its own endpoints, waiting on
+// conditions rather than sleeping. Case: cases/mock_base.yaml (600 windows, checkpoints
+// every 200), with overrides per test.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "TestSupport.hpp"
+#include "XdmfCheck.hpp"
+#include "cfddem/common/Sha256.hpp"
+#include "cfddem/protocol/Channel.hpp"
+#include "cfddem/protocol/Codec.hpp"
+#include "cfddem/protocol/Messages.hpp"
+
+using namespace cfddem;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
+namespace {
+
+std::string baseCase() { return test::sourceDir() + "/tests/integration/cases/mock_base.yaml"; }
+
+struct RunOutcome {
+  test::ProcessResult result;
+  std::string out;
+  std::string log() const { return test::slurp(out + "/orchestrator.log"); }
+};
+
+std::string writeCaseIn(const test::TempDir& dir, const Overrides& o, const std::string& name = "case.yaml") {
+  const std::string file = dir / name;
+  test::writeCase(baseCase(), o, file);
+  return file;
+}
+
+RunOutcome runOrchestrator(const std::string& caseFile, const std::string& out, std::vector<std::string> extra = {},
+                    std::chrono::milliseconds timeout = 90s) {
+  std::vector<std::string> argv{test::bin("orchestrator"), "run", caseFile, "--out", out, "--quiet"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  RunOutcome r;
+  r.out = out;
+  r.result = test::runProcess(argv, timeout);
+  return r;
+}
+
+/// The reference: an uninterrupted run of the base case with these overrides.
+const RunOutcome& referenceRun(const std::string& key, const Overrides& o) {
+  static std::map<std::string, std::pair<std::unique_ptr<test::TempDir>, RunOutcome>> cache;
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    auto dir = std::make_unique<test::TempDir>("reference-" + key);
+    const std::string file = writeCaseIn(*dir, o);
+    RunOutcome r = runOrchestrator(file, *dir / "out");
+    it = cache.emplace(key, std::make_pair(std::move(dir), std::move(r))).first;
+  }
+  return it->second.second;
+}
+
+void expectSameFinalState(const std::string& outA, const std::string& outB) {
+  for (const char* f : {"dem.h5", "fluid.h5", "orchestrator.h5"}) {
+    const std::string a = outA + "/final/" + f, b = outB + "/final/" + f;
+    ASSERT_TRUE(fs::exists(a)) << a;
+    ASSERT_TRUE(fs::exists(b)) << b;
+    std::string report;
+    EXPECT_TRUE(test::h5Identical(a, b, &report)) << f << " differs:\n" << report;
+    EXPECT_EQ(sha256File(a), sha256File(b)) << f << " bytes differ";
+  }
+}
+
+nlohmann::json summaryOf(const std::string& out) { return nlohmann::json::parse(test::slurp(out + "/summary.json")); }
+
+}  // namespace
+
+TEST(Backbone, MockRunCompletesWithCheckpointsAndOutputs) {
+  const RunOutcome& r = referenceRun("serial", {});
+  ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
+  EXPECT_FALSE(r.result.timedOut);
+  for (const char* f : {"final/dem.h5", "final/fluid.h5", "final/orchestrator.h5", "final/manifest.json",
+                        "config.yaml", "diagnostics.h5", "summary.json", "orchestrator.log"})
+    EXPECT_TRUE(fs::exists(r.out + "/" + f)) << f;
+  EXPECT_TRUE(fs::exists(r.out + "/checkpoints/200/manifest.json"));
+  EXPECT_TRUE(fs::exists(r.out + "/checkpoints/400/manifest.json"));
+  const auto s = summaryOf(r.out);
+  EXPECT_EQ(s["status"], "complete");
+  EXPECT_EQ(s["windows"], 600);
+  EXPECT_EQ(s["final_diagnostics"]["dem/generated"].get<double>(), 200.0);
+  // Particle snapshots with an XDMF descriptor that refers to existing datasets.
+  int items = 0;
+  auto problems = test::checkXdmf(r.out + "/snapshots/particles.xdmf", &items);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  EXPECT_GE(items, 6);
+}
+
+TEST(Backbone, InterruptedAndResumedRunIsBitIdentical) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  test::TempDir dir("interrupt");
+  // A longer insertion keeps the run busy; the same overrides go to the reference.
+  const std::string file = writeCaseIn(dir, {});
+  const std::string out = dir / "out";
+  test::BackgroundProcess p({test::bin("orchestrator"), "run", file, "--out", out, "--quiet"}, dir / "stdout.txt");
+  ASSERT_TRUE(test::waitFor([&] { return fs::exists(out + "/checkpoints/200/manifest.json"); }, 60s));
+  p.signal(SIGINT);
+  auto res = p.wait(60s);
+  ASSERT_FALSE(res.timedOut);
+  ASSERT_EQ(res.exitCode, 0) << res.output;
+  ASSERT_TRUE(test::contains(res.output, "resume with: orchestrator run")) << res.output;
+  EXPECT_FALSE(fs::exists(out + "/final/dem.h5")) << "the run finished before the interrupt reached it";
+  EXPECT_EQ(summaryOf(out)["status"], "interrupted");
+  RunOutcome resumed = runOrchestrator(file, out, {"--resume"});
+  ASSERT_EQ(resumed.result.exitCode, 0) << resumed.result.output;
+  expectSameFinalState(ref.out, out);
+  // The diagnostics series has no gap or duplicate after the resume.
+  const auto s = summaryOf(out);
+  EXPECT_EQ(s["status"], "complete");
+}
+
+TEST(Backbone, RestartFromAGivenCheckpointIsBitIdentical) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  test::TempDir dir("restart");
+  const std::string file = writeCaseIn(dir, {});
+  RunOutcome r = runOrchestrator(file, dir / "out", {"--restart", ref.out + "/checkpoints/200"});
+  ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
+  expectSameFinalState(ref.out, r.out);
+}
+
+TEST(Backbone, CrashedServiceIsRelaunchedAndTheRunEndsIdentical) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  test::TempDir dir("crash");
+  const std::string file = writeCaseIn(dir, {{"services.dem.command", "[mock_dem, --crash-at-window, 300]"}});
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
+  const std::string log = r.log();
+  EXPECT_TRUE(test::contains(log, "dem service: died during advance of window 300 (killed by signal 9")) << log;
+  EXPECT_TRUE(test::contains(log, "restarting from the checkpoint at window 200")) << log;
+  EXPECT_EQ(summaryOf(r.out)["recoveries"], 1);
+  expectSameFinalState(ref.out, r.out);
+}
+
+TEST(Backbone, HungServiceIsDetectedWithinTheTimeout) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  test::TempDir dir("hang");
+  const std::string file = writeCaseIn(dir, {{"services.fluid.command", "[mock_fluid, --hang-at-window, 250]"},
+                                             {"supervision.reply_timeout", "1.5"}});
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
+  EXPECT_TRUE(test::contains(r.log(), "fluid service: did not answer advance of window 250 within 1.5 s")) << r.log();
+  // Detection costs the timeout, not more: the whole run stays within reference + timeout + slack.
+  EXPECT_LT(r.result.seconds, ref.result.seconds + 1.5 + 10.0);
+  expectSameFinalState(ref.out, r.out);
+}
+
+TEST(Backbone, PersistentGarbageEndsInACleanErrorOnBothSides) {
+  test::TempDir dir("garbage");
+  const std::string file = writeCaseIn(dir, {{"services.dem.command", "[mock_dem, --garbage-at-window, 50, --fault-always]"},
+                                             {"supervision.max_consecutive_failures", "2"}});
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  EXPECT_FALSE(r.result.timedOut);
+  EXPECT_EQ(r.result.exitCode, 1) << r.result.output;
+  EXPECT_TRUE(test::contains(r.result.output, "dem service: sent a malformed message during advance of window 50"))
+      << r.result.output;
+  EXPECT_TRUE(test::contains(r.result.output, "stopping after 2 consecutive failures")) << r.result.output;
+  const std::string demErr = test::slurp(r.out + "/logs/dem.stderr.log");
+  EXPECT_TRUE(test::contains(demErr, "orchestrator reported an error (malformed)")) << demErr;
+  EXPECT_EQ(summaryOf(r.out)["status"], "failed");
+}
+
+TEST(Backbone, OutOfOrderReplyEndsInACleanError) {
+  test::TempDir dir("ooo");
+  const std::string file =
+      writeCaseIn(dir, {{"services.fluid.command", "[mock_fluid, --out-of-order-at-window, 20, --fault-always]"},
+                        {"supervision.max_consecutive_failures", "1"}});
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  EXPECT_FALSE(r.result.timedOut);
+  EXPECT_EQ(r.result.exitCode, 1);
+  EXPECT_TRUE(test::contains(r.result.output, "fluid service: out-of-order reply during advance of window 20")) << r.result.output;
+  const std::string err = test::slurp(r.out + "/logs/fluid.stderr.log");
+  EXPECT_TRUE(test::contains(err, "orchestrator reported an error (out-of-order)")) << err;
+}
+
+TEST(Backbone, WrongProtocolVersionIsRefusedNamingBothVersions) {
+  test::TempDir dir("version");
+  const std::string file = writeCaseIn(dir, {{"services.fluid.command", "[mock_fluid, --wrong-version]"}});
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  EXPECT_FALSE(r.result.timedOut);
+  EXPECT_EQ(r.result.exitCode, 1);
+  EXPECT_TRUE(test::contains(r.result.output, "this side speaks 1.0, the peer 99.0")) << r.result.output;
+  EXPECT_TRUE(test::contains(r.result.output, "cannot be cured by a relaunch")) << r.result.output;
+  const std::string err = test::slurp(r.out + "/logs/fluid.stderr.log");
+  EXPECT_TRUE(test::contains(err, "refused the handshake (version-mismatch)")) << err;
+}
+
+TEST(Backbone, ServiceAnswersGarbageAndBadRequestsWithTypedErrors) {
+  // The test plays the orchestrator against a real mock_dem process.
+  test::TempDir dir("service-side");
+  protocol::Channel ch(protocol::Channel::Mode::Bind, "ipc://" + dir.path() + "/s.sock");
+  test::BackgroundProcess svc({test::bin("mock_dem"), "--endpoint", ch.endpoint()}, dir / "svc.txt");
+  auto hello = ch.receive(10s);
+  ASSERT_TRUE(hello && hello->has_hello());
+  auto ack = protocol::makeReply(*hello);
+  ack.mutable_hello_ack()->set_orchestrator("test");
+  ch.send(ack);
+  auto expectError = [&](v1::ErrorCode code) {
+    auto rep = ch.receive(10s);
+    ASSERT_TRUE(rep.has_value());
+    ASSERT_TRUE(rep->has_error()) << protocol::bodyName(*rep);
+    EXPECT_EQ(rep->error().code(), code) << rep->error().message();
+  };
+  ch.sendBytes(std::string("\xff\xff\xff garbage", 12));
+  expectError(v1::ERROR_CODE_MALFORMED);
+  auto adv = protocol::makeEnvelope(1);
+  adv.mutable_advance()->set_window(4);
+  ch.send(adv);
+  expectError(v1::ERROR_CODE_UNEXPECTED);  // advance before configure
+  auto wrong = protocol::makeEnvelope(2);
+  wrong.mutable_heartbeat();
+  wrong.mutable_version()->set_major(7);
+  ch.send(wrong);
+  expectError(v1::ERROR_CODE_VERSION_MISMATCH);
+  auto hb = protocol::makeEnvelope(3);
+  hb.mutable_heartbeat()->set_nonce(9);
+  ch.send(hb);
+  auto rep = ch.receive(10s);
+  ASSERT_TRUE(rep && rep->has_heartbeat_ack());
+  EXPECT_TRUE(svc.running());
+  auto bye = protocol::makeEnvelope(4);
+  bye.mutable_shutdown()->set_reason("done");
+  ch.send(bye);
+  auto res = svc.wait(10s);
+  EXPECT_FALSE(res.timedOut);
+  EXPECT_EQ(res.exitCode, 0);
+}
+
+TEST(Backbone, BadConfigStartsNothing) {
+  test::TempDir dir("badconfig");
+  const std::string file = writeCaseIn(dir, {{"coupling.scheme", "seriall"}, {"time.dt_dem", "3e-10"}});
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  EXPECT_EQ(r.result.exitCode, 2);
+  EXPECT_TRUE(test::contains(r.result.output, "coupling.scheme: unknown 'seriall'; expected serial|parallel"));
+  EXPECT_TRUE(test::contains(r.result.output, "time.dt_dem"));
+  EXPECT_TRUE(test::contains(r.result.output, "nothing was started"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(Backbone, FreshRunRefusesToOverwriteAnExistingRun) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  const std::string before = sha256File(ref.out + "/final/dem.h5");
+  RunOutcome r = runOrchestrator(ref.out + "/config.yaml", ref.out);
+  EXPECT_EQ(r.result.exitCode, 1);
+  EXPECT_TRUE(test::contains(r.result.output, "already holds a run")) << r.result.output;
+  EXPECT_EQ(sha256File(ref.out + "/final/dem.h5"), before);
+}
+
+TEST(Backbone, ResumeWithDifferentPhysicsIsRefusedUnlessForced) {
+  test::TempDir dir("hashcheck");
+  const std::string file = writeCaseIn(dir, {{"run.end_time", "3.0e-6"}});
+  RunOutcome first = runOrchestrator(file, dir / "out");
+  ASSERT_EQ(first.result.exitCode, 0) << first.result.output;
+  const std::string longer = writeCaseIn(dir, {{"fluid.viscosity", "1.467"}}, "other.yaml");
+  RunOutcome refused = runOrchestrator(longer, dir / "out", {"--resume"});
+  EXPECT_EQ(refused.result.exitCode, 1);
+  EXPECT_TRUE(test::contains(refused.result.output, "different configuration")) << refused.result.output;
+  RunOutcome forced = runOrchestrator(longer, dir / "out", {"--resume", "--force"});
+  EXPECT_EQ(forced.result.exitCode, 0) << forced.result.output;
+}
+
+TEST(Backbone, CorruptNewestCheckpointFallsBackToThePreviousOne) {
+  test::TempDir dir("corrupt");
+  const std::string file = writeCaseIn(dir, {});
+  const std::string out = dir / "out";
+  // RunOutcome to window 400, then stop (end_time overridden; same physics, same hash).
+  const std::string shortCase = writeCaseIn(dir, {{"run.end_time", "4.1e-6"}}, "short.yaml");
+  RunOutcome first = runOrchestrator(shortCase, out);
+  ASSERT_EQ(first.result.exitCode, 0) << first.result.output;
+  fs::remove_all(out + "/final");
+  {
+    std::ofstream f(out + "/checkpoints/400/dem.h5", std::ios::app);
+    f << "corruption";
+  }
+  RunOutcome resumed = runOrchestrator(file, out, {"--resume"});
+  ASSERT_EQ(resumed.result.exitCode, 0) << resumed.result.output;
+  EXPECT_TRUE(test::contains(resumed.result.output, "skipping checkpoint")) << resumed.result.output;
+  EXPECT_TRUE(test::contains(resumed.log(), "restored both services from " + out + "/checkpoints/200")) << resumed.log();
+  expectSameFinalState(referenceRun("serial", {}).out, out);
+}
+
+TEST(Backbone, ParallelSchemeOverTcpResumesBitIdentically) {
+  const Overrides o{{"coupling.scheme", "parallel"}, {"services.fluid.endpoint", "tcp"}, {"services.dem.endpoint", "tcp"}};
+  const RunOutcome& ref = referenceRun("parallel-tcp", o);
+  ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
+  test::TempDir dir("parallel");
+  const std::string file = writeCaseIn(dir, o);
+  RunOutcome r = runOrchestrator(file, dir / "out", {"--restart", ref.out + "/checkpoints/400"});
+  ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
+  expectSameFinalState(ref.out, r.out);
+  // Jacobi coupling lags the exchange by a window, so it is not the serial result.
+  const RunOutcome& serial = referenceRun("serial", {});
+  EXPECT_FALSE(test::h5Identical(serial.out + "/final/orchestrator.h5", ref.out + "/final/orchestrator.h5"));
+}

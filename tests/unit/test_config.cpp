@@ -1,0 +1,153 @@
+// Config validation: every bad config is refused before anything starts, with a message
+// that names the file, the key path, the value and what was expected (issue 2, item 3).
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "ConfigNode.hpp"
+#include "RunConfig.hpp"
+#include "TestSupport.hpp"
+
+using namespace cfddem;
+using namespace cfddem::orch;
+
+namespace {
+
+std::string baseCase() { return test::sourceDir() + "/tests/integration/cases/mock_base.yaml"; }
+
+struct BadCase {
+  const char* name;
+  std::vector<std::pair<std::string, std::string>> overrides;
+  std::vector<std::string> expected;  // substrings of the error message
+};
+
+std::string errorFor(const std::vector<std::pair<std::string, std::string>>& overrides, const std::string& tag) {
+  test::TempDir dir("config-" + tag);
+  const std::string file = dir / "case.yaml";
+  test::writeCase(baseCase(), overrides, file);
+  try {
+    loadRunConfig(file);
+  } catch (const ConfigError& e) {
+    std::string msg = e.what();
+    // Messages carry the file name; normalise it for the expectations below.
+    size_t pos;
+    while ((pos = msg.find(file)) != std::string::npos) msg.replace(pos, file.size(), "case.yaml");
+    return msg;
+  }
+  return "";
+}
+
+const std::vector<BadCase>& badCases() {
+  static const std::vector<BadCase> cases = {
+      {"missing_end_time", {{"run.end_time", "<delete>"}}, {"run.end_time: missing (required)"}},
+      {"negative_end_time", {{"run.end_time", "-1.0"}}, {"run.end_time: -1 is out of range", "> 0"}},
+      {"end_time_not_whole_windows", {{"run.end_time", "1.5e-8"}}, {"run.end_time", "not a whole number of fluid steps"}},
+      {"dt_ratio_not_integer", {{"time.dt_dem", "3.0e-10"}}, {"time.dt_dem", "is not an integer", "33.3"}},
+      {"dt_fluid_not_number", {{"time.dt_fluid", "abc"}}, {"time.dt_fluid: got 'abc'", "expected a number > 0"}},
+      {"unknown_scheme", {{"coupling.scheme", "seriall"}}, {"coupling.scheme: unknown 'seriall'; expected serial|parallel"}},
+      {"unknown_top_level_key", {{"fluidd", "{density: 1}"}}, {"fluidd: unknown key"}},
+      {"misspelt_nested_key", {{"dem.insertion.rat", "5"}}, {"dem.insertion.rat: unknown key; did you mean 'rate'?"}},
+      {"missing_command", {{"services.dem.command", "<delete>"}}, {"services.dem.command: missing (required)"}},
+      {"empty_command", {{"services.fluid.command", "[]"}}, {"services.fluid.command: is empty"}},
+      {"bad_endpoint", {{"services.dem.endpoint", "udp://x"}}, {"services.dem.endpoint: unknown 'udp://x'"}},
+      {"keep_zero", {{"checkpoint.keep", "0"}}, {"checkpoint.keep: 0 is out of range", "[1, 1000]"}},
+      {"every_not_integer", {{"checkpoint.every_windows", "2.5"}}, {"checkpoint.every_windows: got '2.5'", "an integer"}},
+      {"poisson_out_of_range", {{"materials.particle.poisson_ratio", "0.7"}},
+       {"materials.particle.poisson_ratio: 0.7 is out of range"}},
+      {"missing_density", {{"materials.grain.density", "<delete>"}}, {"materials.grain.density: missing (required)"}},
+      {"short_vector", {{"domain.hi", "[1.0e-5, 2.0e-5]"}}, {"domain.hi: has 2 entries; expected [x, y, z]"}},
+      {"hi_below_lo", {{"domain.lo", "[0.0, 3.0e-5, 0.0]"}}, {"domain.hi: hi.y = 2e-05 must exceed lo.y = 3e-05"}},
+      {"throat_too_narrow", {{"grains.spheres", "[{centre: [10.0e-6, 10.0e-6, 30.0e-6], radius: 9.7e-6}]"}},
+       {"grains.spheres[0]", "throat", "not wider than a particle"}},
+      {"grain_outside", {{"grains.spheres", "[{centre: [10.0e-6, 10.0e-6, 90.0e-6], radius: 4.0e-6}]"}},
+       {"grains.spheres[0]", "outside the domain along z"}},
+      {"zero_viscosity", {{"fluid.viscosity", "0"}}, {"fluid.viscosity: 0 is out of range; expected a number > 0"}},
+      {"one_cell", {{"fluid.grid.nx", "1"}}, {"fluid.grid.nx: 1 is out of range"}},
+      {"unknown_rolling_model", {{"dem.contact", "{rolling: cdtt}"}},
+       {"dem.contact.rolling: unknown 'cdtt'; expected cdt|cdt_relative|epsd|epsd2|none"}},
+      {"zero_restitution", {{"dem.particle_particle.restitution", "0"}},
+       {"dem.particle_particle.restitution: 0 is out of range", "(0, 1]"}},
+      {"insertion_ends_early", {{"dem.insertion.start_time", "5.0e-6"}}, {"dem.insertion.end_time: ends before start_time"}},
+      {"unknown_drag_law", {{"fluid.drag", "{law: ergun}"}}, {"fluid.drag.law: unknown 'ergun'"}},
+      {"timeout_not_number", {{"supervision.reply_timeout", "fast"}}, {"supervision.reply_timeout: got 'fast'"}},
+      {"bad_boolean", {{"output.plots", "maybe"}}, {"output.plots: got 'maybe'; expected true or false"}},
+      {"vector_as_scalar", {{"dem.insertion.velocity", "0.5"}}, {"dem.insertion.velocity: got '0.5'; expected a list"}},
+      {"section_not_mapping", {{"fluid", "5"}}, {"fluid: expected a mapping of keys, got '5'"}},
+      {"insertion_plane_outside", {{"dem.insertion.plane_z", "7.0e-5"}}, {"dem.insertion.plane_z", "not lie inside"}},
+      {"unknown_fluid_sides", {{"domain.fluid_sides", "open"}}, {"domain.fluid_sides: unknown 'open'; expected symmetry|periodic"}},
+  };
+  return cases;
+}
+
+class BadConfig : public ::testing::TestWithParam<size_t> {};
+
+}  // namespace
+
+TEST_P(BadConfig, IsRefusedNamingTheKey) {
+  const BadCase& c = badCases()[GetParam()];
+  const std::string msg = errorFor(c.overrides, c.name);
+  ASSERT_FALSE(msg.empty()) << c.name << ": the config was accepted";
+  for (const auto& e : c.expected) EXPECT_NE(msg.find(e), std::string::npos) << c.name << ": '" << e << "' not in\n" << msg;
+  EXPECT_NE(msg.find("case.yaml:"), std::string::npos) << "message does not name the file:\n" << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCases, BadConfig, ::testing::Range<size_t>(0, 31),
+                         [](const ::testing::TestParamInfo<size_t>& i) { return std::string(badCases()[i.param].name); });
+
+TEST(Config, CaseCountCoversTheList) { EXPECT_EQ(badCases().size(), 31u); }
+
+TEST(Config, AllProblemsAreReportedAtOnce) {
+  const std::string msg = errorFor({{"coupling.scheme", "x"}, {"fluid.viscosity", "-1"}, {"checkpoint.keep", "0"}}, "multi");
+  EXPECT_NE(msg.find("3 problems"), std::string::npos) << msg;
+}
+
+TEST(Config, YamlSyntaxErrorNamesTheLine) {
+  test::TempDir dir("config-syntax");
+  const std::string file = dir / "bad.yaml";
+  {
+    std::ofstream out(file);
+    out << "run:\n  name: x\n  end_time: [1, 2\n";
+  }
+  try {
+    loadRunConfig(file);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos);
+  }
+}
+
+TEST(Config, ValidCaseBuildsBothSetups) {
+  const RunConfig rc = loadRunConfig(baseCase());
+  EXPECT_EQ(rc.substeps, 100u);
+  EXPECT_EQ(rc.windows, 600u);
+  EXPECT_EQ(rc.scheme, "serial");
+  EXPECT_TRUE(rc.demConfigure.has_dem());
+  EXPECT_TRUE(rc.fluidConfigure.has_fluid());
+  EXPECT_DOUBLE_EQ(rc.demConfigure.dem().particle_material().density(), 1451.0);
+  EXPECT_DOUBLE_EQ(rc.fluidConfigure.fluid().viscosity(), 1.467e-3);
+  EXPECT_EQ(rc.demConfigure.dem().obstacles().radius_size(), 1);
+  EXPECT_EQ(rc.fluidConfigure.fluid().domain().fluid_boundary_size(), 6);
+  EXPECT_EQ(rc.demConfigure.dem().contact().normal(), "jkr");
+  EXPECT_EQ(rc.configHash.size(), 64u);
+}
+
+TEST(Config, HashFollowsPhysicsNotRunControl) {
+  test::TempDir dir("config-hash");
+  const RunConfig base = loadRunConfig(baseCase());
+  auto hashWith = [&](std::vector<std::pair<std::string, std::string>> o, const std::string& name) {
+    test::writeCase(baseCase(), o, dir / name);
+    return loadRunConfig(dir / name).configHash;
+  };
+  EXPECT_EQ(hashWith({{"run.end_time", "1.0e-5"}, {"checkpoint.every_windows", "50"}, {"output.progress_interval", "3"}}, "a.yaml"),
+            base.configHash);
+  EXPECT_NE(hashWith({{"fluid.viscosity", "1.467"}}, "b.yaml"), base.configHash);
+  EXPECT_NE(hashWith({{"run.seed", "7"}}, "c.yaml"), base.configHash);
+  EXPECT_NE(hashWith({{"coupling.scheme", "parallel"}}, "d.yaml"), base.configHash);
+}
+
+TEST(Config, ShippedConfigsAreValid) {
+  for (const char* f : {"mock_quick.yaml"}) {
+    EXPECT_NO_THROW(loadRunConfig(test::sourceDir() + "/configs/" + f)) << f;
+  }
+}
