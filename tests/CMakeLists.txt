@@ -36,3 +36,22 @@ target_link_libraries(test_checkpoint_store PRIVATE orchestrator_core)
 cfddem_test(test_backbone integration 180 integration/test_backbone.cpp)
 target_link_libraries(test_backbone PRIVATE protocol nlohmann_json::nlohmann_json)
 add_dependencies(test_backbone orchestrator mock_dem mock_fluid)
+
+# ---- libFuzzer target for the message decoder, built with clang in a sub-build and run
+# for a bounded number of iterations in the suite (label fuzz).
+find_program(CFDDEM_CLANGXX NAMES clang++ clang++-14)
+if(CFDDEM_BUILD_FUZZERS AND CFDDEM_CLANGXX)
+  include(ExternalProject)
+  set(FUZZ_BIN ${CMAKE_BINARY_DIR}/fuzz-build)
+  ExternalProject_Add(fuzzers
+    SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+    BINARY_DIR ${FUZZ_BIN}
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${CFDDEM_CLANGXX} -DCFDDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+               -DCMAKE_BUILD_TYPE=Release
+    BUILD_ALWAYS ON
+    INSTALL_COMMAND "")
+  add_test(NAME fuzz_decode
+    COMMAND ${CMAKE_COMMAND} -DFUZZ_BIN=${FUZZ_BIN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz-work
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
+  set_tests_properties(fuzz_decode PROPERTIES LABELS fuzz TIMEOUT 300)
+endif()

@@ -9,6 +9,7 @@
 #include "ConfigNode.hpp"
 #include "Orchestrator.hpp"
 #include "RunConfig.hpp"
+#include "cfddem/common/Allocator.hpp"
 #include "cfddem/common/Log.hpp"
 
 namespace {
@@ -41,6 +42,7 @@ int usage(const std::string& msg) {
 int main(int argc, char** argv) {
   using namespace cfddem;
   log::setComponent("orchestrator");
+  tuneAllocatorForMessages();
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "-h" || args[0] == "--help") return usage(args.empty() ? "missing command" : "");
   const std::string cmd = args[0];

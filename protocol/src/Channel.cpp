@@ -2,6 +2,8 @@
 
 #include <zmq.hpp>
 
+#include <algorithm>
+
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Codec.hpp"
 
@@ -73,17 +75,18 @@ void Channel::sendBytes(const std::string& bytes) {
 }
 
 namespace {
+/// Blocking receive with ZMQ_RCVTIMEO (one wait inside libzmq, as a plain zmq_recv has),
+/// rather than poll-then-recv, which costs an extra system call per message.
 bool receiveMessage(zmq::socket_t& socket, zmq::message_t& msg, std::chrono::milliseconds timeout) {
-  zmq::pollitem_t item{socket.handle(), 0, ZMQ_POLLIN, 0};
   try {
-    const auto n = zmq::poll(&item, 1, timeout);
-    if (n <= 0) return false;
-    auto got = socket.recv(msg, zmq::recv_flags::dontwait);
+    const long long ms = timeout.count();
+    socket.set(zmq::sockopt::rcvtimeo, static_cast<int>(std::min<long long>(ms, 0x7fffffff)));
+    auto got = socket.recv(msg, zmq::recv_flags::none);
     if (!got) return false;
     // A multi-part message is not part of the protocol: drain the rest and flag it.
     if (msg.more()) {
       zmq::message_t rest;
-      while (msg.more() && socket.recv(rest, zmq::recv_flags::dontwait) && rest.more()) {
+      while (socket.recv(rest, zmq::recv_flags::dontwait) && rest.more()) {
       }
       throw ProtocolError(pb::ERROR_CODE_MALFORMED, "multi-part message (the protocol uses single frames)");
     }

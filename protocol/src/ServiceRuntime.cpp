@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <exception>
 
+#include "cfddem/common/Allocator.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Codec.hpp"
@@ -238,6 +239,7 @@ double parsePositive(const std::string& flag, const std::string& v) {
 }  // namespace
 
 int runService(ServiceHandler& handler, const ServiceOptions& options, FaultInjector* faults) {
+  tuneAllocatorForMessages();
   try {
     Loop loop(handler, options, faults);
     return loop.run();

@@ -1,0 +1,5 @@
+# Benchmark programs (not timed tests): each prints its figures; see README "Benchmarks".
+add_executable(coupling_bench coupling_bench.cpp)
+target_link_libraries(coupling_bench PRIVATE orchestrator_core PkgConfig::ZMQ cfddem_warnings)
+target_compile_definitions(coupling_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(coupling_bench mock_dem mock_fluid)

@@ -1,0 +1,56 @@
+# Case for coupling_bench: the mock peers with 1000 particles from the first window on,
+# to time the per-window exchange (protocol, serialisation, transport).
+run:
+  name: coupling_bench
+  end_time: 1.0e-5            # s: windows are counted by the bench itself
+  seed: 12345
+time:
+  dt_fluid: 1.0e-8          # s, CFD step
+  dt_dem: 1.0e-8            # s: one sub-step, so the mocks compute next to nothing
+coupling:
+  scheme: serial
+services:
+  fluid:
+    command: [mock_fluid]
+    endpoint: ipc
+  dem:
+    command: [mock_dem]
+    endpoint: ipc
+checkpoint:
+  every_windows: 1000
+  keep: 3
+supervision:
+  reply_timeout: 20
+  startup_timeout: 20
+  max_consecutive_failures: 3
+output:
+  diagnostics_every_windows: 50
+  snapshot_every_windows: 1000
+  progress_interval: 1
+domain:
+  lo: [0.0, 0.0, 0.0]
+  hi: [20.0e-6, 20.0e-6, 60.0e-6]
+  fluid_sides: symmetry
+  particle_sides: reflecting
+gravity: [0.0, 0.0, 0.0]
+materials:
+  particle: {name: lignin, density: 1451.0, shear_modulus: 2.0e7, poisson_ratio: 0.25}
+  grain: {name: ceramic, density: 3100.0, shear_modulus: 7.0e10, poisson_ratio: 0.2}
+grains:
+  spheres:
+    - {centre: [10.0e-6, 10.0e-6, 30.0e-6], radius: 5.0e-6}
+fluid:
+  density: 1004.0
+  viscosity: 1.467e-3
+  inlet_velocity: 0.5
+  grid: {nx: 8, ny: 8, nz: 24}
+dem:
+  particle_diameter: 1.0e-6
+  particle_particle: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.2, surface_energy: 0.6}
+  particle_grain: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.0, surface_energy: 1.0}
+  insertion:
+    plane_z: 1.0e-6
+    rate: 1.0e12            # all 1000 particles in the first window
+    total: 1000
+    end_time: 2.0e-5
+    velocity: [0.0, 0.0, 0.5]
