@@ -1,1 +1,11 @@
-# dem_core and dem_service (see dem_service/README or issue 3)
+add_library(dem_core
+  src/ContactKernels.cpp
+  src/ContactLaw.cpp
+  src/NeighborList.cpp
+  src/DemSystem.cpp
+  src/DemService.cpp)
+target_include_directories(dem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(dem_core PUBLIC protocol cfddem_common OpenMP::OpenMP_CXX PRIVATE cfddem_warnings)
+
+add_executable(dem_service src/main.cpp)
+target_link_libraries(dem_service PRIVATE dem_core cfddem_warnings)

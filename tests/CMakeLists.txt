@@ -33,6 +33,11 @@ target_link_libraries(test_config PRIVATE orchestrator_core)
 cfddem_test(test_checkpoint_store unit 60 unit/test_checkpoint_store.cpp)
 target_link_libraries(test_checkpoint_store PRIVATE orchestrator_core)
 
+cfddem_test(test_dem_kernels unit 60 unit/test_dem_kernels.cpp)
+target_link_libraries(test_dem_kernels PRIVATE dem_core)
+cfddem_test(test_dem_physics physics 300 physics/test_dem_physics.cpp)
+target_link_libraries(test_dem_physics PRIVATE dem_core orchestrator_core)
+
 cfddem_test(test_backbone integration 180 integration/test_backbone.cpp)
 target_link_libraries(test_backbone PRIVATE protocol nlohmann_json::nlohmann_json)
 add_dependencies(test_backbone orchestrator mock_dem mock_fluid)

@@ -1,0 +1,225 @@
+#include "DemService.hpp"
+
+#include <chrono>
+
+#include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/Strings.hpp"
+#include "cfddem/protocol/Messages.hpp"
+
+namespace cfddem::dem {
+
+using protocol::ServiceError;
+
+std::string DemService::implementation() const { return "cfddem dem_service 0.1"; }
+
+void DemService::configure(const pb::Configure& request, pb::ConfigureDone& done) {
+  try {
+    system_ = std::make_unique<DemSystem>(request);
+  } catch (const SetupError& e) {
+    system_.reset();
+    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, std::string("dem setup: ") + e.what());
+  }
+  if (request.substeps() == 0 ||
+      std::fabs(request.dt_fluid() - request.substeps() * request.dt_dem()) > 1e-9 * request.dt_fluid())
+    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
+                       strformat("dt_fluid %s is not substeps %u x dt_dem %s", formatDouble(request.dt_fluid()).c_str(),
+                                 request.substeps(), formatDouble(request.dt_dem()).c_str()));
+  for (const auto& w : system_->setupWarnings()) done.add_warnings(w);
+  done.add_warnings("dem_service: contact law " + system_->law().describe());
+}
+
+void DemService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
+  const auto t0 = std::chrono::steady_clock::now();
+  DemSystem& s = *system_;
+  if (a.substeps() != s.configure().substeps())
+    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
+                       strformat("advance with %u sub-steps, configured with %u", a.substeps(), s.configure().substeps()));
+  try {
+    s.setFluidSamples(a.samples());
+  } catch (const std::invalid_argument& e) {
+    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, e.what());
+  }
+  s.resetDragAccumulators();
+  const uint64_t expected = a.window() * a.substeps();
+  if (s.stepCount() != expected)
+    throw ServiceError(pb::ERROR_CODE_OUT_OF_ORDER, strformat("window %llu starts at step %llu, the DEM is at step %llu",
+                                                              static_cast<unsigned long long>(a.window()),
+                                                              static_cast<unsigned long long>(expected),
+                                                              static_cast<unsigned long long>(s.stepCount())));
+  s.run(a.substeps());
+  try {
+    s.checkState();
+  } catch (const PhysicsError& e) {
+    throw ServiceError(pb::ERROR_CODE_PHYSICS, e.what());
+  }
+  const double window = a.substeps() * s.dt();
+  auto* ps = done.mutable_particles();
+  const size_t n = s.size();
+  ps->mutable_id()->Reserve(static_cast<int>(n));
+  ps->mutable_position()->Reserve(static_cast<int>(3 * n));
+  ps->mutable_velocity()->Reserve(static_cast<int>(3 * n));
+  ps->mutable_mean_drag()->Reserve(static_cast<int>(3 * n));
+  ps->mutable_mean_velocity()->Reserve(static_cast<int>(3 * n));
+  ps->mutable_radius()->Reserve(static_cast<int>(n));
+  for (size_t i = 0; i < n; ++i) {
+    ps->add_id(s.ids()[i]);
+    ps->add_radius(s.radius());
+    const Vec3& x = s.positions()[i];
+    const Vec3& v = s.velocities()[i];
+    const Vec3 d = s.meanDrag(i, window);
+    const Vec3 mv = s.meanVelocity(i, window);
+    for (int c = 0; c < 3; ++c) {
+      ps->add_position(x[c]);
+      ps->add_velocity(v[c]);
+      ps->add_mean_drag(d[c]);
+      ps->add_mean_velocity(mv[c]);
+    }
+  }
+  const DemDiagnostics d = s.diagnostics();
+  auto* diag = done.mutable_diagnostics();
+  protocol::addScalar(*diag, "generated", static_cast<double>(d.generated));
+  protocol::addScalar(*diag, "in_domain", static_cast<double>(d.inDomain));
+  protocol::addScalar(*diag, "penetrated", static_cast<double>(d.penetrated));
+  protocol::addScalar(*diag, "deposited", static_cast<double>(d.deposited));
+  protocol::addScalar(*diag, "contacts_pp", static_cast<double>(d.contactsPP));
+  protocol::addScalar(*diag, "contacts_pg", static_cast<double>(d.contactsPG));
+  protocol::addScalar(*diag, "contacts_pw", static_cast<double>(d.contactsPW));
+  protocol::addScalar(*diag, "max_overlap_ratio", d.maxOverlapRatio);
+  protocol::addScalar(*diag, "kinetic_energy", d.kineticEnergy);
+  protocol::addScalar(*diag, "rotational_energy", d.rotationalEnergy);
+  protocol::addScalar(*diag, "insertion_deferred", static_cast<double>(d.insertionDeferred));
+  protocol::addScalar(*diag, "neighbor_builds", static_cast<double>(d.neighborBuilds));
+  const double bound = s.configure().dem().overlap_warn() > 0 ? s.configure().dem().overlap_warn() : 0.05;
+  if (d.maxOverlapRatio > bound && overlapWarnings_++ % 1000 == 0)
+    diag->add_warnings(strformat("largest overlap is %.3g of the diameter (bound %.3g)", d.maxOverlapRatio, bound));
+  protocol::addScalar(*diag, "compute_seconds",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+std::vector<std::string> DemService::writeState(const std::string& dir, uint64_t nextWindow) {
+  try {
+    Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::Create);
+    f.setAttribute("/", "implementation", implementation());
+    f.setAttribute("/", "window", static_cast<int64_t>(nextWindow));
+    f.setAttribute("/", "contact_law", system_->law().describe());
+    std::string setup;
+    system_->configure().SerializeToString(&setup);
+    f.writeBytes("/setup", setup);
+    system_->writeState(f);
+  } catch (const Hdf5Error& e) {
+    throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
+  }
+  return {"dem.h5"};
+}
+
+uint64_t DemService::readState(const std::string& dir, const std::vector<std::string>&) {
+  try {
+    Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::ReadOnly);
+    pb::Configure stored;
+    if (!stored.ParseFromString(f.readBytes("/setup")))
+      throw ServiceError(pb::ERROR_CODE_STATE_IO, dir + "/dem.h5: unreadable /setup");
+    // The checkpoint's own setup, through the same factory as a fresh configure.
+    pb::ConfigureDone ignored;
+    configure(stored, ignored);
+    system_->readState(f);
+    return static_cast<uint64_t>(f.intAttribute("/", "window"));
+  } catch (const Hdf5Error& e) {
+    throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
+  } catch (const SetupError& e) {
+    throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
+  }
+}
+
+void DemService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done) {
+  const DemSystem& s = *system_;
+  const std::string file = req.stem() + ".h5";
+  const size_t n = s.size();
+  std::vector<double> x, v, w;
+  for (size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      x.push_back(s.positions()[i][c]);
+      v.push_back(s.velocities()[i][c]);
+      w.push_back(s.angularVelocities()[i][c]);
+    }
+  const auto contacts = s.contacts();
+  const auto dep = s.depositedFlags();
+  std::vector<int32_t> coord(n, 0), grainContacts(n, 0), deposited(n, 0);
+  std::vector<uint64_t> ci, cj;
+  std::vector<int64_t> cpartner;
+  std::vector<double> coverlap;
+  {
+    std::vector<int64_t> index;
+    uint64_t maxId = 0;
+    for (auto id : s.ids()) maxId = std::max(maxId, id);
+    index.assign(maxId + 1, -1);
+    for (size_t i = 0; i < n; ++i) index[s.ids()[i]] = static_cast<int64_t>(i);
+    for (const auto& c : contacts) {
+      ci.push_back(c.idI);
+      cj.push_back(c.idJ);
+      cpartner.push_back(c.partner);
+      coverlap.push_back(c.overlap);
+      const auto a = index[c.idI];
+      if (c.partner < 0) {
+        ++coord[static_cast<size_t>(a)];
+        ++coord[static_cast<size_t>(index[c.idJ])];
+      } else {
+        ++grainContacts[static_cast<size_t>(a)];
+      }
+    }
+  }
+  for (size_t i = 0; i < n; ++i) deposited[i] = dep[i];
+  std::vector<double> radius(n, s.radius());
+  std::vector<double> gc, gr;
+  std::vector<int32_t> gplane;
+  for (const auto& st : s.statics()) {
+    gc.insert(gc.end(), {st.centre.x, st.centre.y, st.plane ? st.z0 : st.centre.z});
+    gr.push_back(st.radius);
+    gplane.push_back(st.plane ? 1 : 0);
+  }
+  try {
+    Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
+    f.setAttribute("/", "time", req.time());
+    f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
+    f.write<double>("/position", x, {n, 3});
+    f.write<double>("/velocity", v, {n, 3});
+    f.write<double>("/angular_velocity", w, {n, 3});
+    f.write<uint64_t>("/id", s.ids());
+    f.write<double>("/radius", radius);
+    f.write<int32_t>("/coordination", coord);
+    f.write<int32_t>("/grain_contacts", grainContacts);
+    f.write<int32_t>("/deposited", deposited);
+    f.write<uint64_t>("/contacts/id_i", ci);
+    f.write<uint64_t>("/contacts/id_j", cj);
+    f.write<int64_t>("/contacts/static_partner", cpartner);
+    f.write<double>("/contacts/overlap", coverlap);
+    f.write<double>("/statics/centre", gc, {gr.size(), 3});
+    f.write<double>("/statics/radius", gr);
+    f.write<int32_t>("/statics/plane", gplane);
+    const auto d = s.diagnostics();
+    f.write<double>("/counters", {static_cast<double>(d.generated), static_cast<double>(d.penetrated),
+                                  static_cast<double>(d.inDomain), static_cast<double>(d.deposited)});
+  } catch (const Hdf5Error& e) {
+    throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
+  }
+  done.add_files(file);
+  done.set_topology("polyvertex");
+  auto add = [&](const char* path, const char* attr, std::vector<uint64_t> shape, const char* type) {
+    auto* d = done.add_datasets();
+    d->set_file(file);
+    d->set_path(path);
+    for (auto x0 : shape) d->add_shape(x0);
+    d->set_type(type);
+    d->set_center("Node");
+    d->set_attribute(attr);
+  };
+  add("/position", "geometry", {n, 3}, "float64");
+  add("/velocity", "velocity", {n, 3}, "float64");
+  add("/angular_velocity", "angular_velocity", {n, 3}, "float64");
+  add("/id", "id", {n}, "uint64");
+  add("/radius", "radius", {n}, "float64");
+  add("/coordination", "coordination", {n}, "int32");
+  add("/grain_contacts", "grain_contacts", {n}, "int32");
+  add("/deposited", "deposited", {n}, "int32");
+}
+
+}  // namespace cfddem::dem

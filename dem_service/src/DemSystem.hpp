@@ -1,0 +1,165 @@
+#pragma once
+// The DEM of adhesive spheres (spec/physics.md 1, 2, 5): particles with a contact law of
+// sub-models, fixed grains and planes, insertion and removal, velocity-Verlet integration
+// with the fluid drag integrated exactly (or implicitly) over each half-step, OpenMP over
+// particles and pairs with a deterministic reduction for a given thread count.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ContactLaw.hpp"
+#include "NeighborList.hpp"
+#include "Rng.hpp"
+#include "Vec3.hpp"
+#include "cfddem/v1/cfddem.pb.h"
+
+namespace cfddem {
+class Hdf5File;
+}
+
+namespace cfddem::dem {
+
+namespace pb = ::cfddem::v1;
+
+/// A setup value the DEM cannot work with; names the field.
+class SetupError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+/// A particle state the DEM cannot go on from (non-finite, outside the domain); names it.
+class PhysicsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class DragIntegration { Exponential, Implicit };
+
+struct DemDiagnostics {
+  uint64_t generated = 0, inDomain = 0, penetrated = 0, deposited = 0;
+  uint64_t contactsPP = 0, contactsPG = 0, contactsPW = 0;
+  double maxOverlapRatio = 0;  // largest compressive overlap / particle diameter
+  double kineticEnergy = 0, rotationalEnergy = 0;
+  uint64_t insertionDeferred = 0;
+  uint64_t neighborBuilds = 0;
+};
+
+/// One contact of the network, for snapshots and the deposit analysis.
+struct ContactRecord {
+  uint64_t idI = 0;
+  uint64_t idJ = 0;      // particle id, or 0 for a static partner
+  int32_t partner = -1;  // static partner index, or -1
+  double overlap = 0;
+  double radius = 0;
+};
+
+class DemSystem {
+ public:
+  /// Builds everything from the setup; throws SetupError naming the field.
+  explicit DemSystem(const pb::Configure& configure);
+
+  const pb::Configure& configure() const { return cfg_; }
+  const std::vector<std::string>& setupWarnings() const { return warnings_; }
+  double dt() const { return dt_; }
+  uint64_t stepCount() const { return step_; }
+
+  // ---- particles
+  uint64_t addParticle(const Vec3& x, const Vec3& v, const Vec3& w = {});
+  size_t size() const { return x_.size(); }
+  const std::vector<uint64_t>& ids() const { return id_; }
+  const std::vector<Vec3>& positions() const { return x_; }
+  const std::vector<Vec3>& velocities() const { return v_; }
+  const std::vector<Vec3>& angularVelocities() const { return w_; }
+  std::vector<Vec3>& mutableVelocities() { return v_; }
+  std::vector<Vec3>& mutableAngularVelocities() { return w_; }
+  std::vector<Vec3>& mutablePositions() { return x_; }
+  double radius() const { return radius_; }
+  double mass() const { return mass_; }
+  double inertia() const { return inertia_; }
+  const std::vector<StaticPartner>& statics() const { return statics_; }
+  const ContactLaw& law() const { return law_; }
+  const PairParams& pairParticle() const { return pp_; }
+  const PairParams& pairStatic(size_t k) const { return ps_[k]; }
+
+  // ---- fluid coupling for the current window
+  /// Per-particle drag coefficient, fluid velocity, pressure gradient (by id); particles
+  /// without a sample get no fluid force. Throws std::invalid_argument naming a bad value.
+  void setFluidSamples(const pb::FluidSamples& s);
+  /// Uniform fluid data for every particle (tests).
+  void setUniformFluid(double beta, const Vec3& u, const Vec3& gradP);
+
+  /// Runs `steps` DEM steps starting at global step `firstStep`, with insertion and
+  /// removal; drag impulses accumulate into meanDrag (reset by resetDragAccumulators).
+  void run(uint64_t steps);
+  void resetDragAccumulators();
+  /// Drag on particle i averaged over `duration` since the last reset.
+  Vec3 meanDrag(size_t i, double duration) const { return (1.0 / duration) * dragImpulse_[i]; }
+  Vec3 meanVelocity(size_t i, double duration) const { return (1.0 / duration) * displacement_[i]; }
+
+  /// Checks every particle: finite, inside the domain. Throws PhysicsError naming it.
+  void checkState() const;
+
+  DemDiagnostics diagnostics() const;
+  /// Elastic energy stored in the contacts (Hertz only; 0 otherwise).
+  double elasticEnergy() const;
+  std::vector<ContactRecord> contacts() const;
+  /// Per particle: true when connected to a static partner through alive contacts.
+  std::vector<char> depositedFlags() const;
+  /// Current contact force on particle i from contacts, gravity and pressure gradient.
+  const Vec3& force(size_t i) const { return f_[i]; }
+
+  // ---- state
+  void writeState(Hdf5File& f) const;
+  /// Restores a state written by writeState into a system built from the same setup.
+  void readState(const Hdf5File& f);
+
+ private:
+  void buildStatics();
+  void computeForces(int tid, int nthreads);
+  void reduceForces(int tid, int nthreads);
+  void halfKick(size_t begin, size_t end, double h);
+  void drift(size_t begin, size_t end);
+  void boundaries();
+  void insert(uint64_t step);
+  bool tryInsertOne();
+  double insertionTarget(uint64_t step) const;
+  void ensureNeighbors();
+  void resizeParticleArrays();
+
+  pb::Configure cfg_;
+  std::vector<std::string> warnings_;
+  double dt_ = 0;
+  int threads_ = 1;
+  ContactLaw law_;
+  PairParams pp_;
+  std::vector<PairParams> ps_;  // per static partner
+  std::vector<StaticPartner> statics_;
+  Box box_;
+  int faceKind_[6] = {0, 0, 0, 0, 0, 0};  // pb::BoundaryKind per face
+  double lowLimit_[3] = {0, 0, 0}, highLimit_[3] = {0, 0, 0};
+  double radius_ = 0, mass_ = 0, inertia_ = 0, volume_ = 0;
+  Vec3 gravity_;
+  DragIntegration dragMode_ = DragIntegration::Exponential;
+  bool fluidForces_ = true;
+
+  // particles (index order = id order)
+  std::vector<uint64_t> id_;
+  std::vector<Vec3> x_, v_, w_, f_, t_;
+  std::vector<double> roll_;          // CDT per-body rolling resistance magnitude
+  std::vector<double> beta_;          // drag coefficient for the window
+  std::vector<Vec3> uf_, fp_;         // fluid velocity, pressure-gradient force
+  std::vector<Vec3> dragImpulse_;     // integral of the drag over the window
+  std::vector<Vec3> displacement_;    // integral of the velocity over the window
+
+  // per-thread force buffers (deterministic reduction in thread order)
+  std::vector<std::vector<Vec3>> bufF_, bufT_;
+  std::vector<std::vector<double>> bufR_;
+
+  NeighborList nl_;
+  Rng rng_;
+  uint64_t step_ = 0;
+  uint64_t generated_ = 0, penetrated_ = 0, deferred_ = 0;
+  uint64_t nextId_ = 1;
+  bool forcesValid_ = false;
+};
+
+}  // namespace cfddem::dem

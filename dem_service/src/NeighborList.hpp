@@ -1,0 +1,77 @@
+#pragma once
+// Verlet neighbour lists built from cell lists, rebuilt on a displacement criterion
+// (half the skin). Pairs of particles i < j (index order, which is also id order) and
+// particle-static partner pairs (grains, planes), both in CSR form, each entry with its
+// ContactHistory. Histories move to the new list on a rebuild, matched by particle ids, so
+// they survive rebuilds, insertions and removals.
+#include <cstdint>
+#include <vector>
+
+#include "ContactLaw.hpp"
+#include "Vec3.hpp"
+
+namespace cfddem::dem {
+
+struct Box {
+  Vec3 lo, hi;
+  bool periodic[3] = {false, false, false};
+  Vec3 length() const { return hi - lo; }
+  /// Minimum-image separation along periodic axes.
+  Vec3 minimumImage(Vec3 d) const {
+    for (int a = 0; a < 3; ++a)
+      if (periodic[a]) {
+        const double L = hi[a] - lo[a];
+        d[a] -= L * std::nearbyint(d[a] / L);
+      }
+    return d;
+  }
+};
+
+/// A fixed contact partner: a sphere (radius > 0) or a plane z = z0 (radius 0).
+struct StaticPartner {
+  Vec3 centre;
+  double radius = 0;
+  bool plane = false;
+  double z0 = 0;
+};
+
+class NeighborList {
+ public:
+  /// `reachPP`: largest particle-particle centre distance of interaction; `reachPS[k]` per
+  /// static partner; `skin`: Verlet skin.
+  void configure(const Box& box, double reachPP, std::vector<double> reachPS, double skin, int threads);
+
+  /// Rebuilds from the positions; carries histories over from the previous list.
+  void build(const std::vector<Vec3>& x, const std::vector<uint64_t>& ids, const std::vector<StaticPartner>& statics);
+  /// True when some particle moved more than half the skin since the last build.
+  bool needsRebuild(const std::vector<Vec3>& x) const;
+  /// Forces a rebuild at the next check (particles added or removed).
+  void invalidate() { valid_ = false; }
+  /// After a restore of the arrays from a checkpoint.
+  void markValid() { valid_ = true; }
+  double skin() const { return skin_; }
+  bool valid() const { return valid_; }
+
+  size_t particles() const { return start_.empty() ? 0 : start_.size() - 1; }
+  // particle-particle pairs, owner i: [start[i], start[i+1])
+  std::vector<uint32_t> start_, partner_;
+  std::vector<ContactHistory> history_;
+  // particle-static pairs
+  std::vector<uint32_t> sstart_, spartner_;
+  std::vector<ContactHistory> shistory_;
+  /// Owner ranges per thread, balanced by pair count.
+  std::vector<uint32_t> chunk_;
+  std::vector<Vec3> xref_;
+  std::vector<uint64_t> ids_;   // particle ids at build time
+  uint64_t builds = 0;
+
+ private:
+  Box box_;
+  double reachPP_ = 0, skin_ = 0;
+  std::vector<double> reachPS_;
+  int threads_ = 1;
+  bool valid_ = false;
+  std::vector<uint32_t> cellStart_, cellItems_;
+};
+
+}  // namespace cfddem::dem
