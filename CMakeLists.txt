@@ -13,6 +13,20 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# Instruction set: x86-64-v3 (AVX2, FMA) when the build machine has it, since the build and
+# the runs happen on the same machine; CFDDEM_ARCH overrides (e.g. -DCFDDEM_ARCH=x86-64).
+if(NOT DEFINED CFDDEM_ARCH)
+  set(CFDDEM_ARCH "x86-64")
+  if(EXISTS /proc/cpuinfo)
+    file(READ /proc/cpuinfo _cpuinfo LIMIT 20000)
+    if(_cpuinfo MATCHES " avx2 " AND _cpuinfo MATCHES " fma " AND _cpuinfo MATCHES " bmi2 ")
+      set(CFDDEM_ARCH "x86-64-v3")
+    endif()
+  endif()
+endif()
+message(STATUS "cfddem: -march=${CFDDEM_ARCH}")
+add_compile_options(-march=${CFDDEM_ARCH})
+
 option(CFDDEM_BUILD_TESTS "Build the test suite" ON)
 option(CFDDEM_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(CFDDEM_BUILD_FUZZERS "Build libFuzzer targets with clang (sub-build)" ON)

@@ -102,6 +102,11 @@ PairParams ContactLaw::makePair(const MaterialProps& mi, double Ri, const Materi
     p.deltaBreak = jkrCriticalOverlap(p.Es, p.Rs, p.gamma);
   }
   p.reach = p.Ri + p.Rj - p.deltaBreak;
+  p.jkrC = 2.0 * p.Rs * std::sqrt(M_PI * p.gamma / p.Es);
+  p.fourEOver3R = 4.0 * p.Es / (3.0 * p.Rs);
+  p.fourSqrtPiGammaE = 4.0 * std::sqrt(M_PI * p.gamma * p.Es);
+  p.etaNPerU = -2.0 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(2.0 * p.Es * p.ms);
+  p.etaTPerQ = -2.0 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(8.0 * p.Gs * p.ms);
   return p;
 }
 

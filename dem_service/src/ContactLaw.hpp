@@ -39,12 +39,13 @@ const std::vector<SubModelInfo>& subModelRegistry();
 const SubModelInfo& findSubModel(const std::string& slot, const std::string& key);
 
 /// Per-contact state, 8 doubles (one cache line): alive flag, tangential spring (3),
-/// rolling spring torque (3), last contact radius (diagnostics).
+/// rolling spring torque (3), sqrt of the contact radius (JKR Newton warm start).
 struct ContactHistory {
   double alive = 0;
   Vec3 tangential;
   Vec3 rolling;
-  double radius = 0;
+  double sqrtRadius = 0;
+  double radius() const { return sqrtRadius * sqrtRadius; }
 };
 static_assert(sizeof(ContactHistory) == 8 * sizeof(double));
 
@@ -61,7 +62,33 @@ struct PairParams {
   double Ii = 0, Ij = 0;     // moments of inertia (Ij = 0: fixed partner)
   double mi = 0, mj = 0;     // masses (mj = 0: fixed partner)
   double reach = 0;          // largest centre distance at which the pair interacts
+  // Derived constants of the hot loop (set by ContactLaw::makePair).
+  double jkrC = 0;           // 2 R* sqrt(pi gamma / E*): u^4 - c u - R* delta = 0, u = sqrt(a)
+  double fourEOver3R = 0;    // 4 E* / (3 R*)
+  double fourSqrtPiGammaE = 0;  // 4 sqrt(pi gamma E*)
+  double etaNPerU = 0;       // eta_n = etaNPerU sqrt(a): -2 sqrt(5/6) beta sqrt(2 E* m*)
+  double etaTPerQ = 0;       // eta_t = etaTPerQ (R* delta)^(1/4): -2 sqrt(5/6) beta sqrt(8 G* m*)
 };
+
+/// sqrt of the JKR contact radius for overlap delta: Newton on u^4 - c u - R* delta = 0
+/// from the previous value `u0` (the contact's history), falling back to the closed form
+/// of kernels::jkrContactRadius. Returns a negative value beyond delta_c.
+inline double jkrSqrtRadius(const PairParams& p, double delta, double u0) {
+  const double P = p.Rs * delta;
+  if (u0 > 0) {
+    double u = u0;
+    for (int it = 0; it < 4; ++it) {
+      const double u3 = u * u * u;
+      const double gp = 4.0 * u3 - p.jkrC;
+      if (!(gp > 0.05 * 4.0 * u3)) break;  // near the turning point: use the closed form
+      const double du = (u3 * u - p.jkrC * u - P) / gp;
+      u -= du;
+      if (std::fabs(du) < 1e-7 * u) return u;  // quadratic convergence: error ~1e-14 u
+    }
+  }
+  const double a = kernels::jkrContactRadius(delta, p.Es, p.Rs, p.gamma);
+  return a < 0 ? -1.0 : std::sqrt(a);
+}
 
 struct MaterialProps {
   double density = 0, G = 0, nu = 0;
@@ -104,8 +131,9 @@ class ContactLaw {
   /// Evaluates one contact. `r` is x_j - x_i (minimum image), `vij` = v_i - v_j,
   /// `wi`, `wj` the angular velocities (zero for fixed partners). Updates `h`; returns
   /// false when the pair is not in contact (h is reset then).
-  inline bool evaluate(const PairParams& p, const Vec3& r, double dist, const Vec3& vij, const Vec3& wi,
-                       const Vec3& wj, double dt, ContactHistory& h, ContactResult& out) const;
+  [[gnu::always_inline]] inline bool evaluate(const PairParams& p, const Vec3& r, double dist, const Vec3& vij,
+                                              const Vec3& wi, const Vec3& wj, double dt, ContactHistory& h,
+                                              ContactResult& out) const;
 };
 
 // ---------------------------------------------------------------- implementation
@@ -125,35 +153,41 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
                                  const Vec3& wj, double dt, ContactHistory& h, ContactResult& out) const {
   const double delta = p.Ri + p.Rj - dist;  // Rj = 0 for a plane: dist is the distance to it
   // ---- normal slot
-  double a = 0, fe = 0;
+  double u = 0, fe = 0;  // u = sqrt(a), a the contact radius
   switch (normal) {
     case NormalKind::None:
       h = ContactHistory{};
       return false;
-    case NormalKind::Hertz:
+    case NormalKind::Hertz: {
       if (delta <= 0) {
         h = ContactHistory{};
         return false;
       }
-      a = std::sqrt(p.Rs * delta);
+      const double a = std::sqrt(p.Rs * delta);
+      u = std::sqrt(a);
       fe = 4.0 / 3.0 * p.Es * a * delta;  // = 4/3 E* sqrt(R*) delta^(3/2), physics.md 1
       break;
-    case NormalKind::Jkr:
+    }
+    case NormalKind::Jkr: {
       // Hysteresis: forms on touching, holds in tension down to delta_c (physics.md 1).
       if ((h.alive == 0.0 && delta < 0) || delta < p.deltaBreak) {
         h = ContactHistory{};
         return false;
       }
-      a = kernels::jkrContactRadius(delta, p.Es, p.Rs, p.gamma);
-      if (a < 0) {
+      u = p.gamma > 0 ? jkrSqrtRadius(p, delta, h.alive != 0.0 ? h.sqrtRadius : 0.0)
+                      : std::sqrt(std::sqrt(p.Rs * std::max(delta, 0.0)));
+      if (u < 0 || (p.gamma == 0 && delta <= 0)) {
         h = ContactHistory{};
         return false;
       }
-      fe = kernels::jkrForce(a, p.Es, p.Rs, p.gamma);  // the study's eq. 6
+      const double u3 = u * u * u;
+      fe = p.fourEOver3R * u3 * u3 - p.fourSqrtPiGammaE * u3;  // the study's eq. 6, a = u^2
       break;
+    }
   }
   h.alive = 1.0;
-  h.radius = a;
+  h.sqrtRadius = u;
+  const double a = u * u;
   const Vec3 n = (1.0 / dist) * r;  // unit vector from i to j
   // Distances from the centres to the contact point, split in proportion to the radii.
   const double di = p.Rj > 0 ? dist * p.Ri / (p.Ri + p.Rj) : dist;
@@ -165,15 +199,16 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
   const double fcrit = std::fabs(fe + 2.0 * p.pulloff);
   double fn = fe;
   // ---- damping slot: Hertz-Mindlin with S_n = 2 E* a (physics.md 1); never clamped.
-  if (damping == DampingKind::HertzMindlin) fn += kernels::normalDampingCoefficient(p.beta, p.Es, a, p.ms) * vn;
+  if (damping == DampingKind::HertzMindlin) fn += p.etaNPerU * u * vn;
   Vec3 force = (-fn) * n;
   Vec3 ti{}, tj{};
   // ---- tangential slot: Mindlin no-slip spring with Coulomb cap mu_s F_crit.
   if (tangential == TangentialKind::Mindlin) {
     const Vec3 vt = vrel - vn * n;
     Vec3 s = projectKeepingLength(h.tangential, n) + dt * vt;
-    const double st = kernels::tangentialStiffness(p.Gs, p.Rs, delta);
-    const double etat = -2.0 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(st * p.ms);
+    const double q2 = delta > 0 ? std::sqrt(p.Rs * delta) : 0.0;  // sqrt(R* delta+)
+    const double st = 8.0 * p.Gs * q2;
+    const double etat = damping == DampingKind::HertzMindlin ? p.etaTPerQ * std::sqrt(q2) : 0.0;
     Vec3 ft = (-st) * s - etat * vt;
     const double limit = p.muS * fcrit;
     const double ft2 = norm2(ft);

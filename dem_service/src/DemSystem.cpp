@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "SpinBarrier.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -289,14 +290,6 @@ void DemSystem::halfKick(size_t begin, size_t end, double h) {
   }
 }
 
-void DemSystem::drift(size_t begin, size_t end) {
-  for (size_t i = begin; i < end; ++i) {
-    const Vec3 dx = dt_ * v_[i];
-    x_[i] += dx;
-    displacement_[i] += dx;
-  }
-}
-
 void DemSystem::boundaries() {
   // Periodic wrap, reflection, outlet removal (serial: it may compact the arrays).
   bool removed = false;
@@ -360,33 +353,55 @@ void DemSystem::boundaries() {
 }
 
 void DemSystem::ensureNeighbors() {
-  if (nl_.needsRebuild(x_)) nl_.build(x_, id_, statics_);
+  if (!nl_.needsRebuild(x_)) return;
+  // Space-filling-curve order before each build, so that each thread's contiguous range of
+  // particles is a compact region and few contacts cross between threads.
+  const std::vector<uint32_t> order = nl_.spatialOrder(x_, id_);
+  bool identity = true;
+  for (size_t i = 0; i < order.size() && identity; ++i) identity = order[i] == i;
+  if (!identity) {
+    auto permute = [&](auto& v) {
+      auto copy = v;
+      for (size_t i = 0; i < order.size(); ++i) v[i] = copy[order[i]];
+    };
+    permute(id_);
+    permute(x_);
+    permute(v_);
+    permute(w_);
+    permute(f_);
+    permute(t_);
+    permute(roll_);
+    permute(beta_);
+    permute(uf_);
+    permute(fp_);
+    permute(dragImpulse_);
+    permute(displacement_);
+  }
+  nl_.build(x_, id_, statics_);
 }
 
-void DemSystem::computeForces(int tid, int nthreads) {
-  const size_t n = x_.size();
-  if (bufF_.size() != static_cast<size_t>(nthreads)) {
-    bufF_.assign(nthreads, {});
-    bufT_.assign(nthreads, {});
-    bufR_.assign(nthreads, {});
+void DemSystem::computeForces(int tid) {
+  // Thread tid owns the particles [b, e): it writes their forces directly and queues its
+  // contributions to particles of other threads, which those apply after the barrier
+  // (applyRemote), in thread order: deterministic for a given thread count.
+  const size_t b = nl_.chunk_[tid], e = nl_.chunk_[tid + 1];
+  auto& remote = remote_[static_cast<size_t>(tid)].items;
+  remote.clear();
+  const Vec3 mg = mass_ * gravity_;
+  for (size_t i = b; i < e; ++i) {
+    f_[i] = mg + fp_[i];
+    t_[i] = Vec3{};
+    roll_[i] = 0.0;
   }
-  const size_t begin = nl_.chunk_[tid], end = nl_.chunk_[tid + 1];
-  auto& F = bufF_[tid];
-  auto& T = bufT_[tid];
-  auto& R = bufR_[tid];
-  F.resize(n);
-  T.resize(n);
-  R.resize(n);
-  // This thread writes owners in [begin, end) and their partners j > i: zero [begin, n).
-  std::fill(F.begin() + static_cast<long>(begin), F.end(), Vec3{});
-  std::fill(T.begin() + static_cast<long>(begin), T.end(), Vec3{});
-  std::fill(R.begin() + static_cast<long>(begin), R.end(), 0.0);
   const double touch2 = (2.0 * radius_) * (2.0 * radius_);
   const double reach2 = pp_.reach * pp_.reach;
   ContactResult out;
   const Vec3 zero{};
-  for (size_t i = begin; i < end; ++i) {
+  for (size_t i = b; i < e; ++i) {
     const Vec3 xi = x_[i], vi = v_[i], wi = w_[i];
+    // Contributions from earlier owners of this range are already in f_[i].
+    Vec3 fi = f_[i], ti = t_[i];
+    double ri = roll_[i];
     for (uint32_t k = nl_.start_[i]; k < nl_.start_[i + 1]; ++k) {
       const uint32_t j = nl_.partner_[k];
       ContactHistory& h = nl_.history_[k];
@@ -399,17 +414,21 @@ void DemSystem::computeForces(int tid, int nthreads) {
       }
       const double dist = std::sqrt(r2);
       if (!law_.evaluate(pp_, r, dist, vi - v_[j], wi, w_[j], dt_, h, out)) continue;
-      F[i] += out.force;
-      F[j] -= out.force;
-      T[i] += out.torqueI;
-      T[j] += out.torqueJ;
-      R[i] += out.rollI;
-      R[j] += out.rollJ;
+      fi += out.force;
+      ti += out.torqueI;
+      ri += out.rollI;
+      if (j >= b && j < e) {
+        f_[j] -= out.force;
+        t_[j] += out.torqueJ;
+        roll_[j] += out.rollJ;
+      } else {
+        remote.push_back({j, -out.force, out.torqueJ, out.rollJ});
+      }
     }
     for (uint32_t k = nl_.sstart_[i]; k < nl_.sstart_[i + 1]; ++k) {
-      const uint32_t s = nl_.spartner_[k];
-      const StaticPartner& sp = statics_[s];
-      const PairParams& p = ps_[s];
+      const uint32_t sidx = nl_.spartner_[k];
+      const StaticPartner& sp = statics_[sidx];
+      const PairParams& p = ps_[sidx];
       ContactHistory& h = nl_.shistory_[k];
       Vec3 r;
       if (sp.plane) r = Vec3{0.0, 0.0, sp.z0 - xi.z};
@@ -422,89 +441,99 @@ void DemSystem::computeForces(int tid, int nthreads) {
       }
       const double dist = std::sqrt(r2);
       if (!law_.evaluate(p, r, dist, vi, wi, zero, dt_, h, out)) continue;
-      F[i] += out.force;
-      T[i] += out.torqueI;
-      R[i] += out.rollI;
+      fi += out.force;
+      ti += out.torqueI;
+      ri += out.rollI;
     }
+    f_[i] = fi;
+    t_[i] = ti;
+    roll_[i] = ri;
   }
 }
 
-void DemSystem::reduceForces(int tid, int nthreads) {
-  // Sum the thread buffers in thread order (deterministic for a given thread count).
-  const size_t n = x_.size();
-  const size_t begin = n * static_cast<size_t>(tid) / nthreads, end = n * static_cast<size_t>(tid + 1) / nthreads;
-  const Vec3 mg = mass_ * gravity_;
-  for (size_t i = begin; i < end; ++i) {
-    Vec3 F = mg + fp_[i], T{};
-    double R = 0;
-    for (int t = 0; t < nthreads; ++t) {
-      if (i < nl_.chunk_[t]) break;  // thread t wrote nothing below its first owner
-      F += bufF_[t][i];
-      T += bufT_[t][i];
-      R += bufR_[t][i];
+void DemSystem::applyRemote(int tid, int nthreads) {
+  const size_t b = nl_.chunk_[tid], e = nl_.chunk_[tid + 1];
+  for (int u = 0; u < nthreads; ++u) {
+    if (u == tid) continue;
+    for (const RemoteContribution& c : remote_[static_cast<size_t>(u)].items) {
+      if (c.j < b || c.j >= e) continue;
+      f_[c.j] += c.force;
+      t_[c.j] += c.torque;
+      roll_[c.j] += c.roll;
     }
-    f_[i] = F;
-    t_[i] = T;
-    roll_[i] = R;
   }
 }
 
 void DemSystem::run(uint64_t steps) {
   if (steps == 0) return;
   const int nt = threads_;
+  if (remote_.size() != static_cast<size_t>(nt)) remote_.assign(static_cast<size_t>(nt), {});
   if (!forcesValid_) {
     ensureNeighbors();
-    for (int t = 0; t < nt; ++t) computeForces(t, nt);
-    for (int t = 0; t < nt; ++t) reduceForces(t, nt);
+    for (int t = 0; t < nt; ++t) computeForces(t);
+    for (int t = 0; t < nt; ++t) applyRemote(t, nt);
     forcesValid_ = true;
   }
   std::vector<ThreadSlot> slots(static_cast<size_t>(nt));
+  SpinBarrier barrier(nt);
   const uint64_t first = step_;
+  // Velocity Verlet in leapfrog form inside a run: the closing half-kick of a step and the
+  // opening half-kick of the next use the same forces and are done as one kick; the run
+  // starts and ends with a half-kick, so velocities are synchronous at run boundaries
+  // (the coupling windows). With the drag integrated exactly the two forms coincide.
 #pragma omp parallel num_threads(nt)
   {
     const int tid = omp_get_thread_num();
+    int sense = 0;
     for (uint64_t s = 0; s < steps; ++s) {
-      const size_t n = x_.size();
-      const size_t b = n * static_cast<size_t>(tid) / nt, e = n * static_cast<size_t>(tid + 1) / nt;
-      halfKick(b, e, 0.5 * dt_);
-      drift(b, e);
-      // Decide together whether the serial part (boundaries, insertion, rebuild) must run.
-      double md = 0;
-      int outside = 0;
-      for (size_t i = b; i < e; ++i) {
-        const Vec3& x = x_[i];
-        for (int a = 0; a < 3; ++a)
-          if (x[a] < lowLimit_[a] || x[a] > highLimit_[a]) outside = 1;
-        if (i < nl_.xref_.size()) md = std::max(md, norm2(box_.minimumImage(x - nl_.xref_[i])));
-      }
+      const size_t b = nl_.chunk_[tid], e = nl_.chunk_[tid + 1];
+      if (s > 0) applyRemote(tid, nt);
+      // Kick and drift in one pass; note whether the serial part must run.
+      const auto [md, outside] = kickDrift(b, e, s == 0 ? 0.5 * dt_ : dt_);
       slots[static_cast<size_t>(tid)].maxDisp2 = md;
       slots[static_cast<size_t>(tid)].outside = outside;
-#pragma omp barrier
+      barrier.wait(sense);
       bool serial = !nl_.valid() || static_cast<double>(generated_) < insertionTarget(first + s);
+      double mdAll = 0;
       for (const auto& sl : slots) {
         if (sl.outside) serial = true;
+        mdAll = std::max(mdAll, sl.maxDisp2);
       }
-      double mdAll = 0;
-      for (const auto& sl : slots) mdAll = std::max(mdAll, sl.maxDisp2);
       if (mdAll > 0.25 * nl_.skin() * nl_.skin()) serial = true;
       if (serial) {
-#pragma omp single
-        {
+        // Every thread reached the same decision from the same slots.
+        if (tid == 0) {
           boundaries();
           insert(first + s);
           ensureNeighbors();
-        }  // implicit barrier
+        }
+        barrier.wait(sense);
       }
-      computeForces(tid, nt);
-#pragma omp barrier
-      const size_t n2 = x_.size();
-      const size_t b2 = n2 * static_cast<size_t>(tid) / nt, e2 = n2 * static_cast<size_t>(tid + 1) / nt;
-      reduceForces(tid, nt);
-      halfKick(b2, e2, 0.5 * dt_);
-#pragma omp barrier
+      computeForces(tid);
+      barrier.wait(sense);
     }
+    const size_t b = nl_.chunk_[tid], e = nl_.chunk_[tid + 1];
+    applyRemote(tid, nt);
+    halfKick(b, e, 0.5 * dt_);
   }
   step_ = first + steps;
+}
+
+std::pair<double, int> DemSystem::kickDrift(size_t b, size_t e, double h) {
+  halfKick(b, e, h);
+  double md = 0;
+  int outside = 0;
+  const bool haveRef = nl_.xref_.size() == x_.size();
+  for (size_t i = b; i < e; ++i) {
+    const Vec3 dx = dt_ * v_[i];
+    Vec3& x = x_[i];
+    x += dx;
+    displacement_[i] += dx;
+    for (int a = 0; a < 3; ++a)
+      if (x[a] < lowLimit_[a] || x[a] > highLimit_[a]) outside = 1;
+    if (haveRef) md = std::max(md, norm2(box_.minimumImage(x - nl_.xref_[i])));
+  }
+  return {md, outside};
 }
 
 // ------------------------------------------------------------------ checks and diagnostics
@@ -533,7 +562,7 @@ std::vector<ContactRecord> DemSystem::contacts() const {
       if (h.alive == 0.0) continue;
       const uint32_t j = nl_.partner_[k];
       const double dist = norm(box_.minimumImage(x_[j] - x_[i]));
-      out.push_back({id_[i], id_[j], -1, 2.0 * radius_ - dist, h.radius});
+      out.push_back({id_[i], id_[j], -1, 2.0 * radius_ - dist, h.radius()});
     }
     for (uint32_t k = nl_.sstart_[i]; k < nl_.sstart_[i + 1]; ++k) {
       const auto& h = nl_.shistory_[k];
@@ -541,7 +570,7 @@ std::vector<ContactRecord> DemSystem::contacts() const {
       const auto& sp = statics_[nl_.spartner_[k]];
       const double dist = sp.plane ? std::fabs(x_[i].z - sp.z0) : norm(box_.minimumImage(sp.centre - x_[i]));
       out.push_back({id_[i], 0, static_cast<int32_t>(nl_.spartner_[k]), radius_ + (sp.plane ? 0.0 : sp.radius) - dist,
-                     h.radius});
+                     h.radius()});
     }
   }
   return out;

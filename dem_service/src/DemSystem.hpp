@@ -114,10 +114,10 @@ class DemSystem {
 
  private:
   void buildStatics();
-  void computeForces(int tid, int nthreads);
-  void reduceForces(int tid, int nthreads);
+  void computeForces(int tid);
+  void applyRemote(int tid, int nthreads);
   void halfKick(size_t begin, size_t end, double h);
-  void drift(size_t begin, size_t end);
+  std::pair<double, int> kickDrift(size_t begin, size_t end, double h);
   void boundaries();
   void insert(uint64_t step);
   bool tryInsertOne();
@@ -150,9 +150,16 @@ class DemSystem {
   std::vector<Vec3> dragImpulse_;     // integral of the drag over the window
   std::vector<Vec3> displacement_;    // integral of the velocity over the window
 
-  // per-thread force buffers (deterministic reduction in thread order)
-  std::vector<std::vector<Vec3>> bufF_, bufT_;
-  std::vector<std::vector<double>> bufR_;
+  // Contributions of a thread's contacts to particles another thread owns.
+  struct RemoteContribution {
+    uint32_t j;
+    Vec3 force, torque;
+    double roll;
+  };
+  struct alignas(64) RemoteList {
+    std::vector<RemoteContribution> items;
+  };
+  std::vector<RemoteList> remote_;
 
   NeighborList nl_;
   Rng rng_;

@@ -24,14 +24,10 @@ bool NeighborList::needsRebuild(const std::vector<Vec3>& x) const {
   return false;
 }
 
-void NeighborList::build(const std::vector<Vec3>& x, const std::vector<uint64_t>& ids,
-                         const std::vector<StaticPartner>& statics) {
-  const size_t n = x.size();
+void NeighborList::cellGrid(int nc[3], double inv[3]) const {
+  // Cells of at least the interaction reach plus skin; an axis with fewer than 3 cells
+  // uses one (no cell visited twice).
   const double cut = reachPP_ + skin_;
-  const double cut2 = cut * cut;
-  // ---- cells of at least `cut`; an axis with fewer than 3 cells uses one (no double visits)
-  int nc[3];
-  double inv[3];
   const Vec3 L = box_.length();
   for (int a = 0; a < 3; ++a) {
     nc[a] = std::max(1, static_cast<int>(std::floor(L[a] / cut)));
@@ -39,6 +35,42 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<uint64_t>
     nc[a] = std::min(nc[a], 1024);
     inv[a] = nc[a] / L[a];
   }
+}
+
+std::vector<uint32_t> NeighborList::spatialOrder(const std::vector<Vec3>& x, const std::vector<uint64_t>& ids) const {
+  int nc[3];
+  double inv[3];
+  cellGrid(nc, inv);
+  const size_t n = x.size();
+  std::vector<std::pair<uint64_t, uint32_t>> keys(n);
+  for (size_t i = 0; i < n; ++i) {
+    uint64_t key = 0;
+    uint32_t c[3];
+    for (int a = 0; a < 3; ++a) {
+      const int k = static_cast<int>(std::floor((x[i][a] - box_.lo[a]) * inv[a]));
+      c[a] = static_cast<uint32_t>(std::clamp(k, 0, nc[a] - 1));
+    }
+    for (int bit = 9; bit >= 0; --bit)
+      for (int a = 0; a < 3; ++a) key = (key << 1) | ((c[a] >> bit) & 1u);
+    keys[i] = {(key << 32) | 0u, static_cast<uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end(), [&](const auto& p, const auto& q) {
+    if (p.first != q.first) return p.first < q.first;
+    return ids[p.second] < ids[q.second];
+  });
+  std::vector<uint32_t> order(n);
+  for (size_t k = 0; k < n; ++k) order[k] = keys[k].second;
+  return order;
+}
+
+void NeighborList::build(const std::vector<Vec3>& x, const std::vector<uint64_t>& ids,
+                         const std::vector<StaticPartner>& statics) {
+  const size_t n = x.size();
+  const double cut = reachPP_ + skin_;
+  const double cut2 = cut * cut;
+  int nc[3];
+  double inv[3];
+  cellGrid(nc, inv);
   const size_t ncell = static_cast<size_t>(nc[0]) * nc[1] * nc[2];
   auto cellOf = [&](const Vec3& p, int c[3]) {
     for (int a = 0; a < 3; ++a) {
@@ -79,7 +111,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<uint64_t>
   std::vector<int64_t> oldOwner(maxId + 1, -1);
   for (size_t i = 0; i < oldIds.size(); ++i) oldOwner[oldIds[i]] = static_cast<int64_t>(i);
 
-  // ---- particle pairs i < j
+  // ---- particle pairs, each under its lower-id particle
   start_.assign(n + 1, 0);
   partner_.clear();
   history_.clear();
@@ -106,14 +138,14 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<uint64_t>
           const size_t cell = (static_cast<size_t>(cz) * nc[1] + cy) * nc[0] + cx;
           for (uint32_t k = cellStart_[cell]; k < cellStart_[cell + 1]; ++k) {
             const uint32_t j = cellItems_[k];
-            if (j <= i) continue;
+            if (ids[j] <= ids[i]) continue;
             const Vec3 d = box_.minimumImage(x[j] - x[i]);
             if (norm2(d) < cut2) mine.push_back(j);
           }
         }
       }
     }
-    std::sort(mine.begin(), mine.end());
+    std::sort(mine.begin(), mine.end(), [&](uint32_t p, uint32_t q) { return ids[p] < ids[q]; });
     // History transfer: merge with the old partner list of the same particle (ids ascending).
     const int64_t o = ids[i] <= maxId ? oldOwner[ids[i]] : -1;
     uint32_t op = o >= 0 ? oldStart[o] : 0, oe = o >= 0 ? oldStart[o + 1] : 0;
@@ -151,14 +183,21 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<uint64_t>
     sstart_[i + 1] = static_cast<uint32_t>(spartner_.size());
   }
 
-  // ---- owner ranges per thread with about equal pair counts
+  // ---- owner ranges per thread with about equal work: a contact held costs about six
+  // times a neighbour that is only checked, a particle's integration about two.
   chunk_.assign(threads_ + 1, static_cast<uint32_t>(n));
   chunk_[0] = 0;
-  const double total = static_cast<double>(partner_.size() + spartner_.size() + n);
+  std::vector<double> work(n, 2.0);
+  for (size_t i = 0; i < n; ++i) {
+    for (uint32_t k = start_[i]; k < start_[i + 1]; ++k) work[i] += history_[k].alive != 0.0 ? 6.0 : 1.0;
+    for (uint32_t k = sstart_[i]; k < sstart_[i + 1]; ++k) work[i] += shistory_[k].alive != 0.0 ? 6.0 : 1.0;
+  }
+  double total = 0;
+  for (double w : work) total += w;
   size_t t = 1;
   double acc = 0;
   for (size_t i = 0; i < n && t < static_cast<size_t>(threads_); ++i) {
-    acc += static_cast<double>(start_[i + 1] - start_[i] + sstart_[i + 1] - sstart_[i] + 1);
+    acc += work[i];
     if (acc >= total * static_cast<double>(t) / threads_) chunk_[t++] = static_cast<uint32_t>(i + 1);
   }
   xref_ = x;

@@ -1,9 +1,10 @@
 #pragma once
 // Verlet neighbour lists built from cell lists, rebuilt on a displacement criterion
-// (half the skin). Pairs of particles i < j (index order, which is also id order) and
-// particle-static partner pairs (grains, planes), both in CSR form, each entry with its
-// ContactHistory. Histories move to the new list on a rebuild, matched by particle ids, so
-// they survive rebuilds, insertions and removals.
+// (half the skin). Each particle pair is listed once, under the particle with the lower id,
+// partners sorted by id; particle-static partner pairs (grains, planes) likewise. Both are
+// CSR arrays, each entry with its ContactHistory. Histories move to the new list on a
+// rebuild, matched by particle ids, so they survive rebuilds, reordering, insertions and
+// removals.
 #include <cstdint>
 #include <vector>
 
@@ -16,12 +17,14 @@ struct Box {
   Vec3 lo, hi;
   bool periodic[3] = {false, false, false};
   Vec3 length() const { return hi - lo; }
-  /// Minimum-image separation along periodic axes.
+  /// Minimum-image separation along periodic axes, for |d| < 1.5 L (positions are
+  /// wrapped into the box every step).
   Vec3 minimumImage(Vec3 d) const {
     for (int a = 0; a < 3; ++a)
       if (periodic[a]) {
         const double L = hi[a] - lo[a];
-        d[a] -= L * std::nearbyint(d[a] / L);
+        if (d[a] > 0.5 * L) d[a] -= L;
+        else if (d[a] < -0.5 * L) d[a] += L;
       }
     return d;
   }
@@ -41,6 +44,9 @@ class NeighborList {
   /// static partner; `skin`: Verlet skin.
   void configure(const Box& box, double reachPP, std::vector<double> reachPS, double skin, int threads);
 
+  /// Order of the particles along a Morton curve over the cells (ties by id), so that
+  /// contiguous index ranges are compact regions. order[k] = old index of the k-th.
+  std::vector<uint32_t> spatialOrder(const std::vector<Vec3>& x, const std::vector<uint64_t>& ids) const;
   /// Rebuilds from the positions; carries histories over from the previous list.
   void build(const std::vector<Vec3>& x, const std::vector<uint64_t>& ids, const std::vector<StaticPartner>& statics);
   /// True when some particle moved more than half the skin since the last build.
@@ -72,6 +78,7 @@ class NeighborList {
   int threads_ = 1;
   bool valid_ = false;
   std::vector<uint32_t> cellStart_, cellItems_;
+  void cellGrid(int nc[3], double inv[3]) const;
 };
 
 }  // namespace cfddem::dem
