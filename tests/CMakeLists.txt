@@ -41,6 +41,9 @@ target_link_libraries(test_dem_physics PRIVATE dem_core orchestrator_core)
 cfddem_test(test_backbone integration 180 integration/test_backbone.cpp)
 target_link_libraries(test_backbone PRIVATE protocol nlohmann_json::nlohmann_json)
 add_dependencies(test_backbone orchestrator mock_dem mock_fluid)
+cfddem_test(test_dem_service integration 300 integration/test_dem_service.cpp)
+target_link_libraries(test_dem_service PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_dem_service orchestrator dem_service mock_fluid)
 
 # ---- libFuzzer target for the message decoder, built with clang in a sub-build and run
 # for a bounded number of iterations in the suite (label fuzz).

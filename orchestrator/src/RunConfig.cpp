@@ -270,6 +270,13 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
       cm->set_tangential(contact.choice("tangential", "mindlin", {"mindlin", "none"}));
       cm->set_rolling(contact.choice("rolling", "cdt", {"cdt", "cdt_relative", "epsd", "epsd2", "none"}));
       cm->set_rolling_rest_threshold(contact.number("rolling_rest_threshold", 0.0, Range::nonNegative()));
+      // Sub-models that need another slot (the DEM checks the same in ContactLaw::init).
+      for (const auto& [slot, value] : std::vector<std::pair<std::string, std::string>>{
+               {"damping", cm->damping()}, {"tangential", cm->tangential()}, {"rolling", cm->rolling()}})
+        if (value != "none" && cm->normal() == "none")
+          contact.problem(slot, "'" + value + "' needs a normal model, but contact.normal is 'none'");
+      if (cm->rolling() == "epsd2" && cm->tangential() == "none")
+        contact.problem("rolling", "'epsd2' needs a tangential model (k_r = k_t R*^2), but contact.tangential is 'none'");
       readInteraction(d.child("particle_particle"), *dem.mutable_particle_particle());
       readInteraction(d.child("particle_grain"), *dem.mutable_particle_obstacle());
       if (d.has("particle_wall")) readInteraction(d.child("particle_wall"), *dem.mutable_particle_wall());

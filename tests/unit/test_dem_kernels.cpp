@@ -128,3 +128,26 @@ TEST(Rng, StateRoundTripAndRange) {
     EXPECT_LT(u, 1.0);
   }
 }
+
+#include "DemService.hpp"
+#include "cfddem/protocol/ProtocolError.hpp"
+
+TEST(DemServiceHandler, BadSetupIsATypedErrorNamingTheField) {
+  cfddem::dem::DemService svc;
+  cfddem::v1::Configure c;
+  c.set_dt_dem(1e-10);
+  c.set_dt_fluid(1e-8);
+  c.set_substeps(100);
+  c.mutable_dem()->set_particle_diameter(1e-6);
+  c.mutable_dem()->mutable_particle_material()->set_density(1451);
+  c.mutable_dem()->mutable_particle_material()->set_shear_modulus(2e7);
+  c.mutable_dem()->mutable_particle_material()->set_poisson_ratio(0.7);  // out of range
+  cfddem::v1::ConfigureDone done;
+  try {
+    svc.configure(c, done);
+    FAIL();
+  } catch (const cfddem::protocol::ServiceError& e) {
+    EXPECT_EQ(e.code(), cfddem::v1::ERROR_CODE_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(e.what()).find("particle_material.poisson_ratio"), std::string::npos) << e.what();
+  }
+}

@@ -1,0 +1,40 @@
+# dem_service through the protocol against mock_fluid (tests/integration/test_dem_service.cpp):
+# the study's geometry and materials, particles inserted just upstream of the grain so
+# that some reach it within 600 windows, checkpoints every 200.
+run:
+  name: dem_with_mock_fluid
+  end_time: 6.0e-6
+  seed: 4242
+time:
+  dt_fluid: 1.0e-8
+  dt_dem: 1.0e-10
+services:
+  fluid: {command: [mock_fluid]}
+  dem: {command: [dem_service]}
+checkpoint: {every_windows: 200, keep: 5}
+supervision: {reply_timeout: 60, startup_timeout: 20}
+output: {diagnostics_every_windows: 20, snapshot_every_windows: 300, progress_interval: 60}
+domain:
+  lo: [0.0, 0.0, 0.0]
+  hi: [20.0e-6, 20.0e-6, 60.0e-6]
+materials:
+  particle: {name: lignin, density: 1451.0, shear_modulus: 2.0e7, poisson_ratio: 0.25}
+  grain: {name: ceramic, density: 3100.0, shear_modulus: 7.0e10, poisson_ratio: 0.2}
+grains:
+  spheres:
+    - {centre: [10.0e-6, 10.0e-6, 30.0e-6], radius: 5.0e-6}
+fluid:
+  density: 1004.0
+  viscosity: 1.467e-3
+  inlet_velocity: 0.5
+  grid: {nx: 4, ny: 4, nz: 12}
+dem:
+  particle_diameter: 1.0e-6
+  particle_particle: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.2, surface_energy: 0.6}
+  particle_grain: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.0, surface_energy: 1.0}
+  insertion:
+    plane_z: 23.5e-6
+    rate: 2.0e7
+    total: 60
+    end_time: 3.0e-6
+    velocity: [0.0, 0.0, 0.5]
