@@ -38,6 +38,13 @@ target_link_libraries(test_dem_kernels PRIVATE dem_core)
 cfddem_test(test_dem_physics physics 300 physics/test_dem_physics.cpp)
 target_link_libraries(test_dem_physics PRIVATE dem_core orchestrator_core)
 
+cfddem_test(test_fluid_physics physics 600 physics/test_fluid_physics.cpp)
+target_link_libraries(test_fluid_physics PRIVATE fluid_core)
+
+cfddem_test(test_fluid_service integration 300 integration/test_fluid_service.cpp)
+target_link_libraries(test_fluid_service PRIVATE fluid_core orchestrator_core nlohmann_json::nlohmann_json)
+add_dependencies(test_fluid_service orchestrator fluid_service mock_dem)
+
 cfddem_test(test_backbone integration 180 integration/test_backbone.cpp)
 target_link_libraries(test_backbone PRIVATE protocol nlohmann_json::nlohmann_json)
 add_dependencies(test_backbone orchestrator mock_dem mock_fluid)

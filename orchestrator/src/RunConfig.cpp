@@ -338,14 +338,15 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
       readAxis(grid, "ny", "stretch_y", kind, *fl.mutable_grid_y());
       readAxis(grid, "nz", "stretch_z", kind, *fl.mutable_grid_z());
       ConfigNode solver = f.childOrEmpty("solver");
-      fl.set_algorithm(solver.choice("algorithm", "piso", {"piso", "simple"}));
+      fl.set_algorithm(solver.choice("algorithm", "piso", {"piso"}));
       fl.set_correctors(static_cast<uint32_t>(solver.integer("correctors", 2, 1, 20)));
       fl.set_outer_iterations(static_cast<uint32_t>(solver.integer("outer_iterations", 1, 1, 1000)));
       fl.set_pressure_tolerance(solver.number("pressure_tolerance", 1e-6, Range::open(0.0, 1.0)));
-      fl.set_momentum_tolerance(solver.number("momentum_tolerance", 1e-6, Range::open(0.0, 1.0)));
+      fl.set_pressure_rel_tolerance(solver.number("pressure_rel_tolerance", 0.05, Range::closed(0.0, 0.99)));
+      fl.set_momentum_tolerance(solver.number("momentum_tolerance", 1e-5, Range::open(0.0, 1.0)));
       fl.set_max_linear_iterations(static_cast<uint32_t>(solver.integer("max_iterations", 200, 1, 100000)));
       fl.set_threads(static_cast<uint32_t>(solver.integer("threads", 1, 1, kMaxThreads)));
-      fl.set_void_fraction_time(solver.choice("void_fraction_time", "euler", {"euler", "averaged"}));
+      fl.set_void_fraction_time(solver.choice("void_fraction_time", "euler", {"euler"}));
       ConfigNode kernel = f.childOrEmpty("kernel");
       auto* k = fl.mutable_kernel();
       k->set_bandwidth(kernel.number("bandwidth", dem.particle_diameter(), Range::positive()));

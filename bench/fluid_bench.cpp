@@ -1,0 +1,83 @@
+// fluid_bench: time per fluid step at dt_fluid on the study's box with the default grain
+// (issue 4, item 7). Usage: fluid_bench [--nx N --ny N --nz N] [--warmup N] [--steps N]
+// [--config FILE]. Prints the phase split and, as its last two lines, `ms_per_step <value>`
+// and `linear_iterations_per_step <pressure> <momentum>`. One thread.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "FluidService.hpp"
+#include "RunConfig.hpp"
+
+using namespace cfddem;
+
+int main(int argc, char** argv) {
+  std::string config = std::string(CFDDEM_BENCH_SOURCE_DIR) + "/fluid_bench.yaml";
+  int n[3] = {29, 29, 86}, warmup = 20, steps = 100;
+  for (int i = 1; i < argc; ++i) {
+    auto next = [&](const char* name) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "fluid_bench: %s needs a value\n", name);
+        std::exit(2);
+      }
+      return std::string(argv[++i]);
+    };
+    if (!std::strcmp(argv[i], "--nx")) n[0] = std::stoi(next("--nx"));
+    else if (!std::strcmp(argv[i], "--ny")) n[1] = std::stoi(next("--ny"));
+    else if (!std::strcmp(argv[i], "--nz")) n[2] = std::stoi(next("--nz"));
+    else if (!std::strcmp(argv[i], "--warmup")) warmup = std::stoi(next("--warmup"));
+    else if (!std::strcmp(argv[i], "--steps")) steps = std::stoi(next("--steps"));
+    else if (!std::strcmp(argv[i], "--config")) config = next("--config");
+    else {
+      std::fprintf(stderr, "fluid_bench: unknown argument '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  orch::RunConfig rc;
+  try {
+    rc = orch::loadRunConfig(config);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+  cfddem::protocol::pb::Configure c = rc.fluidConfigure;
+  c.mutable_fluid()->mutable_grid_x()->set_cells(n[0]);
+  c.mutable_fluid()->mutable_grid_y()->set_cells(n[1]);
+  c.mutable_fluid()->mutable_grid_z()->set_cells(n[2]);
+  fluid::Grid grid;
+  std::vector<fluid::Sphere> grains;
+  fluid::FluidParams prm;
+  fluid::buildFromSetup(c, grid, grains, prm);
+  fluid::FluidSolver s;
+  s.setup(grid, grains, prm);
+  size_t solid = 0;
+  for (auto q : s.solidCells()) solid += q;
+  std::printf("grid %d x %d x %d = %zu cells, %zu fluid, dt %g s, %d warm-up + %d timed steps\n", n[0], n[1], n[2],
+              grid.cells(), grid.cells() - solid, c.dt_fluid(), warmup, steps);
+  for (int i = 0; i < warmup; ++i) s.step(c.dt_fluid());
+  fluid::StepStats sum;
+  long pit = 0, mit = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < steps; ++i) {
+    const auto st = s.step(c.dt_fluid());
+    pit += st.pressureIterations;
+    mit += st.momentumIterations;
+    sum.tAssemble += st.tAssemble;
+    sum.tMomentum += st.tMomentum;
+    sum.tPressureBuild += st.tPressureBuild;
+    sum.tPressureSolve += st.tPressureSolve;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double ms = 1e3 * wall / steps;
+  std::printf("phases ms/step: momentum assembly %.3f, momentum solve %.3f, pressure assembly %.3f, pressure solve "
+              "%.3f, other %.3f\n",
+              1e3 * sum.tAssemble / steps, 1e3 * sum.tMomentum / steps, 1e3 * sum.tPressureBuild / steps,
+              1e3 * sum.tPressureSolve / steps,
+              ms - 1e3 * (sum.tAssemble + sum.tMomentum + sum.tPressureBuild + sum.tPressureSolve) / steps);
+  std::printf("pressure_drop %.6g Pa\n", s.pressureDrop());
+  std::printf("ms_per_step %.4f\n", ms);
+  std::printf("linear_iterations_per_step %.2f %.2f\n", static_cast<double>(pit) / steps,
+              static_cast<double>(mit) / steps);
+  return 0;
+}

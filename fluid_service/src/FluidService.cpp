@@ -1,0 +1,280 @@
+#include "FluidService.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/Strings.hpp"
+#include "cfddem/protocol/Messages.hpp"
+
+namespace cfddem::fluid {
+using protocol::ServiceError;
+
+namespace {
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+Face toFace(pb::BoundaryKind k, int face) {
+  switch (k) {
+    case pb::BOUNDARY_KIND_SYMMETRY: return Face::Symmetry;
+    case pb::BOUNDARY_KIND_PERIODIC: return Face::Periodic;
+    case pb::BOUNDARY_KIND_INLET: return Face::Inlet;
+    case pb::BOUNDARY_KIND_OUTLET: return Face::Outlet;
+    case pb::BOUNDARY_KIND_WALL: return Face::Wall;
+    default: break;
+  }
+  throw std::invalid_argument(strformat("fluid.domain.fluid_boundary[%d]: unspecified boundary kind", face));
+}
+
+bool finite(const google::protobuf::RepeatedField<double>& v) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+}  // namespace
+
+void buildFromSetup(const pb::Configure& c, Grid& grid, std::vector<Sphere>& grains, FluidParams& prm) {
+  require(c.has_fluid(), "configure without a fluid setup");
+  const pb::FluidSetup& f = c.fluid();
+  const auto& dom = f.domain();
+  const double lo[3] = {dom.lo().x(), dom.lo().y(), dom.lo().z()};
+  const double hi[3] = {dom.hi().x(), dom.hi().y(), dom.hi().z()};
+  require(dom.fluid_boundary_size() == 6, "fluid.domain.fluid_boundary: expected 6 faces (x-, x+, y-, y+, z-, z+)");
+  for (int q = 0; q < 6; ++q) grid.face[q] = toFace(dom.fluid_boundary(q), q);
+  const pb::GridAxis* axes[3] = {&f.grid_x(), &f.grid_y(), &f.grid_z()};
+  for (int a = 0; a < 3; ++a) {
+    const char* name = a == 0 ? "grid_x" : (a == 1 ? "grid_y" : "grid_z");
+    require(hi[a] > lo[a], strformat("fluid.domain: hi must exceed lo along %c", "xyz"[a]));
+    require(axes[a]->cells() >= 1 && axes[a]->cells() <= 4096, strformat("fluid.%s.cells: expected 1..4096", name));
+    const bool pl = grid.face[2 * a] == Face::Periodic, ph = grid.face[2 * a + 1] == Face::Periodic;
+    require(pl == ph, strformat("fluid.domain.fluid_boundary: periodic on one %c face only", "xyz"[a]));
+    const double ratio = axes[a]->stretch() > 0 ? axes[a]->stretch() : 1.0;
+    const std::string kind = axes[a]->stretch_kind().empty() ? "centre" : axes[a]->stretch_kind();
+    require(kind == "centre" || kind == "geometric" || kind == "uniform",
+            strformat("fluid.%s.stretch_kind: '%s', expected centre|geometric", name, kind.c_str()));
+    grid.ax[a] = makeAxis(lo[a], hi[a], static_cast<int>(axes[a]->cells()), kind == "uniform" ? 1.0 : ratio,
+                          kind == "uniform" ? "centre" : kind, pl);
+  }
+  require(f.density() > 0, "fluid.density: expected > 0");
+  require(f.viscosity() > 0, "fluid.viscosity: expected > 0");
+  require(c.dt_fluid() > 0, "dt_fluid: expected > 0");
+  prm.rho = f.density();
+  prm.mu = f.viscosity();
+  prm.inletVelocity = f.inlet_velocity();
+  prm.outletPressure = f.outlet_pressure();
+  prm.initialVelocity = f.initial_velocity();
+  prm.gravity = {f.gravity().x(), f.gravity().y(), f.gravity().z()};
+  prm.meanPressureGradient = {f.mean_pressure_gradient().x(), f.mean_pressure_gradient().y(),
+                              f.mean_pressure_gradient().z()};
+  require(f.algorithm().empty() || f.algorithm() == "piso", "fluid.solver.algorithm: '" + f.algorithm() + "', expected piso");
+  prm.correctors = f.correctors() ? static_cast<int>(f.correctors()) : 2;
+  prm.outerIterations = f.outer_iterations() ? static_cast<int>(f.outer_iterations()) : 1;
+  prm.pressureTolerance = f.pressure_tolerance() > 0 ? f.pressure_tolerance() : 1e-6;
+  prm.pressureRelTolerance = f.pressure_rel_tolerance();
+  prm.momentumTolerance = f.momentum_tolerance() > 0 ? f.momentum_tolerance() : 1e-5;
+  prm.maxIterations = f.max_linear_iterations() ? static_cast<int>(f.max_linear_iterations()) : 200;
+  const auto& k = f.kernel();
+  require(k.bandwidth() > 0, "fluid.kernel.bandwidth: expected > 0");
+  require(k.void_floor() > 0 && k.void_floor() < 1, "fluid.kernel.void_floor: expected in (0, 1)");
+  prm.kernelSigma = k.bandwidth();
+  prm.kernelCutoff = k.cutoff_sigmas() > 0 ? k.cutoff_sigmas() : 3.0;
+  prm.voidFloor = k.void_floor();
+  prm.dragLaw = f.drag().law().empty() ? "gidaspow" : f.drag().law();
+  drag::byName(prm.dragLaw);  // throws on an unknown law
+  prm.drag.rho = prm.rho;
+  prm.drag.mu = prm.mu;
+  prm.drag.d = f.particle_diameter();
+  prm.drag.schillerCoefficient = f.drag().schiller_coefficient();
+  prm.drag.schillerExponent = f.drag().schiller_exponent() > 0 ? f.drag().schiller_exponent() : 0.687;
+  prm.drag.gidaspowSwitch = f.drag().gidaspow_switch() > 0 ? f.drag().gidaspow_switch() : 0.8;
+  require(f.void_fraction_time().empty() || f.void_fraction_time() == "euler",
+          "fluid.solver.void_fraction_time: '" + f.void_fraction_time() + "', expected euler");
+  const auto& ob = f.obstacles();
+  require(ob.centre_size() == 3 * ob.radius_size(), "fluid.obstacles: centre must hold 3 numbers per radius");
+  grains.clear();
+  for (int i = 0; i < ob.radius_size(); ++i) {
+    require(ob.radius(i) > 0, strformat("fluid.obstacles.radius[%d]: expected > 0", i));
+    grains.push_back({{ob.centre(3 * i), ob.centre(3 * i + 1), ob.centre(3 * i + 2)}, ob.radius(i)});
+  }
+}
+
+void FluidService::configure(const pb::Configure& request, pb::ConfigureDone& done) {
+  Grid grid;
+  std::vector<Sphere> grains;
+  FluidParams prm;
+  try {
+    buildFromSetup(request, grid, grains, prm);
+  } catch (const std::invalid_argument& e) {
+    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, std::string("fluid setup: ") + e.what());
+  }
+  cfg_ = request;
+  solver_ = std::make_unique<FluidSolver>();
+  solver_->setup(grid, grains, prm);
+  window_ = 0;
+  impulse_[0] = impulse_[1] = impulse_[2] = 0;
+  if (request.fluid().threads() > 1)
+    done.add_warnings("fluid_service: runs on one thread; fluid.solver.threads > 1 is ignored");
+  size_t solid = 0;
+  for (auto s : solver_->solidCells()) solid += s;
+  done.add_warnings(strformat("fluid_service: %dx%dx%d cells (%zu inside grains), drag law %s, kernel sigma %s m",
+                              grid.nx(), grid.ny(), grid.nz(), solid, prm.dragLaw.c_str(),
+                              formatDouble(prm.kernelSigma).c_str()));
+}
+
+void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!solver_) throw ServiceError(pb::ERROR_CODE_UNEXPECTED, "advance before configure");
+  if (a.window() != window_)
+    throw ServiceError(pb::ERROR_CODE_OUT_OF_ORDER, strformat("window %llu, the fluid expects window %llu",
+                                                              static_cast<unsigned long long>(a.window()),
+                                                              static_cast<unsigned long long>(window_)));
+  if (std::fabs(a.dt() - cfg_.dt_fluid()) > 1e-12 * cfg_.dt_fluid())
+    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
+                       strformat("advance dt %s differs from dt_fluid %s", formatDouble(a.dt()).c_str(),
+                                 formatDouble(cfg_.dt_fluid()).c_str()));
+  const auto& ps = a.particles();
+  const int n = ps.id_size();
+  if (ps.position_size() != 3 * n || ps.velocity_size() != 3 * n || ps.radius_size() != n ||
+      (ps.mean_drag_size() != 0 && ps.mean_drag_size() != 3 * n))
+    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
+                       strformat("particles: %d ids but %d positions, %d velocities, %d radii, %d drags (expected "
+                                 "3N, 3N, N, 3N or 0)",
+                                 n, ps.position_size(), ps.velocity_size(), ps.radius_size(), ps.mean_drag_size()));
+  if (!finite(ps.position()) || !finite(ps.velocity()) || !finite(ps.radius()) || !finite(ps.mean_drag()))
+    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, "particles: non-finite position, velocity, radius or drag");
+  for (int i = 0; i < n; ++i)
+    if (!(ps.radius(i) > 0)) throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, strformat("particles: radius[%d] <= 0", i));
+  FluidSolver& s = *solver_;
+  s.setParticles(static_cast<size_t>(n), ps.position().data(), ps.velocity().data(), ps.radius().data(),
+                 ps.mean_drag_size() ? ps.mean_drag().data() : nullptr);
+  const StepStats st = s.step(a.dt());
+  const auto force = s.sourceForce();
+  for (int q = 0; q < 3; ++q) impulse_[q] += force[q] * a.dt();
+  std::vector<double> u, g, e, beta;
+  s.sample(u, g, e, beta);
+  for (double x : u)
+    if (!std::isfinite(x))
+      throw ServiceError(pb::ERROR_CODE_PHYSICS, strformat("non-finite fluid velocity after window %llu",
+                                                           static_cast<unsigned long long>(a.window())));
+  const double dp = s.pressureDrop();
+  if (!std::isfinite(dp))
+    throw ServiceError(pb::ERROR_CODE_PHYSICS, "non-finite pressure after window " + std::to_string(a.window()));
+  auto* out = done.mutable_samples();
+  out->mutable_id()->CopyFrom(ps.id());
+  out->mutable_velocity()->Add(u.begin(), u.end());
+  out->mutable_pressure_gradient()->Add(g.begin(), g.end());
+  out->mutable_void_fraction()->Add(e.begin(), e.end());
+  out->mutable_drag_coefficient()->Add(beta.begin(), beta.end());
+  ++window_;
+  auto* d = done.mutable_diagnostics();
+  protocol::addScalar(*d, "pressure_drop", dp);
+  protocol::addScalar(*d, "continuity_residual", st.continuityResidual);
+  protocol::addScalar(*d, "drag_force_z", force[2]);
+  protocol::addScalar(*d, "momentum_exchanged_x", impulse_[0]);
+  protocol::addScalar(*d, "momentum_exchanged_y", impulse_[1]);
+  protocol::addScalar(*d, "momentum_exchanged_z", impulse_[2]);
+  protocol::addScalar(*d, "force_lost_to_solids_z", s.sourceLost()[2]);
+  protocol::addScalar(*d, "min_void_fraction", s.minVoidFraction());
+  protocol::addScalar(*d, "courant", s.courant(a.dt()));
+  protocol::addScalar(*d, "superficial_velocity_z", s.superficialVelocity(2));
+  protocol::addScalar(*d, "pressure_iterations", st.pressureIterations);
+  protocol::addScalar(*d, "momentum_iterations", st.momentumIterations);
+  protocol::addScalar(*d, "particles", n);
+  protocol::addScalar(*d, "unmapped_particles", static_cast<double>(s.unmappedParticles()));
+  protocol::addScalar(*d, "compute_seconds",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+std::vector<std::string> FluidService::writeState(const std::string& dir, uint64_t nextWindow) {
+  if (!solver_) throw ServiceError(pb::ERROR_CODE_UNEXPECTED, "checkpoint before configure");
+  try {
+    Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::Create);
+    f.setAttribute("/", "implementation", implementation());
+    f.setAttribute("/", "window", static_cast<int64_t>(nextWindow));
+    std::string setup;
+    cfg_.SerializeToString(&setup);
+    f.writeBytes("/setup", setup);
+    solver_->writeState(f);
+    f.write<double>("/momentum_exchanged", {impulse_[0], impulse_[1], impulse_[2]});
+  } catch (const Hdf5Error& e) {
+    throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
+  }
+  return {"fluid.h5"};
+}
+
+uint64_t FluidService::readState(const std::string& dir, const std::vector<std::string>&) {
+  try {
+    Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::ReadOnly);
+    pb::Configure stored;
+    if (!stored.ParseFromString(f.readBytes("/setup")))
+      throw ServiceError(pb::ERROR_CODE_STATE_IO, dir + "/fluid.h5: unreadable /setup");
+    pb::ConfigureDone ignored;
+    configure(stored, ignored);  // the checkpoint's own setup, through the same path
+    solver_->readState(f);
+    const auto m = f.readExact<double>("/momentum_exchanged", 3);
+    for (int q = 0; q < 3; ++q) impulse_[q] = m[q];
+    window_ = static_cast<uint64_t>(f.intAttribute("/", "window"));
+    return window_;
+  } catch (const Hdf5Error& e) {
+    throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
+  }
+}
+
+void FluidService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done) {
+  if (!solver_) throw ServiceError(pb::ERROR_CODE_UNEXPECTED, "snapshot before configure");
+  const FluidSolver& s = *solver_;
+  const Grid& g = s.grid();
+  const size_t nc = g.cells();
+  std::vector<double> vel(3 * nc), grad(3 * nc);
+  std::vector<int32_t> solid(nc);
+  for (size_t c = 0; c < nc; ++c) {
+    const auto u = s.cellVelocity(c);
+    const auto gp = s.cellPressureGradient(c);
+    for (int q = 0; q < 3; ++q) {
+      vel[3 * c + q] = u[q];
+      grad[3 * c + q] = gp[q];
+    }
+    solid[c] = s.solidCells()[c];
+  }
+  const std::string file = req.stem() + ".h5";
+  const uint64_t nx = static_cast<uint64_t>(g.nx()), ny = static_cast<uint64_t>(g.ny()),
+                 nz = static_cast<uint64_t>(g.nz());
+  try {
+    Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
+    f.setAttribute("/", "time", req.time());
+    f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
+    f.write<double>("/x_nodes", g.ax[0].node);
+    f.write<double>("/y_nodes", g.ax[1].node);
+    f.write<double>("/z_nodes", g.ax[2].node);
+    f.write<double>("/pressure", s.pressure(), {nz, ny, nx});
+    f.write<double>("/void_fraction", s.voidFraction(), {nz, ny, nx});
+    f.write<double>("/velocity", vel, {nz, ny, nx, 3});
+    f.write<double>("/pressure_gradient", grad, {nz, ny, nx, 3});
+    f.write<int32_t>("/solid", solid, {nz, ny, nx});
+  } catch (const Hdf5Error& e) {
+    throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
+  }
+  done.add_files(file);
+  done.set_topology("rectilinear");
+  auto add = [&](const char* path, const char* attr, std::vector<uint64_t> shape, const char* type, const char* centre) {
+    auto* d = done.add_datasets();
+    d->set_file(file);
+    d->set_path(path);
+    for (auto x0 : shape) d->add_shape(x0);
+    d->set_type(type);
+    d->set_center(centre);
+    d->set_attribute(attr);
+  };
+  add("/x_nodes", "x_nodes", {nx + 1}, "float64", "Node");
+  add("/y_nodes", "y_nodes", {ny + 1}, "float64", "Node");
+  add("/z_nodes", "z_nodes", {nz + 1}, "float64", "Node");
+  add("/pressure", "pressure", {nz, ny, nx}, "float64", "Cell");
+  add("/void_fraction", "void_fraction", {nz, ny, nx}, "float64", "Cell");
+  add("/velocity", "velocity", {nz, ny, nx, 3}, "float64", "Cell");
+  add("/pressure_gradient", "pressure_gradient", {nz, ny, nx, 3}, "float64", "Cell");
+  add("/solid", "solid", {nz, ny, nx}, "int32", "Cell");
+}
+
+}  // namespace cfddem::fluid

@@ -1,0 +1,177 @@
+#pragma once
+// Volume-averaged incompressible Navier-Stokes on a staggered (MAC) Cartesian grid
+// (spec/physics.md 3, the study's eqs. 1-3), "model A" pairing: the fluid carries
+// -eps grad p and the particles -V_p grad p (physics.md 2), so a fixed bed obeys Ergun.
+//
+//   d(rho eps)/dt + div(rho eps u) = 0
+//   d(rho eps u)/dt + div(rho eps u u) = -eps grad p + div(mu eps grad u) - S + rho eps g
+//
+// Time: implicit Euler; convection explicit (central, conservative); viscous term implicit;
+// the particle source semi-implicit, S = S_dem + K (u^{n+1} - u^n) with K the kernel-spread
+// drag coefficients: the explicit part is exactly the mean drag the DEM reports (momentum
+// conserved to round-off at steady state), the implicit part keeps the step stable when
+// K >> rho/dt (printed viscosity). Pressure-velocity coupling: PISO (Issa 1986) with
+// nCorrectors correctors and optional outer (PIMPLE) iterations; the pressure equation
+// includes the void-fraction rate, sum_f eps_f A_f u_f = -(eps^{n+1} - eps^n) V / dt.
+//
+// Grains: fixed no-slip spheres. A velocity unknown whose location lies inside a sphere is
+// zero; a fluid unknown whose stencil arm crosses a sphere surface gets the wall distance
+// theta*h on that arm (Shortley-Weller), so the velocity converges at second order and
+// the drag with refinement (checked against Zick & Homsy 1982 in tests/physics).
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "DragLaws.hpp"
+#include "Grid.hpp"
+#include "Kernel.hpp"
+#include "PressureSolver.hpp"
+#include "Stencil7.hpp"
+
+namespace cfddem {
+class Hdf5File;
+}
+
+namespace cfddem::fluid {
+
+struct Sphere {
+  std::array<double, 3> c{};
+  double r = 0;
+};
+
+struct FluidParams {
+  double rho = 0, mu = 0;
+  double inletVelocity = 0;       // uniform w at the inlet face (m/s)
+  double outletPressure = 0;      // Pa
+  double initialVelocity = 0;     // initial uniform w
+  std::array<double, 3> gravity{};
+  std::array<double, 3> meanPressureGradient{};  // imposed dP/dx for periodic axes (Pa/m)
+  int correctors = 2, outerIterations = 1;
+  double pressureTolerance = 1e-6, pressureRelTolerance = 0.05, momentumTolerance = 1e-5;
+  int maxIterations = 200;
+  double kernelSigma = 1e-6, kernelCutoff = 3, voidFloor = 0.2;
+  std::string dragLaw = "gidaspow";
+  drag::Params drag;
+  double minCutFraction = 1e-3;   // smallest Shortley-Weller wall distance, in arm lengths
+};
+
+struct StepStats {
+  int momentumIterations = 0;     // summed over components and outer iterations
+  int pressureIterations = 0;     // summed over correctors
+  double continuityResidual = 0;  // max |sum_f flux + d(eps)/dt V| dt / V over cells
+  // Wall time per phase (s): momentum assembly, momentum solves, pressure assembly, pressure solves.
+  double tAssemble = 0, tMomentum = 0, tPressureBuild = 0, tPressureSolve = 0;
+};
+
+class FluidSolver {
+ public:
+  void setup(const Grid& grid, const std::vector<Sphere>& grains, const FluidParams& params);
+
+  /// Particles for the coming step: positions, velocities, radii (n each, vectors 3n) and
+  /// the drag the DEM applied to each over the window (force on the particle, may be null).
+  /// Maps the kernel, forms eps^{n+1}, the source S_dem and the implicit coefficient K.
+  void setParticles(size_t n, const double* x, const double* v, const double* r, const double* meanDrag);
+  /// One time step of dt.
+  StepStats step(double dt);
+  /// Samples at the current particles: u (3n), grad p (3n), eps (n), beta (n).
+  void sample(std::vector<double>& u, std::vector<double>& gradp, std::vector<double>& eps,
+              std::vector<double>& beta) const;
+
+  // Diagnostics.
+  double pressureDrop() const;  // area-averaged inlet pressure - outlet pressure (or G.L periodic)
+  double superficialVelocity(int d) const;  // volume average of u_d over the whole box
+  double minVoidFraction() const;
+  double courant(double dt) const;
+  /// Total force the particles exert on the fluid (= -sum of the DEM drags spread), N.
+  std::array<double, 3> sourceForce() const { return sourceTotal_; }
+  /// Part of the spread force that landed only on fixed velocities (lost to solids), N.
+  std::array<double, 3> sourceLost() const { return sourceLost_; }
+  size_t unmappedParticles() const { return unmapped_; }
+
+  // Access for tests and output.
+  const Grid& grid() const { return grid_; }
+  const Kernel& kernel() const { return kernel_; }
+  const std::vector<double>& pressure() const { return p_; }
+  const std::vector<double>& voidFraction() const { return eps_; }
+  const std::vector<double>& velocity(int d) const { return comp_[d].u; }
+  const std::vector<uint8_t>& solidCells() const { return solidCell_; }
+  /// Cell-centre velocity (average of the two faces per component).
+  std::array<double, 3> cellVelocity(size_t cell) const;
+  /// Cell-centre pressure gradient from the fluid faces around the cell.
+  std::array<double, 3> cellPressureGradient(size_t cell) const;
+  /// Face-array shape of component d.
+  std::array<int, 3> componentShape(int d) const { return {comp_[d].n[0], comp_[d].n[1], comp_[d].n[2]}; }
+  /// Position of velocity unknown (i,j,k) of component d.
+  std::array<double, 3> unknownPosition(int d, int i, int j, int k) const;
+
+  void writeState(Hdf5File& f) const;
+  void readState(Hdf5File& f);
+
+ private:
+  enum Kind : uint8_t { Free = 0, Fixed = 1, Outlet = 2 };
+  struct Cut {
+    uint32_t index;
+    uint8_t arm;  // 0..5: -x,+x,-y,+y,-z,+z
+    double theta;
+  };
+  struct Comp {
+    int n[3] = {0, 0, 0};
+    bool per[3] = {false, false, false};
+    std::vector<uint8_t> kind;
+    std::vector<double> fixed;                 // value of Fixed unknowns
+    std::vector<double> u, uOld, flux;         // velocity, previous-step velocity, eps A u
+    std::vector<double> epsF;                  // face void fraction (new), old
+    std::vector<double> epsFOld;
+    std::vector<double> src, kimp;             // spread source force (N) and K (kg/s) per unknown
+    std::vector<double> cvw[3], dPlus[3], dMinus[3];  // control-volume widths, arm lengths
+    std::vector<Cut> cuts;
+    std::vector<double> hbya, rAU;             // PISO: H/a_P and 1/a_P
+    std::vector<double> bNoP;                  // b without the pressure term
+    Stencil7 m;
+    // Static geometry per unknown (built once): control volume, face area, neighbour
+    // indices per arm (-x,+x,-y,+y,-z,+z; self when absent), area/arm-length per arm (0 when
+    // absent), the cells below/above the face along d (-1 when absent), tangential
+    // Dirichlet factor (wall/inlet faces half a cell away), index into the pressure
+    // solver's face arrays (-1 for fixed and outlet faces), and the convective stencil.
+    std::vector<double> vol, area, tanBc;
+    std::vector<int32_t> nb[6];
+    std::vector<double> gv[6];
+    std::vector<int32_t> cellLo, cellHi, pface;
+    std::vector<int32_t> cf0[6], cf1[6];
+    std::vector<uint8_t> cmode[6];
+    size_t index(int i, int j, int k) const { return (static_cast<size_t>(k) * n[1] + j) * n[0] + i; }
+    size_t size() const { return kind.size(); }
+  };
+
+  void buildComponent(int d);
+  void buildStencils(int d);
+  void computeFaceEps(const std::vector<double>& eps, int d, std::vector<double>& out) const;
+  void computeFluxes();
+  void assembleMomentum(int d, double dt);
+  void addPressureToB(int d);
+  void correctorStage(bool final, StepStats& st);
+  double faceArea(int d, int i, int j, int k) const;
+  bool insideGrain(const std::array<double, 3>& x) const;
+  void convection(int d, std::vector<double>& out) const;
+
+  Grid grid_;
+  std::vector<Sphere> grains_;
+  FluidParams prm_;
+  drag::Law law_ = nullptr;
+  Comp comp_[3];
+  std::vector<double> p_, eps_, epsOld_;
+  std::vector<uint8_t> solidCell_;
+  PressureSolver psolver_;
+  std::vector<double> pb_;
+  Kernel kernel_;
+  double dt_ = 0;
+  // Particles of the coming step.
+  std::vector<double> px_, pv_, pr_;
+  std::array<double, 3> sourceTotal_{}, sourceLost_{};
+  size_t unmapped_ = 0;
+  std::vector<double> convScratch_;
+  mutable std::vector<double> cellU_, cellG_;
+};
+
+}  // namespace cfddem::fluid

@@ -1,0 +1,330 @@
+#include "PressureSolver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cfddem::fluid {
+
+void PressureSolver::initLevel(Level& L, int nx, int ny, int nz, const bool per[3]) {
+  L.nx = nx;
+  L.ny = ny;
+  L.nz = nz;
+  for (int a = 0; a < 3; ++a) L.per[a] = per[a];
+  L.cx.assign(static_cast<size_t>(nx + 1) * ny * nz, 0.0);
+  L.cy.assign(static_cast<size_t>(nx) * (ny + 1) * nz, 0.0);
+  L.cz.assign(static_cast<size_t>(nx) * ny * (nz + 1), 0.0);
+  L.dext.assign(L.n(), 0.0);
+  auto nbr = [](int n, bool periodic, std::vector<int>& m, std::vector<int>& p) {
+    m.resize(n);
+    p.resize(n);
+    for (int i = 0; i < n; ++i) {
+      m[i] = i > 0 ? i - 1 : (periodic ? n - 1 : 0);
+      p[i] = i < n - 1 ? i + 1 : (periodic ? 0 : n - 1);
+    }
+  };
+  nbr(nx, per[0], L.im, L.ip);
+  nbr(ny, per[1], L.jm, L.jp);
+  nbr(nz, per[2], L.km, L.kp);
+  L.x.assign(L.n(), 0.0);
+  L.b.assign(L.n(), 0.0);
+  L.r.assign(L.n(), 0.0);
+}
+
+void PressureSolver::resize(int nx, int ny, int nz, bool px, bool py, bool pz) {
+  const bool per[3] = {px, py, pz};
+  levels_.assign(1, Level{});
+  initLevel(levels_[0], nx, ny, nz, per);
+  nlev_ = 0;
+  lastCx_.clear();
+}
+
+void PressureSolver::finishLevel(Level& L) {
+  periodicFaces(L);
+  computeDiagonal(L);
+}
+
+void PressureSolver::periodicFaces(Level& L) {
+  // Periodic axes: the two boundary faces are the same face.
+  if (L.per[0])
+    for (int k = 0; k < L.nz; ++k)
+      for (int j = 0; j < L.ny; ++j) L.cx[L.fx(L.nx, j, k)] = L.cx[L.fx(0, j, k)];
+  if (L.per[1])
+    for (int k = 0; k < L.nz; ++k)
+      for (int i = 0; i < L.nx; ++i) L.cy[L.fy(i, L.ny, k)] = L.cy[L.fy(i, 0, k)];
+  if (L.per[2])
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) L.cz[L.fz(i, j, L.nz)] = L.cz[L.fz(i, j, 0)];
+}
+
+void PressureSolver::computeDiagonal(Level& L) {
+  L.diag.assign(L.n(), 0.0);
+  L.invDiag.assign(L.n(), 0.0);
+  for (int k = 0; k < L.nz; ++k)
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) {
+        const size_t c = L.fz(i, j, k);
+        const double d = L.cx[L.fx(i, j, k)] + L.cx[L.fx(i + 1, j, k)] + L.cy[L.fy(i, j, k)] +
+                         L.cy[L.fy(i, j + 1, k)] + L.cz[L.fz(i, j, k)] + L.cz[L.fz(i, j, k + 1)] + L.dext[c];
+        L.diag[c] = d;
+        L.invDiag[c] = d > 0 ? 1.0 / d : 0.0;
+      }
+}
+
+void PressureSolver::coarsen(const Level& f, Level& c) {
+  const int nx = (f.nx + 1) / 2, ny = (f.ny + 1) / 2, nz = (f.nz + 1) / 2;
+  initLevel(c, nx, ny, nz, f.per);
+  for (int k = 0; k < f.nz; ++k)
+    for (int j = 0; j < f.ny; ++j)
+      for (int i = 0; i < f.nx; ++i) {
+        const int I = i / 2, J = j / 2, K = k / 2;
+        // Only the faces on the aggregate's lower side connect aggregates.
+        if (i % 2 == 0) c.cx[c.fx(I, J, K)] += 0.5 * f.cx[f.fx(i, j, k)];
+        if (j % 2 == 0) c.cy[c.fy(I, J, K)] += 0.5 * f.cy[f.fy(i, j, k)];
+        if (k % 2 == 0) c.cz[c.fz(I, J, K)] += 0.5 * f.cz[f.fz(i, j, k)];
+        c.dext[c.fz(I, J, K)] += 0.5 * f.dext[f.fz(i, j, k)];
+      }
+  // Upper boundary faces of non-periodic axes stay zero except fixed-pressure contributions
+  // already in dext; periodic wraps are copied in finishLevel.
+  finishLevel(c);
+}
+
+void PressureSolver::rebuild() {
+  // The hierarchy is a deterministic function of the level-0 conductances: when they are
+  // bit-identical to the last call (the second PISO corrector of a step, or a step without
+  // particle changes) it is reused as it stands.
+  Level& L0 = levels_[0];
+  if (nlev_ > 0 && L0.cx == lastCx_ && L0.cy == lastCy_ && L0.cz == lastCz_ && L0.dext == lastD_) {
+    periodicFaces(L0);  // the caller refilled the arrays without the wrap copies
+    return;
+  }
+  lastCx_ = L0.cx;
+  lastCy_ = L0.cy;
+  lastCz_ = L0.cz;
+  lastD_ = L0.dext;
+  finishLevel(levels_[0]);
+  double dsum = 0;
+  for (double d : levels_[0].dext) dsum += d;
+  singular_ = dsum == 0.0;
+  // Coarse levels are rebuilt in place (their storage is reused from the last rebuild).
+  size_t nl = 1;
+  while (nl < 12) {
+    const Level& f = levels_[nl - 1];
+    if (f.n() <= 64 || (f.nx <= 2 && f.ny <= 2 && f.nz <= 2)) break;
+    if (levels_.size() <= nl) levels_.emplace_back();
+    coarsen(levels_[nl - 1], levels_[nl]);
+    ++nl;
+  }
+  levels_.resize(nl);
+  nlev_ = levels_.size();
+  const size_t n = levels_[0].n();
+  for (auto* v : {&r_, &z_, &d_, &q_, &Ax_}) v->resize(n, 0.0);  // all overwritten before use
+}
+
+// Row kernels: face conductances of a row are contiguous (x faces i and i+1 in one row,
+// y and z faces in the neighbouring rows), so each cell reads its six conductances and
+// six neighbours through row pointers; only the row ends use the wrap tables.
+namespace {
+struct Row {
+  const double *cw, *cs, *cn, *cb, *ct;
+  const double *xs, *xn, *xb, *xt;
+};
+}  // namespace
+
+#define CFDDEM_PS_ROW(L, x, j, k, R)                                                                            \
+  const Row R{&L.cx[L.fx(0, j, k)], &L.cy[L.fy(0, j, k)], &L.cy[L.fy(0, j + 1, k)], &L.cz[L.fz(0, j, k)],       \
+              &L.cz[L.fz(0, j, k + 1)], &x[L.fz(0, L.jm[j], k)], &x[L.fz(0, L.jp[j], k)], &x[L.fz(0, j, L.km[k])], \
+              &x[L.fz(0, j, L.kp[k])]}
+
+void PressureSolver::residual(const Level& L, const std::vector<double>& x, const std::vector<double>& b,
+                              std::vector<double>& r) const {
+  for (int k = 0; k < L.nz; ++k)
+    for (int j = 0; j < L.ny; ++j) {
+      CFDDEM_PS_ROW(L, x, j, k, R);
+      const size_t base = L.fz(0, j, k);
+      const double* xc = &x[base];
+      const double* dg = &L.diag[base];
+      const double* bb = &b[base];
+      double* rr = &r[base];
+      auto cell = [&](int i, int iw, int ie) {
+        rr[i] = bb[i] - (dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] - R.cn[i] * R.xn[i] -
+                         R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i]);
+      };
+      const int n = L.nx;
+      if (n == 1) {
+        cell(0, 0, 0);
+        continue;
+      }
+      cell(0, L.im[0], 1);
+      for (int i = 1; i < n - 1; ++i) cell(i, i - 1, i + 1);
+      cell(n - 1, n - 2, L.ip[n - 1]);
+    }
+}
+
+void PressureSolver::apply(const std::vector<double>& x, std::vector<double>& y) const {
+  const Level& L = levels_[0];
+  zero_.resize(L.n(), 0.0);
+  residual(L, x, zero_, y);
+  for (auto& v : y) v = -v;
+}
+
+void PressureSolver::smooth(Level& L, bool forward) const {
+  // One lexicographic Gauss-Seidel sweep (forward or backward). Per row, everything but the
+  // in-row predecessor is summed first (vectorisable), leaving the short recurrence
+  // x_i = (t_i + c x_{i-1}) / d_i; the arithmetic is the same as the textbook sweep.
+  std::vector<double>& x = L.x;
+  row_.resize(static_cast<size_t>(L.nx));
+  double* t = row_.data();
+  auto row = [&](int j, int k) {
+    CFDDEM_PS_ROW(L, x, j, k, R);
+    const size_t base = L.fz(0, j, k);
+    double* xc = &x[base];
+    const double* inv = &L.invDiag[base];
+    const double* bb = &L.b[base];
+    const int n = L.nx;
+    if (n == 1) {
+      xc[0] = (bb[0] + R.cs[0] * R.xs[0] + R.cn[0] * R.xn[0] + R.cb[0] * R.xb[0] + R.ct[0] * R.xt[0] +
+               R.cw[0] * xc[0] + R.cw[1] * xc[0]) *
+              inv[0];
+      return;
+    }
+    for (int i = 0; i < n; ++i)
+      t[i] = bb[i] + R.cs[i] * R.xs[i] + R.cn[i] * R.xn[i] + R.cb[i] * R.xb[i] + R.ct[i] * R.xt[i];
+    if (forward) {
+      // i = 0 sees its west neighbour before the sweep (wrap or none).
+      xc[0] = (t[0] + R.cw[0] * xc[L.im[0]] + R.cw[1] * xc[1]) * inv[0];
+      for (int i = 1; i < n - 1; ++i) xc[i] = (t[i] + R.cw[i + 1] * xc[i + 1] + R.cw[i] * xc[i - 1]) * inv[i];
+      xc[n - 1] = (t[n - 1] + R.cw[n - 1] * xc[n - 2] + R.cw[n] * xc[L.ip[n - 1]]) * inv[n - 1];
+    } else {
+      xc[n - 1] = (t[n - 1] + R.cw[n] * xc[L.ip[n - 1]] + R.cw[n - 1] * xc[n - 2]) * inv[n - 1];
+      for (int i = n - 2; i >= 1; --i) xc[i] = (t[i] + R.cw[i] * xc[i - 1] + R.cw[i + 1] * xc[i + 1]) * inv[i];
+      xc[0] = (t[0] + R.cw[1] * xc[1] + R.cw[0] * xc[L.im[0]]) * inv[0];
+    }
+  };
+  if (forward) {
+    for (int k = 0; k < L.nz; ++k)
+      for (int j = 0; j < L.ny; ++j) row(j, k);
+  } else {
+    for (int k = L.nz - 1; k >= 0; --k)
+      for (int j = L.ny - 1; j >= 0; --j) row(j, k);
+  }
+}
+#undef CFDDEM_PS_ROW
+
+void PressureSolver::vcycle(size_t l) {
+  Level& L = levels_[l];
+  std::fill(L.x.begin(), L.x.end(), 0.0);
+  if (l + 1 == nlev_) {
+    for (int s = 0; s < 20; ++s) {
+      smooth(L, true);
+      smooth(L, false);
+    }
+    return;
+  }
+  smooth(L, true);
+  residual(L, L.x, L.b, L.r);
+  Level& C = levels_[l + 1];
+  std::fill(C.b.begin(), C.b.end(), 0.0);
+  for (int k = 0; k < L.nz; ++k)
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) C.b[C.fz(i / 2, j / 2, k / 2)] += L.r[L.fz(i, j, k)];
+  vcycle(l + 1);
+  for (int k = 0; k < L.nz; ++k)
+    for (int j = 0; j < L.ny; ++j)
+      for (int i = 0; i < L.nx; ++i) L.x[L.fz(i, j, k)] += C.x[C.fz(i / 2, j / 2, k / 2)];
+  smooth(L, false);
+}
+
+double PressureSolver::normFactor(const std::vector<double>& x, const std::vector<double>& b,
+                                  const std::vector<double>& Ax) const {
+  const Level& L = levels_[0];
+  double mean = 0;
+  size_t count = 0;
+  for (size_t c = 0; c < L.n(); ++c)
+    if (L.diag[c] > 0) {
+      mean += x[c];
+      ++count;
+    }
+  mean = count ? mean / static_cast<double>(count) : 0.0;
+  double s = 0;
+  for (size_t c = 0; c < L.n(); ++c) {
+    const double axbar = mean * L.dext[c];  // A applied to a constant field
+    s += std::fabs(Ax[c] - axbar) + std::fabs(b[c] - axbar);
+  }
+  return s + 1e-300;
+}
+
+void PressureSolver::removeMean(std::vector<double>& v) const {
+  const Level& L = levels_[0];
+  double mean = 0;
+  size_t count = 0;
+  for (size_t c = 0; c < L.n(); ++c)
+    if (L.diag[c] > 0) {
+      mean += v[c];
+      ++count;
+    }
+  if (!count) return;
+  mean /= static_cast<double>(count);
+  for (size_t c = 0; c < L.n(); ++c)
+    if (L.diag[c] > 0) v[c] -= mean;
+}
+
+LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<double>& b, double tol, double relTol,
+                                  int maxIterations) {
+  Level& L0 = levels_[0];
+  const size_t n = L0.n();
+  LinearStats st;
+  for (size_t c = 0; c < n; ++c)
+    if (L0.diag[c] == 0) p[c] = 0.0;
+  // r = b - A p
+  residual(L0, p, b, r_);
+  for (size_t c = 0; c < n; ++c) {
+    if (L0.diag[c] == 0) r_[c] = 0.0;
+    Ax_[c] = b[c] - r_[c];
+  }
+  if (singular_) removeMean(r_);
+  double nf = normFactor(p, b, Ax_);
+  auto resNorm = [&]() {
+    double s = 0;
+    for (size_t c = 0; c < n; ++c) s += std::fabs(r_[c]);
+    return s / nf;
+  };
+  st.initialResidual = resNorm();
+  st.finalResidual = st.initialResidual;
+  const double target = std::max(tol, relTol * st.initialResidual);
+  if (st.initialResidual <= target) return st;
+  double rz = 0;
+  for (int it = 0; it < maxIterations; ++it) {
+    // z = M^-1 r (one V-cycle)
+    L0.b = r_;
+    vcycle(0);
+    z_ = L0.x;
+    if (singular_) removeMean(z_);
+    double rzNew = 0;
+    for (size_t c = 0; c < n; ++c) rzNew += r_[c] * z_[c];
+    if (it == 0) {
+      d_ = z_;
+    } else {
+      const double beta = rzNew / rz;
+      for (size_t c = 0; c < n; ++c) d_[c] = z_[c] + beta * d_[c];
+    }
+    rz = rzNew;
+    apply(d_, q_);
+    double dq = 0;
+    for (size_t c = 0; c < n; ++c) dq += d_[c] * q_[c];
+    if (!(dq > 0)) break;
+    const double alpha = rz / dq;
+    for (size_t c = 0; c < n; ++c) {
+      p[c] += alpha * d_[c];
+      r_[c] -= alpha * q_[c];
+      Ax_[c] += alpha * q_[c];
+    }
+    if (singular_) removeMean(r_);
+    st.iterations = it + 1;
+    st.finalResidual = resNorm();
+    if (st.finalResidual <= target) break;
+  }
+  if (singular_) removeMean(p);
+  return st;
+}
+
+}  // namespace cfddem::fluid

@@ -1,0 +1,71 @@
+#pragma once
+// Pressure equation sum_f C_f (p_c - p_nb) + D_c p_c = b_c on a structured grid (C_f the
+// face conductances, D_c the conductance to fixed-pressure boundaries), solved by conjugate
+// gradients preconditioned with one geometric multigrid V-cycle: 2x2x2 aggregation,
+// coarse conductances summed over the aggregate face and halved (two cells in series),
+// symmetric Gauss-Seidel smoothing, so the preconditioner is symmetric positive definite.
+// Warm-started from the previous solution by the caller.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace cfddem::fluid {
+
+struct LinearStats {
+  int iterations = 0;
+  double initialResidual = 0;
+  double finalResidual = 0;
+};
+
+/// Residual normalised as OpenFOAM does (sum |b - Ax| over sum |Ax - A xbar| + |b - A xbar|),
+/// so tolerances mean the same in both codes.
+class PressureSolver {
+ public:
+  /// Grid dimensions and periodic flags; conductance arrays are then filled by the caller
+  /// through cx(), cy(), cz() (face arrays, x faces: (nx+1) per row) and dirichlet().
+  void resize(int nx, int ny, int nz, bool px, bool py, bool pz);
+  std::vector<double>& cx() { return levels_[0].cx; }
+  std::vector<double>& cy() { return levels_[0].cy; }
+  std::vector<double>& cz() { return levels_[0].cz; }
+  std::vector<double>& dirichlet() { return levels_[0].dext; }
+  /// Builds the hierarchy from the level-0 conductances (call after changing them).
+  void rebuild();
+  /// Solves A p = b to the tolerance max(tol, relTol * initial residual).
+  LinearStats solve(std::vector<double>& p, const std::vector<double>& b, double tol, double relTol, int maxIterations);
+  /// y = A x on level 0.
+  void apply(const std::vector<double>& x, std::vector<double>& y) const;
+  bool singular() const { return singular_; }
+  size_t levels() const { return nlev_; }
+
+ private:
+  struct Level {
+    int nx = 0, ny = 0, nz = 0;
+    bool per[3] = {false, false, false};
+    std::vector<double> cx, cy, cz, dext, diag, invDiag;
+    std::vector<int> im, ip, jm, jp, km, kp;  // neighbour indices along each axis
+    std::vector<double> x, b, r;
+    size_t n() const { return static_cast<size_t>(nx) * ny * nz; }
+    size_t fx(int i, int j, int k) const { return (static_cast<size_t>(k) * ny + j) * (nx + 1) + i; }
+    size_t fy(int i, int j, int k) const { return (static_cast<size_t>(k) * (ny + 1) + j) * nx + i; }
+    size_t fz(int i, int j, int k) const { return (static_cast<size_t>(k) * ny + j) * nx + i; }
+  };
+  void initLevel(Level& L, int nx, int ny, int nz, const bool per[3]);
+  void finishLevel(Level& L);
+  void periodicFaces(Level& L);
+  void computeDiagonal(Level& L);
+  void coarsen(const Level& f, Level& c);
+  void residual(const Level& L, const std::vector<double>& x, const std::vector<double>& b, std::vector<double>& r) const;
+  void smooth(Level& L, bool forward) const;
+  void vcycle(size_t l);
+  double normFactor(const std::vector<double>& x, const std::vector<double>& b, const std::vector<double>& Ax) const;
+  void removeMean(std::vector<double>& v) const;
+
+  std::vector<Level> levels_;
+  size_t nlev_ = 0;
+  bool singular_ = false;
+  std::vector<double> r_, z_, d_, q_, Ax_;
+  mutable std::vector<double> zero_, row_;
+  std::vector<double> lastCx_, lastCy_, lastCz_, lastD_;
+};
+
+}  // namespace cfddem::fluid

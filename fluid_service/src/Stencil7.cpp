@@ -1,0 +1,196 @@
+#include "Stencil7.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cfddem::fluid {
+
+namespace {
+void wrap(int n, bool periodic, std::vector<int>& m, std::vector<int>& p) {
+  m.resize(n);
+  p.resize(n);
+  for (int i = 0; i < n; ++i) {
+    m[i] = i > 0 ? i - 1 : (periodic ? n - 1 : 0);
+    p[i] = i < n - 1 ? i + 1 : (periodic ? 0 : n - 1);
+  }
+}
+}  // namespace
+
+void Stencil7::resize(int nx, int ny, int nz, bool px, bool py, bool pz) {
+  nx_ = nx;
+  ny_ = ny;
+  nz_ = nz;
+  const size_t n = static_cast<size_t>(nx) * ny * nz;
+  for (auto* v : {&aP, &aW, &aE, &aS, &aN, &aB, &aT, &b}) v->assign(n, 0.0);
+  for (auto* v : {&r_, &r0_, &p_, &v_, &s_, &t_, &y_, &z_, &ax_}) v->assign(n, 0.0);
+  wrap(nx, px, im_, ip_);
+  wrap(ny, py, jm_, jp_);
+  wrap(nz, pz, km_, kp_);
+}
+
+double Stencil7::neighbourSum(const std::vector<double>& x, int i, int j, int k) const {
+  const size_t c = index(i, j, k);
+  return aW[c] * x[index(im_[i], j, k)] + aE[c] * x[index(ip_[i], j, k)] + aS[c] * x[index(i, jm_[j], k)] +
+         aN[c] * x[index(i, jp_[j], k)] + aB[c] * x[index(i, j, km_[k])] + aT[c] * x[index(i, j, kp_[k])];
+}
+
+void Stencil7::apply(const std::vector<double>& x, std::vector<double>& y) const {
+  for (int k = 0; k < nz_; ++k)
+    for (int j = 0; j < ny_; ++j) {
+      const size_t row = index(0, j, k);
+      const double* xs = &x[index(0, jm_[j], k)];
+      const double* xn = &x[index(0, jp_[j], k)];
+      const double* xb = &x[index(0, j, km_[k])];
+      const double* xt = &x[index(0, j, kp_[k])];
+      const double* xc = &x[row];
+      const double *P = &aP[row], *W = &aW[row], *E = &aE[row], *S = &aS[row], *N = &aN[row], *B = &aB[row],
+                   *T = &aT[row];
+      double* yr = &y[row];
+      auto cell = [&](int i, int iw, int ie) {
+        yr[i] = P[i] * xc[i] - W[i] * xc[iw] - E[i] * xc[ie] - S[i] * xs[i] - N[i] * xn[i] - B[i] * xb[i] - T[i] * xt[i];
+      };
+      if (nx_ == 1) {
+        cell(0, 0, 0);
+        continue;
+      }
+      cell(0, im_[0], 1);
+      for (int i = 1; i < nx_ - 1; ++i) cell(i, i - 1, i + 1);
+      cell(nx_ - 1, nx_ - 2, ip_[nx_ - 1]);
+    }
+}
+
+double Stencil7::residualNorm(const std::vector<double>& x) {
+  apply(x, ax_);
+  double s = 0;
+  for (size_t c = 0; c < x.size(); ++c) {
+    r_[c] = b[c] - ax_[c];
+    s += std::fabs(r_[c]);
+  }
+  return s;
+}
+
+void Stencil7::sweep(std::vector<double>& x, bool forward) const {
+  // Lexicographic Gauss-Seidel; per row the terms that do not depend on the in-row
+  // predecessor are summed first (vectorisable), leaving a one-term recurrence.
+  row_.resize(static_cast<size_t>(nx_));
+  double* t = row_.data();
+  auto row = [&](int j, int k) {
+    const size_t base = index(0, j, k);
+    const double* xs = &x[index(0, jm_[j], k)];
+    const double* xn = &x[index(0, jp_[j], k)];
+    const double* xb = &x[index(0, j, km_[k])];
+    const double* xt = &x[index(0, j, kp_[k])];
+    double* xc = &x[base];
+    const double *P = &aP[base], *W = &aW[base], *E = &aE[base], *S = &aS[base], *N = &aN[base], *B = &aB[base],
+                 *T = &aT[base], *bb = &b[base];
+    const int n = nx_;
+    for (int i = 0; i < n; ++i) t[i] = bb[i] + S[i] * xs[i] + N[i] * xn[i] + B[i] * xb[i] + T[i] * xt[i];
+    if (n == 1) {
+      xc[0] = (t[0] + W[0] * xc[0] + E[0] * xc[0]) / P[0];
+      return;
+    }
+    if (forward) {
+      xc[0] = (t[0] + W[0] * xc[im_[0]] + E[0] * xc[1]) / P[0];
+      for (int i = 1; i < n - 1; ++i) xc[i] = (t[i] + E[i] * xc[i + 1] + W[i] * xc[i - 1]) / P[i];
+      xc[n - 1] = (t[n - 1] + W[n - 1] * xc[n - 2] + E[n - 1] * xc[ip_[n - 1]]) / P[n - 1];
+    } else {
+      xc[n - 1] = (t[n - 1] + E[n - 1] * xc[ip_[n - 1]] + W[n - 1] * xc[n - 2]) / P[n - 1];
+      for (int i = n - 2; i >= 1; --i) xc[i] = (t[i] + W[i] * xc[i - 1] + E[i] * xc[i + 1]) / P[i];
+      xc[0] = (t[0] + E[0] * xc[1] + W[0] * xc[im_[0]]) / P[0];
+    }
+  };
+  if (forward) {
+    for (int k = 0; k < nz_; ++k)
+      for (int j = 0; j < ny_; ++j) row(j, k);
+  } else {
+    for (int k = nz_ - 1; k >= 0; --k)
+      for (int j = ny_ - 1; j >= 0; --j) row(j, k);
+  }
+}
+
+double Stencil7::normFactor(const std::vector<double>& x) const {
+  // OpenFOAM's normalisation: sum |A x - A xbar| + |b - A xbar|, xbar the mean of x.
+  double mean = 0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(std::max<size_t>(1, x.size()));
+  double s = 0;
+  for (size_t c = 0; c < x.size(); ++c) {
+    const double axbar = (aP[c] - aW[c] - aE[c] - aS[c] - aN[c] - aB[c] - aT[c]) * mean;
+    s += std::fabs(ax_[c] - axbar) + std::fabs(b[c] - axbar);
+  }
+  return s + 1e-300;
+}
+
+LinearStats Stencil7::solve(std::vector<double>& x, double tol, double relTol, int maxIterations) {
+  LinearStats st;
+  const double r0 = residualNorm(x);
+  const double nf = normFactor(x);
+  st.initialResidual = r0 / nf;
+  st.finalResidual = st.initialResidual;
+  const double target = std::max(tol, relTol * st.initialResidual);
+  if (st.initialResidual <= target) return st;
+  double previous = st.initialResidual;
+  for (int it = 0; it < maxIterations; ++it) {
+    sweep(x, true);
+    sweep(x, false);
+    st.iterations = it + 1;
+    st.finalResidual = residualNorm(x) / nf;
+    if (st.finalResidual <= target) return st;
+    // Slow contraction: the system is diffusion-dominated; Krylov does far better.
+    if (it >= 1 && st.finalResidual > 0.3 * previous) return bicgstab(x, target, nf, maxIterations - it - 1, st);
+    previous = st.finalResidual;
+  }
+  return st;
+}
+
+LinearStats Stencil7::bicgstab(std::vector<double>& x, double target, double nf, int maxIterations, LinearStats st) {
+  const size_t n = x.size();
+  auto dot = [](const std::vector<double>& a, const std::vector<double>& y) {
+    double s = 0;
+    for (size_t c = 0; c < a.size(); ++c) s += a[c] * y[c];
+    return s;
+  };
+  auto norm1 = [&](const std::vector<double>& r) {
+    double s = 0;
+    for (double v : r) s += std::fabs(v);
+    return s / nf;
+  };
+  // r_ holds b - A x on entry.
+  r0_ = r_;
+  double rho = 1, alpha = 1, omega = 1;
+  std::fill(v_.begin(), v_.end(), 0.0);
+  std::fill(p_.begin(), p_.end(), 0.0);
+  for (int it = 0; it < maxIterations; ++it) {
+    const double rhoNew = dot(r0_, r_);
+    if (rhoNew == 0.0) break;
+    const double beta = (rhoNew / rho) * (alpha / omega);
+    rho = rhoNew;
+    for (size_t c = 0; c < n; ++c) p_[c] = r_[c] + beta * (p_[c] - omega * v_[c]);
+    for (size_t c = 0; c < n; ++c) y_[c] = p_[c] / aP[c];
+    apply(y_, v_);
+    const double r0v = dot(r0_, v_);
+    if (r0v == 0.0) break;
+    alpha = rho / r0v;
+    for (size_t c = 0; c < n; ++c) s_[c] = r_[c] - alpha * v_[c];
+    st.iterations += 1;
+    if (norm1(s_) <= target) {
+      for (size_t c = 0; c < n; ++c) x[c] += alpha * y_[c];
+      r_ = s_;
+      st.finalResidual = norm1(r_);
+      return st;
+    }
+    for (size_t c = 0; c < n; ++c) z_[c] = s_[c] / aP[c];
+    apply(z_, t_);
+    const double tt = dot(t_, t_);
+    omega = tt > 0 ? dot(t_, s_) / tt : 0.0;
+    for (size_t c = 0; c < n; ++c) {
+      x[c] += alpha * y_[c] + omega * z_[c];
+      r_[c] = s_[c] - omega * t_[c];
+    }
+    st.finalResidual = norm1(r_);
+    if (st.finalResidual <= target || omega == 0.0) break;
+  }
+  return st;
+}
+
+}  // namespace cfddem::fluid

@@ -1,0 +1,46 @@
+#pragma once
+// A 7-point linear system on a structured block, a_P x_P = sum_nb a_nb x_nb + b, as the
+// momentum equations of the staggered grid produce it (diagonally dominant, not
+// symmetric where immersed-boundary cuts shorten a stencil arm). Periodic axes wrap; on
+// other axes the missing arm has a zero coefficient. Solved by symmetric Gauss-Seidel
+// sweeps (as OpenFOAM's smoothSolver with symGaussSeidel does for U), switching to
+// Jacobi-preconditioned BiCGStab when the sweeps contract slowly (viscous-dominated
+// steps, e.g. the printed 1.467 Pa s viscosity or the steady Stokes tests).
+#include <cstddef>
+#include <vector>
+
+#include "PressureSolver.hpp"
+
+namespace cfddem::fluid {
+
+class Stencil7 {
+ public:
+  void resize(int nx, int ny, int nz, bool px, bool py, bool pz);
+  size_t size() const { return aP.size(); }
+  size_t index(int i, int j, int k) const { return (static_cast<size_t>(k) * ny_ + j) * nx_ + i; }
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  int nz() const { return nz_; }
+
+  /// Coefficients: W/E along x, S/N along y, B/T along z (minus/plus neighbours).
+  std::vector<double> aP, aW, aE, aS, aN, aB, aT, b;
+
+  /// sum_nb a_nb x_nb at cell c.
+  double neighbourSum(const std::vector<double>& x, int i, int j, int k) const;
+  /// Solves to a normalised residual below max(tol, relTol * initial); x is the warm start.
+  LinearStats solve(std::vector<double>& x, double tol, double relTol, int maxIterations);
+
+ private:
+  void apply(const std::vector<double>& x, std::vector<double>& y) const;
+  void sweep(std::vector<double>& x, bool forward) const;
+  double residualNorm(const std::vector<double>& x);  // r_ = b - A x, ax_ = A x; returns sum |r|
+  double normFactor(const std::vector<double>& x) const;
+  LinearStats bicgstab(std::vector<double>& x, double target, double nf, int maxIterations, LinearStats st);
+
+  int nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<int> im_, ip_, jm_, jp_, km_, kp_;
+  std::vector<double> r_, r0_, p_, v_, s_, t_, y_, z_, ax_;
+  mutable std::vector<double> row_;
+};
+
+}  // namespace cfddem::fluid

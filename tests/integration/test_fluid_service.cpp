@@ -1,0 +1,92 @@
+// fluid_service as a separate process through the protocol against mock_dem: a run
+// completes with particles coupled to the flow, diagnostics and field snapshots are written,
+// a restart from a checkpoint ends bit-identical to the straight run, and bad input is
+// answered with an error naming what is wrong.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "FluidService.hpp"
+#include "RunConfig.hpp"
+#include "TestSupport.hpp"
+#include "XdmfCheck.hpp"
+#include "cfddem/common/Sha256.hpp"
+
+using namespace cfddem;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+std::string caseFile() { return test::sourceDir() + "/tests/integration/cases/fluid_with_mock_dem.yaml"; }
+
+test::ProcessResult run(const std::string& out, std::vector<std::string> extra = {}) {
+  std::vector<std::string> argv{test::bin("orchestrator"), "run", caseFile(), "--out", out, "--quiet"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return test::runProcess(argv, 240s);
+}
+}  // namespace
+
+TEST(FluidService, RunsAgainstTheMockDemAndRestartsBitIdentically) {
+  test::TempDir dir("fluid-service");
+  const std::string a = dir / "straight";
+  auto r = run(a);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const auto s = nlohmann::json::parse(test::slurp(a + "/summary.json"));
+  const auto& d = s["final_diagnostics"];
+  EXPECT_EQ(d["dem/generated"].get<double>(), 40.0);
+  const double dp = d["fluid/pressure_drop"].get<double>();
+  // Clean-bed pressure drop of this geometry on the 12 x 12 x 36 grid is a few hundred Pa
+  // (939.9 Pa on the benchmark's 29 x 29 x 86 grid); particles add a little.
+  EXPECT_GT(dp, 100.0);
+  EXPECT_LT(dp, 3000.0);
+  EXPECT_LT(d["fluid/continuity_residual"].get<double>(), 1e-6);
+  EXPECT_GT(d["fluid/particles"].get<double>(), 0.0);
+  EXPECT_LT(d["fluid/min_void_fraction"].get<double>(), 1.0);  // particles are in the fluid
+  EXPECT_GT(d["fluid/min_void_fraction"].get<double>(), 0.2);
+  const double impulse = d["fluid/momentum_exchanged_z"].get<double>();
+  EXPECT_TRUE(std::isfinite(impulse) && impulse != 0.0) << impulse;  // two-way coupling happened
+  int items = 0;
+  auto problems = test::checkXdmf(a + "/snapshots/fluid.xdmf", &items);
+  EXPECT_TRUE(problems.empty()) << (problems.empty() ? "" : problems.front());
+  EXPECT_GT(items, 0);
+
+  const std::string b = dir / "restarted";
+  auto r2 = run(b, {"--restart", a + "/checkpoints/200"});
+  ASSERT_EQ(r2.exitCode, 0) << r2.output;
+  std::string report;
+  EXPECT_TRUE(test::h5Identical(a + "/final/fluid.h5", b + "/final/fluid.h5", &report)) << report;
+  EXPECT_EQ(sha256File(a + "/final/fluid.h5"), sha256File(b + "/final/fluid.h5"));
+}
+
+TEST(FluidService, MalformedParticleArraysAreAnsweredWithAnError) {
+  const auto rc = orch::loadRunConfig(caseFile()).fluidConfigure;
+  fluid::FluidService svc;
+  protocol::pb::ConfigureDone done;
+  svc.configure(rc, done);
+  protocol::pb::Advance a;
+  a.set_window(0);
+  a.set_dt(rc.dt_fluid());
+  a.set_substeps(rc.substeps());
+  auto* p = a.mutable_particles();
+  p->add_id(1);
+  p->add_position(1e-6);  // one coordinate instead of three
+  p->add_radius(0.5e-6);
+  protocol::pb::AdvanceDone out;
+  try {
+    svc.advance(a, out);
+    FAIL() << "accepted a particle with one coordinate";
+  } catch (const protocol::ServiceError& e) {
+    EXPECT_EQ(e.code(), protocol::pb::ERROR_CODE_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(e.what()).find("1 ids but 1 positions"), std::string::npos) << e.what();
+  }
+  // Nothing was lost: the next, well-formed window is accepted.
+  protocol::pb::Advance ok;
+  ok.set_window(0);
+  ok.set_dt(rc.dt_fluid());
+  ok.set_substeps(rc.substeps());
+  EXPECT_NO_THROW(svc.advance(ok, out));
+  a.set_window(5);
+  EXPECT_THROW(svc.advance(a, out), protocol::ServiceError);  // out of order
+}

@@ -1,0 +1,346 @@
+// Fluid verification (label physics), each against a stated analytic or published value.
+// The solver is driven in-process through fluid_core.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "FluidSolver.hpp"
+#include "cfddem/common/Hdf5File.hpp"
+
+using namespace cfddem;
+using namespace cfddem::fluid;
+
+namespace {
+
+Grid makeGrid(const std::array<double, 3>& L, const std::array<int, 3>& n, const std::array<Face, 6>& faces,
+              const std::array<double, 3>& stretch = {1, 1, 1}) {
+  Grid g;
+  for (int f = 0; f < 6; ++f) g.face[f] = faces[f];
+  for (int a = 0; a < 3; ++a) g.ax[a] = makeAxis(0.0, L[a], n[a], stretch[a], "centre", faces[2 * a] == Face::Periodic);
+  return g;
+}
+
+/// Runs steps of dt until the relative change of the superficial velocity along d per step
+/// falls below tol; returns the number of steps.
+int runToSteady(FluidSolver& s, double dt, int d, double tol, int maxSteps) {
+  double prev = s.superficialVelocity(d);
+  for (int n = 1; n <= maxSteps; ++n) {
+    s.step(dt);
+    const double u = s.superficialVelocity(d);
+    if (std::fabs(u - prev) <= tol * std::fabs(u)) return n;
+    prev = u;
+  }
+  return maxSteps;
+}
+
+// Plane Poiseuille flow between no-slip walls at y = 0 and y = H, driven by a mean pressure
+// gradient G along z (periodic x, z): w(y) = G / (2 mu) y (H - y) (exact solution of the
+// steady Navier-Stokes equations). Returns the largest error relative to the centre speed.
+double poiseuilleError(int ny, double stretch) {
+  const double H = 1.0, G = 1.0, mu = 1.0;
+  Grid g = makeGrid({0.25, H, 0.25}, {2, ny, 2},
+                    {Face::Periodic, Face::Periodic, Face::Wall, Face::Wall, Face::Periodic, Face::Periodic},
+                    {1, stretch, 1});
+  FluidParams p;
+  p.rho = 1.0;
+  p.mu = mu;
+  p.meanPressureGradient = {0, 0, -G};
+  p.momentumTolerance = 1e-13;
+  p.pressureTolerance = 1e-13;
+  p.maxIterations = 2000;
+  FluidSolver s;
+  s.setup(g, {}, p);
+  runToSteady(s, 0.05, 2, 1e-13, 20000);
+  const double wmax = G * H * H / (8 * mu);
+  double err = 0;
+  const auto shape = s.componentShape(2);
+  for (int j = 0; j < shape[1]; ++j) {
+    const double y = g.ax[1].centre[j];
+    const double exact = G / (2 * mu) * y * (H - y);
+    const double w = s.velocity(2)[(static_cast<size_t>(0) * shape[1] + j) * shape[0]];
+    err = std::max(err, std::fabs(w - exact) / wmax);
+  }
+  return err;
+}
+
+}  // namespace
+
+TEST(FluidPhysics, PlanePoiseuilleWithinOnePercentAndSecondOrder) {
+  const double e8 = poiseuilleError(8, 1.0), e16 = poiseuilleError(16, 1.0), e32 = poiseuilleError(32, 1.0);
+  std::printf("Poiseuille max error / w_max: ny=8 %.3e  ny=16 %.3e  ny=32 %.3e  orders %.2f %.2f\n", e8, e16, e32,
+              std::log2(e8 / e16), std::log2(e16 / e32));
+  EXPECT_LT(e16, 0.01);
+  EXPECT_LT(e32, 0.01);
+  EXPECT_GT(std::log2(e8 / e16), 1.8);
+  EXPECT_GT(std::log2(e16 / e32), 1.8);
+  // A stretched grid (cells refined at the centre, ratio 3) converges as well.
+  const double s16 = poiseuilleError(16, 3.0), s32 = poiseuilleError(32, 3.0);
+  std::printf("Poiseuille stretched (ratio 3): ny=16 %.3e  ny=32 %.3e  order %.2f\n", s16, s32, std::log2(s16 / s32));
+  EXPECT_LT(s32, 0.01);
+  EXPECT_GT(std::log2(s16 / s32), 1.5);
+}
+
+namespace {
+// Stokes flow through a simple cubic array of spheres (periodic unit cell with one sphere
+// at its centre), driven by a mean pressure gradient G. At steady state the total force per
+// sphere, including the mean pressure-gradient part, is F = G L^3; U is the superficial
+// velocity. K = F / (6 pi mu a U).
+double cubicArrayK(double solidFraction, int n) {
+  const double L = 1.0, mu = 1.0, G = 1.0;
+  const double a = std::cbrt(3.0 * solidFraction / (4.0 * M_PI)) * L;
+  Grid g = makeGrid({L, L, L}, {n, n, n},
+                    {Face::Periodic, Face::Periodic, Face::Periodic, Face::Periodic, Face::Periodic, Face::Periodic});
+  FluidParams p;
+  p.rho = 1.0;  // U ~ 0.02: Re = rho U a / mu < 0.01, inertia changes K by < 1e-4
+  p.mu = mu;
+  p.meanPressureGradient = {0, 0, -G};
+  p.momentumTolerance = 1e-10;
+  p.pressureTolerance = 1e-10;
+  p.pressureRelTolerance = 0;
+  p.maxIterations = 3000;
+  FluidSolver s;
+  s.setup(g, {Sphere{{0.5 * L, 0.5 * L, 0.5 * L}, a}}, p);
+  // The steady state does not depend on dt (checked: dt = h^2, 10 h^2, 100 h^2 give the same
+  // K to 6 digits); 10 h^2 reaches it in the fewest steps.
+  const double h = L / n;
+  runToSteady(s, 10 * h * h * p.rho / mu, 2, 1e-9, 5000);
+  const double U = s.superficialVelocity(2);
+  return G * L * L * L / (6 * M_PI * mu * a * U);
+}
+}  // namespace
+
+TEST(FluidPhysics, StokesFlowThroughSimpleCubicArrayMatchesZickHomsy) {
+  // Zick & Homsy (1982), J. Fluid Mech. 115, 13-26, table 2 (simple cubic).
+  const double phi[3] = {0.027, 0.064, 0.125};
+  const double ref[3] = {2.008, 2.810, 4.292};
+  const int res[3] = {16, 24, 32};
+  for (int c = 0; c < 3; ++c) {
+    double K[3], err[3];
+    for (int r = 0; r < 3; ++r) {
+      K[r] = cubicArrayK(phi[c], res[r]);
+      err[r] = std::fabs(K[r] / ref[c] - 1.0);
+    }
+    std::printf("phi %.3f: K(16^3) %.4f  K(24^3) %.4f  K(32^3) %.4f  (Zick-Homsy %.3f; errors %.2f%% %.2f%% %.2f%%)\n",
+                phi[c], K[0], K[1], K[2], ref[c], 100 * err[0], 100 * err[1], 100 * err[2]);
+    EXPECT_LT(err[2], 0.05) << "phi " << phi[c];
+    EXPECT_LT(err[2], err[0]) << "no convergence with refinement at phi " << phi[c];
+  }
+}
+
+namespace {
+// The study's box (20 x 20 x 60 um, symmetry sides, inlet/outlet along z) with its grain.
+FluidSolver studyBox(int nx, int ny, int nz, double sigma, const std::string& law = "gidaspow", double inlet = 0.5) {
+  Grid g = makeGrid({20e-6, 20e-6, 60e-6}, {nx, ny, nz},
+                    {Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Inlet, Face::Outlet});
+  FluidParams p;
+  p.rho = 1004;
+  p.mu = 1.467e-3;
+  p.inletVelocity = inlet;
+  p.initialVelocity = inlet;
+  p.kernelSigma = sigma;
+  p.kernelCutoff = 3;
+  p.voidFloor = 0.2;
+  p.dragLaw = law;
+  p.drag.rho = p.rho;
+  p.drag.mu = p.mu;
+  p.drag.d = 1e-6;
+  FluidSolver s;
+  s.setup(g, {Sphere{{10e-6, 10e-6, 30e-6}, 5e-6}}, p);
+  return s;
+}
+
+double relDiff(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
+}  // namespace
+
+// Kernel weights sum to one over fluid cells, so the spread volume and the spread force
+// equal the particle's to round-off, also next to symmetry planes, in corners, at the inlet
+// and touching the grain (spec/physics.md 4).
+TEST(FluidPhysics, KernelConservesVolumeAndForceNextToWallsAndGrains) {
+  FluidSolver s = studyBox(40, 40, 120, 1e-6);
+  const double r = 0.5e-6, vp = 4.0 / 3.0 * M_PI * r * r * r;
+  const std::vector<std::array<double, 3>> where = {
+      {10e-6, 10e-6, 10e-6},       // free
+      {0.3e-6, 10e-6, 10e-6},      // on a symmetry plane
+      {0.2e-6, 19.8e-6, 12e-6},    // in a corner of two symmetry planes
+      {10e-6, 10e-6, 0.6e-6},      // at the inlet
+      {10e-6, 10e-6, 59.5e-6},     // at the outlet
+      {15.55e-6, 10e-6, 30e-6},    // touching the grain
+      {10e-6, 10e-6, 24.45e-6},    // touching the grain upstream
+      {13.9e-6, 13.9e-6, 30e-6},   // grain, off-axis
+  };
+  const Grid& g = s.grid();
+  for (const auto& x : where) {
+    const double v[3] = {0, 0, 0}, F[3] = {1.5e-9, -2.5e-9, 4.0e-9};
+    s.setParticles(1, x.data(), v, &r, F);
+    double wsum = 0;
+    s.kernel().forEach(0, [&](size_t cell, double w) {
+      wsum += w;
+      EXPECT_FALSE(s.solidCells()[cell]) << "weight inside the grain";
+    });
+    double spread = 0;
+    for (int k = 0; k < g.nz(); ++k)
+      for (int j = 0; j < g.ny(); ++j)
+        for (int i = 0; i < g.nx(); ++i)
+          spread += (1.0 - s.voidFraction()[g.cell(i, j, k)]) * g.cellVolume(i, j, k);
+    EXPECT_LT(std::fabs(wsum - 1.0), 1e-12) << x[0] << " " << x[1] << " " << x[2];
+    EXPECT_LT(relDiff(spread, vp), 1e-12) << x[0] << " " << x[1] << " " << x[2];
+    const auto f = s.sourceForce();
+    for (int q = 0; q < 3; ++q) EXPECT_LT(relDiff(-f[q], F[q]), 1e-12) << "component " << q;
+    for (int q = 0; q < 3; ++q) EXPECT_EQ(s.sourceLost()[q], 0.0);
+  }
+  // Mirroring: a particle at distance d from a symmetry plane gives the void fraction of a
+  // particle and its mirror image in an unbounded box, i.e. the field is symmetric about
+  // the plane when folded: the first two cell layers carry the Gaussian mass of
+  // [-2h, 2h] - folded - which exceeds the truncated one.
+  const double x0[3] = {0.25e-6, 10e-6, 10e-6}, v[3] = {0, 0, 0};
+  s.setParticles(1, x0, v, &r, nullptr);
+  double layer0 = 0;
+  s.kernel().forEach(0, [&](size_t cell, double w) {
+    if (cell % static_cast<size_t>(g.nx()) == 0) layer0 += w;
+  });
+  // Gaussian (sigma 1 um) mass of [0, 0.5 um] plus its mirror [-0.5 um, 0], about x0 = 0.25 um:
+  const double s2 = std::sqrt(2.0) * 1e-6;
+  const double expected = 0.5 * (std::erf((0.5e-6 - 0.25e-6) / s2) - std::erf((-0.5e-6 - 0.25e-6) / s2));
+  // (cutoff 3 sigma truncates a further 0.27 %, restored by the normalisation)
+  EXPECT_NEAR(layer0, expected, 0.01 * expected);
+}
+
+// Pressure drop through a fixed bed of kernel particles with the Gidaspow/Ergun drag at
+// eps ~ 0.62 against Ergun (1952): -dp/dz = 150 (1-eps)^2 mu U / (eps^3 d^2)
+// + 1.75 (1-eps) rho U^2 / (eps^3 d), U superficial. With model A (-eps grad p in the fluid)
+// the fluid's balance eps dp/dz = K u (u = U/eps) is exactly Ergun. The particles are held
+// (v = 0); the drag on each is beta (u_p - 0) from the previous samples, as the DEM would
+// report it; the fluid's momentum source equals minus their sum to round-off.
+TEST(FluidPhysics, FixedBedPressureDropMatchesErgun) {
+  const double Lx = 10e-6, Lz = 40e-6, d = 1e-6, U = 0.02;
+  Grid g = makeGrid({Lx, Lx, Lz}, {20, 20, 80},
+                    {Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Inlet, Face::Outlet});
+  FluidParams p;
+  p.rho = 1004;
+  p.mu = 1.467e-3;
+  p.inletVelocity = U;
+  p.initialVelocity = U;
+  p.kernelSigma = 1e-6;
+  p.dragLaw = "gidaspow";
+  p.drag.rho = p.rho;
+  p.drag.mu = p.mu;
+  p.drag.d = d;
+  p.pressureTolerance = 1e-10;
+  p.pressureRelTolerance = 0;
+  p.momentumTolerance = 1e-10;
+  FluidSolver s;
+  s.setup(g, {}, p);
+  // Bed 10..30 um: a 9 x 9 x 18 lattice, jittered by a fixed pattern.
+  std::vector<double> x, v, r;
+  const int nl = 9, nzl = 18;
+  const double sx = Lx / nl, sz = 20e-6 / nzl;
+  for (int k = 0; k < nzl; ++k)
+    for (int j = 0; j < nl; ++j)
+      for (int i = 0; i < nl; ++i) {
+        const double jit = 0.1 * std::sin(12.9898 * i + 78.233 * j + 37.719 * k);
+        x.insert(x.end(), {(i + 0.5 + jit) * sx, (j + 0.5 - jit) * sx, 10e-6 + (k + 0.5 + 0.5 * jit) * sz});
+        v.insert(v.end(), {0, 0, 0});
+        r.push_back(0.5 * d);
+      }
+  const size_t n = r.size();
+  std::vector<double> drag(3 * n, 0.0), us, gs, es, beta;
+  double dropPrev = 0;
+  int steps = 0;
+  for (; steps < 400; ++steps) {
+    s.setParticles(n, x.data(), v.data(), r.data(), drag.data());
+    double total[3] = {0, 0, 0};
+    for (size_t i = 0; i < n; ++i)
+      for (int q = 0; q < 3; ++q) total[q] += drag[3 * i + q];
+    const auto src = s.sourceForce();
+    for (int q = 0; q < 3; ++q) EXPECT_LE(std::fabs(src[q] + total[q]), 1e-12 * (std::fabs(total[2]) + 1e-300));
+    s.step(1e-8);
+    s.sample(us, gs, es, beta);
+    for (size_t i = 0; i < n; ++i)
+      for (int q = 0; q < 3; ++q) drag[3 * i + q] = beta[i] * (us[3 * i + q] - v[3 * i + q]);
+    const double drop = s.pressureDrop();
+    if (steps > 20 && std::fabs(drop - dropPrev) < 1e-9 * std::fabs(drop)) break;
+    dropPrev = drop;
+  }
+  // Gradient and void fraction over the middle of the bed, 15..25 um.
+  auto layerMean = [&](const std::vector<double>& f, int k) {
+    double sum = 0;
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) sum += f[g.cell(i, j, k)];
+    return sum / (g.nx() * g.ny());
+  };
+  const int k0 = 30, k1 = 49;  // cell centres 15.25 and 24.75 um
+  const double grad = (layerMean(s.pressure(), k0) - layerMean(s.pressure(), k1)) / (g.ax[2].centre[k1] - g.ax[2].centre[k0]);
+  double eps = 0;
+  for (int k = k0; k <= k1; ++k) eps += layerMean(s.voidFraction(), k);
+  eps /= (k1 - k0 + 1);
+  const double ergun = 150 * (1 - eps) * (1 - eps) * p.mu * U / (eps * eps * eps * d * d) +
+                       1.75 * (1 - eps) * p.rho * U * U / (eps * eps * eps * d);
+  std::printf("fixed bed: eps %.4f, -dp/dz %.5e Pa/m, Ergun %.5e Pa/m (%.2f%%), %d steps\n", eps, grad, ergun,
+              100 * (grad / ergun - 1), steps);
+  EXPECT_GT(eps, 0.55);
+  EXPECT_LT(eps, 0.7);
+  EXPECT_LT(relDiff(grad, ergun), 0.05);
+}
+
+// A particle crossing the grid at constant speed, pushing the fluid with a constant force:
+// the pressure drop must settle to F/A (momentum balance of the box, no shear on symmetry
+// planes) and stay smooth while the particle crosses cell after cell (spec/physics.md 3).
+// A kernel narrower than a cell (sigma = h/10, nearly "dump into the containing cell")
+// shows the oscillation the default kernel removes, so the measure can fail.
+namespace {
+struct DriftResult {
+  double meanDrop, roughness;
+};
+DriftResult driftingParticle(double sigma) {
+  const double L = 10e-6, Lz = 30e-6;
+  Grid g = makeGrid({L, L, Lz}, {20, 20, 60},
+                    {Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Inlet, Face::Outlet});
+  FluidParams p;
+  p.rho = 1004;
+  p.mu = 1.467e-3;
+  p.inletVelocity = 0.0;
+  p.initialVelocity = 0.0;
+  p.kernelSigma = sigma;
+  p.dragLaw = "stokes";
+  p.drag.rho = p.rho;
+  p.drag.mu = p.mu;
+  p.drag.d = 1e-6;
+  p.pressureTolerance = 1e-10;
+  p.pressureRelTolerance = 0;
+  p.momentumTolerance = 1e-10;
+  FluidSolver s;
+  s.setup(g, {}, p);
+  const double vz = 2.0, r = 0.5e-6;
+  const double F[3] = {0, 0, -3 * M_PI * p.mu * 1e-6 * vz};  // Stokes drag on the particle
+  const double v[3] = {0, 0, vz};
+  std::vector<double> drop;
+  const double dt = 1e-8;
+  for (int n = 0; n < 800; ++n) {
+    const double x[3] = {5.1e-6, 4.9e-6, 8e-6 + vz * dt * n};
+    s.setParticles(1, x, v, &r, F);
+    s.step(dt);
+    drop.push_back(s.pressureDrop());
+  }
+  // Over the second half (the flow set up): mean and the largest second difference.
+  double mean = 0, rough = 0;
+  const size_t a = drop.size() / 2;
+  for (size_t i = a; i < drop.size(); ++i) mean += drop[i];
+  mean /= static_cast<double>(drop.size() - a);
+  for (size_t i = a + 1; i + 1 < drop.size(); ++i)
+    rough = std::max(rough, std::fabs(drop[i] - 0.5 * (drop[i - 1] + drop[i + 1])));
+  return {mean, rough / std::fabs(mean)};
+}
+}  // namespace
+
+TEST(FluidPhysics, DriftingParticleGivesSmoothPressureHistory) {
+  const double L = 10e-6;
+  const double expected = 3 * M_PI * 1.467e-3 * 1e-6 * 2.0 / (L * L);  // |F| / A
+  const DriftResult wide = driftingParticle(1e-6), narrow = driftingParticle(0.05e-6);
+  std::printf("drifting particle: sigma 1 um: mean drop %.5e Pa (F/A %.5e), roughness %.2e; sigma 0.05 um: "
+              "roughness %.2e\n",
+              wide.meanDrop, expected, wide.roughness, narrow.roughness);
+  EXPECT_LT(relDiff(-wide.meanDrop, expected), 0.02);  // the fluid is pushed downstream: p_in < p_out
+  EXPECT_LT(wide.roughness, 1e-3);
+  EXPECT_GT(narrow.roughness, 10 * wide.roughness);
+}
