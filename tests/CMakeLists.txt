@@ -33,6 +33,9 @@ target_link_libraries(test_config PRIVATE orchestrator_core)
 cfddem_test(test_checkpoint_store unit 60 unit/test_checkpoint_store.cpp)
 target_link_libraries(test_checkpoint_store PRIVATE orchestrator_core)
 
+cfddem_test(test_deposit_analysis unit 60 unit/test_deposit_analysis.cpp)
+target_link_libraries(test_deposit_analysis PRIVATE orchestrator_core)
+
 cfddem_test(test_dem_kernels unit 60 unit/test_dem_kernels.cpp)
 target_link_libraries(test_dem_kernels PRIVATE dem_core)
 cfddem_test(test_dem_physics physics 300 physics/test_dem_physics.cpp)
@@ -44,6 +47,10 @@ target_link_libraries(test_fluid_physics PRIVATE fluid_core)
 cfddem_test(test_fluid_service integration 300 integration/test_fluid_service.cpp)
 target_link_libraries(test_fluid_service PRIVATE fluid_core orchestrator_core nlohmann_json::nlohmann_json)
 add_dependencies(test_fluid_service orchestrator fluid_service mock_dem)
+
+cfddem_test(test_study integration 900 integration/test_study.cpp)
+target_link_libraries(test_study PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_study orchestrator fluid_service dem_service)
 
 cfddem_test(test_backbone integration 180 integration/test_backbone.cpp)
 target_link_libraries(test_backbone PRIVATE protocol nlohmann_json::nlohmann_json)

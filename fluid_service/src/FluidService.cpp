@@ -147,7 +147,7 @@ void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
   for (int i = 0; i < n; ++i)
     if (!(ps.radius(i) > 0)) throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, strformat("particles: radius[%d] <= 0", i));
   FluidSolver& s = *solver_;
-  s.setParticles(static_cast<size_t>(n), ps.position().data(), ps.velocity().data(), ps.radius().data(),
+  s.setParticles(static_cast<size_t>(n), ps.id().data(), ps.position().data(), ps.velocity().data(), ps.radius().data(),
                  ps.mean_drag_size() ? ps.mean_drag().data() : nullptr);
   const StepStats st = s.step(a.dt());
   const auto force = s.sourceForce();

@@ -72,6 +72,10 @@ void FluidSolver::setup(const Grid& grid, const std::vector<Sphere>& grains, con
   psolver_.resize(grid_.nx(), grid_.ny(), grid_.nz(), grid_.ax[0].periodic, grid_.ax[1].periodic, grid_.ax[2].periodic);
   pb_.assign(nc, 0.0);
   kernel_.setup(grid_, solidCell_, prm_.kernelSigma, prm_.kernelCutoff);
+  scratchKernel_.setup(grid_, solidCell_, prm_.kernelSigma, prm_.kernelCutoff);
+  prevIds_.clear();
+  prevX_.clear();
+  prevR_.clear();
   for (int d = 0; d < 3; ++d) computeFaceEps(eps_, d, comp_[d].epsF);
   computeFluxes();
   sourceTotal_ = {0, 0, 0};
@@ -505,7 +509,10 @@ StepStats FluidSolver::step(double dt) {
   return st;
 }
 
-void FluidSolver::setParticles(size_t n, const double* x, const double* v, const double* r, const double* meanDrag) {
+void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r,
+                               const double* meanDrag) {
+  pid_.resize(n);
+  for (size_t p = 0; p < n; ++p) pid_[p] = ids ? ids[p] : static_cast<uint64_t>(p);
   px_.assign(x, x + 3 * n);
   pv_.assign(v, v + 3 * n);
   pr_.assign(r, r + n);
@@ -527,6 +534,36 @@ void FluidSolver::setParticles(size_t n, const double* x, const double* v, const
         const size_t c = grid_.cell(i, j, k);
         eps_[c] = solidCell_[c] ? 1.0 : std::max(prm_.voidFloor, 1.0 - solidVol[c] / grid_.cellVolume(i, j, k));
       }
+  // Appearing and vanishing particles: their volume counts as present in eps^n as well
+  // (ids compared with the previous call; both lists are in the DEM's order).
+  {
+    std::vector<uint64_t> prevSorted = prevIds_, curSorted = pid_;
+    std::sort(prevSorted.begin(), prevSorted.end());
+    std::sort(curSorted.begin(), curSorted.end());
+    auto present = [](const std::vector<uint64_t>& list, uint64_t id) { return std::binary_search(list.begin(), list.end(), id); };
+    for (size_t p = 0; p < n; ++p) {
+      if (!kernel_.mapped(p) || present(prevSorted, pid_[p])) continue;
+      const double vp = 4.0 / 3.0 * kPi * r[p] * r[p] * r[p];
+      kernel_.forEach(p, [&](size_t cell, double w) { epsOld_[cell] -= vp * w / grid_.cellVolume(cell); });
+    }
+    std::vector<double> gone;
+    std::vector<double> goneR;
+    for (size_t q = 0; q < prevIds_.size(); ++q)
+      if (!present(curSorted, prevIds_[q])) {
+        gone.insert(gone.end(), {prevX_[3 * q], prevX_[3 * q + 1], prevX_[3 * q + 2]});
+        goneR.push_back(prevR_[q]);
+      }
+    if (!goneR.empty()) {
+      scratchKernel_.map(goneR.size(), gone.data());
+      for (size_t q = 0; q < goneR.size(); ++q) {
+        const double vp = 4.0 / 3.0 * kPi * goneR[q] * goneR[q] * goneR[q];
+        scratchKernel_.forEach(q, [&](size_t cell, double w) { epsOld_[cell] += vp * w / grid_.cellVolume(cell); });
+      }
+    }
+    prevIds_ = pid_;
+    prevX_ = px_;
+    prevR_ = pr_;
+  }
   // Drag coefficients at the current fluid state, and the cell force / coefficient fields.
   std::vector<double> us, gs, es, beta;
   sample(us, gs, es, beta);
@@ -732,6 +769,9 @@ void FluidSolver::writeState(Hdf5File& f) const {
                                     static_cast<size_t>(grid_.nx())};
   f.write<double>("/fields/p", p_, {nc[0], nc[1], nc[2]});
   f.write<double>("/fields/eps", eps_, {nc[0], nc[1], nc[2]});
+  f.write<uint64_t>("/particles/id", prevIds_);
+  f.write<double>("/particles/position", prevX_, {prevIds_.size(), 3});
+  f.write<double>("/particles/radius", prevR_);
   const char* names[3] = {"/fields/u_x", "/fields/u_y", "/fields/u_z"};
   for (int d = 0; d < 3; ++d) {
     const Comp& C = comp_[d];
@@ -744,6 +784,9 @@ void FluidSolver::readState(Hdf5File& f) {
   p_ = f.readExact<double>("/fields/p", grid_.cells());
   eps_ = f.readExact<double>("/fields/eps", grid_.cells());
   epsOld_ = eps_;
+  prevIds_ = f.read<uint64_t>("/particles/id");
+  prevX_ = f.readExact<double>("/particles/position", 3 * prevIds_.size());
+  prevR_ = f.readExact<double>("/particles/radius", prevIds_.size());
   const char* names[3] = {"/fields/u_x", "/fields/u_y", "/fields/u_z"};
   for (int d = 0; d < 3; ++d) {
     comp_[d].u = f.readExact<double>(names[d], comp_[d].size());

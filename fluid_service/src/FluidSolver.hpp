@@ -71,7 +71,13 @@ class FluidSolver {
   /// Particles for the coming step: positions, velocities, radii (n each, vectors 3n) and
   /// the drag the DEM applied to each over the window (force on the particle, may be null).
   /// Maps the kernel, forms eps^{n+1}, the source S_dem and the implicit coefficient K.
-  void setParticles(size_t n, const double* x, const double* v, const double* r, const double* meanDrag);
+  /// ids (n, may be null: then particles are matched by position in the list) identify
+  /// particles that appeared (inserted) or vanished (left through the outlet) since the last
+  /// call: their volume is taken as present in eps^n too, so that appearing in or leaving the
+  /// grid does not act as a volume source in the continuity equation (the volume came in
+  /// with, or leaves with, the flow).
+  void setParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r,
+                    const double* meanDrag);
   /// One time step of dt.
   StepStats step(double dt);
   /// Samples at the current particles: u (3n), grad p (3n), eps (n), beta (n).
@@ -168,6 +174,11 @@ class FluidSolver {
   double dt_ = 0;
   // Particles of the coming step.
   std::vector<double> px_, pv_, pr_;
+  std::vector<uint64_t> pid_;
+  // Particles of the previous call (for appearing / vanishing particles).
+  std::vector<uint64_t> prevIds_;
+  std::vector<double> prevX_, prevR_;
+  Kernel scratchKernel_;
   std::array<double, 3> sourceTotal_{}, sourceLost_{};
   size_t unmapped_ = 0;
   std::vector<double> convScratch_;

@@ -36,6 +36,10 @@ struct Grid {
   size_t cells() const { return static_cast<size_t>(nx()) * ny() * nz(); }
   size_t cell(int i, int j, int k) const { return (static_cast<size_t>(k) * ny() + j) * nx() + i; }
   double cellVolume(int i, int j, int k) const { return ax[0].width[i] * ax[1].width[j] * ax[2].width[k]; }
+  double cellVolume(size_t c) const {
+    const size_t nxy = static_cast<size_t>(nx()) * ny();
+    return cellVolume(static_cast<int>(c % nx()), static_cast<int>((c / nx()) % ny()), static_cast<int>(c / nxy));
+  }
   std::array<double, 3> centre(int i, int j, int k) const {
     return {ax[0].centre[i], ax[1].centre[j], ax[2].centre[k]};
   }

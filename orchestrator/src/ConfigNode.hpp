@@ -56,6 +56,8 @@ class ConfigNode {
 
   const std::string& path() const { return path_; }
   bool has(const std::string& key) const;
+  /// Accepts `key` as known without reading it (free-form sub-trees, e.g. sweep overrides).
+  void markUsed(const std::string& key) { used_.insert(key); }
 
   double number(const std::string& key, Range r = {});
   double number(const std::string& key, double fallback, Range r);

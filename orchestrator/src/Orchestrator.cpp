@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "Report.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
@@ -468,6 +469,15 @@ int Orchestrator::run() {
       series_->flush();
       stopServices("run complete");
       writeSummary("complete");
+      series_.reset();  // close diagnostics.h5 before the report reads it
+      try {
+        const auto rep = writeReport(opts_.outDir, cfg_);
+        log::info(strformat("deposit: %s deposited, %s penetrated of %s generated; plots in %s/plots",
+                            rep["particles_deposited"].dump().c_str(), rep["particles_penetrated"].dump().c_str(),
+                            rep["particles_generated"].dump().c_str(), opts_.outDir.c_str()));
+      } catch (const std::exception& e) {
+        log::warn(std::string("report: ") + e.what() + " (the run itself is complete; rerun 'orchestrator report')");
+      }
       log::info(strformat("run complete: %llu windows, t = %s s, wall %s", static_cast<unsigned long long>(cfg_.windows),
                           formatDouble(cfg_.timeOf(cfg_.windows)).c_str(),
                           formatDuration(nowSeconds() - wallStart_).c_str()));

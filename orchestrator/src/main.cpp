@@ -8,7 +8,9 @@
 
 #include "ConfigNode.hpp"
 #include "Orchestrator.hpp"
+#include "Report.hpp"
 #include "RunConfig.hpp"
+#include "Sweep.hpp"
 #include "cfddem/common/Allocator.hpp"
 #include "cfddem/common/Log.hpp"
 
@@ -18,6 +20,9 @@ const char* kUsage =
     "usage:\n"
     "  orchestrator run CONFIG [--out DIR] [--resume | --restart CHECKPOINT_DIR] [--force] [--quiet]\n"
     "  orchestrator check CONFIG        validate a configuration and exit\n"
+    "  orchestrator report DIR          regenerate the analysis and plots of a finished run\n"
+    "  orchestrator sweep SWEEP_CONFIG [--out DIR] [--jobs N] [--quiet]\n"
+    "                                   run a parameter grid (resumable), then tables and plots\n"
     "\n"
     "  run        validates CONFIG, launches the services it names and drives the coupled run.\n"
     "             Outputs go to DIR (default runs/<run.name>).\n"
@@ -46,7 +51,55 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "-h" || args[0] == "--help") return usage(args.empty() ? "missing command" : "");
   const std::string cmd = args[0];
-  if (cmd != "run" && cmd != "check") return usage("unknown command '" + cmd + "'");
+  if (cmd != "run" && cmd != "check" && cmd != "report" && cmd != "sweep")
+    return usage("unknown command '" + cmd + "'");
+  if (cmd == "report") {
+    if (args.size() != 2) return usage("report takes one run directory");
+    const std::string dir = args[1];
+    try {
+      const orch::RunConfig cfg = orch::loadRunConfig(dir + "/config.yaml");
+      const auto r = orch::writeReport(dir, cfg);
+      std::printf("%s: %s deposited, %s penetrated, %s suspended of %s generated; plots in %s/plots\n", dir.c_str(),
+                  r["particles_deposited"].dump().c_str(), r["particles_penetrated"].dump().c_str(),
+                  r["particles_suspended"].dump().c_str(), r["particles_generated"].dump().c_str(), dir.c_str());
+      return 0;
+    } catch (const orch::ConfigError& e) {
+      std::fprintf(stderr, "%s", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "orchestrator report: %s\n", e.what());
+      return 1;
+    }
+  }
+  if (cmd == "sweep") {
+    if (args.size() < 2) return usage("missing SWEEP_CONFIG");
+    orch::SweepOptions so;
+    so.exeDir = exeDir();
+    for (size_t i = 2; i < args.size(); ++i) {
+      if (args[i] == "--out" && i + 1 < args.size()) so.outDir = args[++i];
+      else if (args[i] == "--jobs" && i + 1 < args.size()) {
+        try {
+          so.jobs = std::stoi(args[++i]);
+        } catch (...) {
+          so.jobs = 0;
+        }
+        if (so.jobs < 1 || so.jobs > 64) return usage("--jobs expects an integer 1..64, got '" + args[i] + "'");
+      } else if (args[i] == "--quiet") so.quiet = true;
+      else return usage("unknown or incomplete option '" + args[i] + "'");
+    }
+    try {
+      const orch::SweepConfig sc = orch::loadSweepConfig(args[1]);
+      if (so.outDir.empty()) so.outDir = "runs/" + sc.name;
+      return orch::runSweep(sc, so);
+    } catch (const orch::ConfigError& e) {
+      std::fprintf(stderr, "%s", e.what());
+      std::fprintf(stderr, "nothing was started.\n");
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "orchestrator sweep: %s\n", e.what());
+      return 1;
+    }
+  }
   if (args.size() < 2) return usage("missing CONFIG");
   const std::string configPath = args[1];
   orch::RunOptions opts;

@@ -172,7 +172,7 @@ TEST(FluidPhysics, KernelConservesVolumeAndForceNextToWallsAndGrains) {
   const Grid& g = s.grid();
   for (const auto& x : where) {
     const double v[3] = {0, 0, 0}, F[3] = {1.5e-9, -2.5e-9, 4.0e-9};
-    s.setParticles(1, x.data(), v, &r, F);
+    s.setParticles(1, nullptr, x.data(), v, &r, F);
     double wsum = 0;
     s.kernel().forEach(0, [&](size_t cell, double w) {
       wsum += w;
@@ -194,7 +194,7 @@ TEST(FluidPhysics, KernelConservesVolumeAndForceNextToWallsAndGrains) {
   // the plane when folded: the first two cell layers carry the Gaussian mass of
   // [-2h, 2h] - folded - which exceeds the truncated one.
   const double x0[3] = {0.25e-6, 10e-6, 10e-6}, v[3] = {0, 0, 0};
-  s.setParticles(1, x0, v, &r, nullptr);
+  s.setParticles(1, nullptr, x0, v, &r, nullptr);
   double layer0 = 0;
   s.kernel().forEach(0, [&](size_t cell, double w) {
     if (cell % static_cast<size_t>(g.nx()) == 0) layer0 += w;
@@ -248,7 +248,7 @@ TEST(FluidPhysics, FixedBedPressureDropMatchesErgun) {
   double dropPrev = 0;
   int steps = 0;
   for (; steps < 400; ++steps) {
-    s.setParticles(n, x.data(), v.data(), r.data(), drag.data());
+    s.setParticles(n, nullptr, x.data(), v.data(), r.data(), drag.data());
     double total[3] = {0, 0, 0};
     for (size_t i = 0; i < n; ++i)
       for (int q = 0; q < 3; ++q) total[q] += drag[3 * i + q];
@@ -318,7 +318,7 @@ DriftResult driftingParticle(double sigma) {
   const double dt = 1e-8;
   for (int n = 0; n < 800; ++n) {
     const double x[3] = {5.1e-6, 4.9e-6, 8e-6 + vz * dt * n};
-    s.setParticles(1, x, v, &r, F);
+    s.setParticles(1, nullptr, x, v, &r, F);
     s.step(dt);
     drop.push_back(s.pressureDrop());
   }

@@ -1,0 +1,64 @@
+#pragma once
+// Deposit analysis (spec/physics.md 6, spec/case.md "What the user reads out of a run"),
+// as pure functions over a particle packing so that it is tested on constructed packings.
+//
+// Definitions used throughout (written into summary.json next to the numbers):
+// - deposited: held in the contact network connected to a grain, directly or through other
+//   particles (breadth-first search from particles touching a grain);
+// - coordination number of a particle: the number of live contacts; "particles_only"
+//   counts particle-particle contacts, "including_grains" adds particle-grain contacts;
+// - Q, the mean coordination number, is taken over deposited particles; the porosities
+//   from Q use the including_grains variant (a particle resting on the membrane has a
+//   contact there), the particles_only variant is reported beside it;
+// - pm_contact_share: particle-grain contacts / all contacts of deposited particles;
+// - porosity_eq17: the study's eq. 17, eps = 1 - [(Q/Q0 - 1)/(m - n)]^(1/4);
+//   porosity_yang: the algebraic inverse of Yang, Zou & Yu (2000),
+//   eps = 1 - [(Q/Q0 - 1)/(m - n Q/Q0)]^(1/4); Q0 = 2.02, m = 87.38, n = 25.81; both are
+//   undefined (NaN, null in JSON) outside their range (Q < Q0, or Q/Q0 >= m/n for Yang);
+// - porosity_geometric: 1 - (volume of deposited spheres) / (volume of the deposit region)
+//   on a voxel grid; the region is the union, outside the grains, of the cubes of half-side
+//   r + pad centred on deposited particles (for touching spheres on a simple cubic lattice
+//   this is exactly the lattice block, porosity 1 - pi/6).
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cfddem::orch {
+
+struct Packing {
+  std::vector<std::array<double, 3>> position;
+  std::vector<double> radius;
+  std::vector<std::pair<uint32_t, uint32_t>> ppContacts;  // particle indices
+  std::vector<std::pair<uint32_t, uint32_t>> pgContacts;  // (particle index, grain index)
+  std::vector<std::array<double, 3>> grainCentre;
+  std::vector<double> grainRadius;
+};
+
+struct DepositOptions {
+  double voxel = 0;      // voxel edge for the geometric porosity (0: diameter / 25)
+  double regionPad = 0;  // added to the half-side of each particle's cube
+};
+
+struct DepositStats {
+  size_t particles = 0, deposited = 0;
+  std::vector<uint8_t> isDeposited;
+  std::vector<int> coordinationPP, coordinationAll;
+  double meanCoordinationPP = 0, meanCoordinationAll = 0;
+  std::vector<size_t> histogramAll;  // deposited particles with 0, 1, 2, ... contacts (incl. grains)
+  std::vector<size_t> histogramPP;   // same, particle-particle only
+  size_t contactsPP = 0, contactsPG = 0;  // among deposited particles
+  double pmContactShare = 0;
+  double porosityEq17 = 0, porosityYang = 0, porosityEq17PP = 0, porosityYangPP = 0;
+  double porosityGeometric = 0;
+};
+
+double porosityEq17(double q);
+double porosityYang(double q);
+DepositStats analyseDeposit(const Packing& p, const DepositOptions& o);
+
+/// Reads a dem_service particle snapshot (positions, radii, contacts, statics) into a packing.
+/// Particle-wall plane contacts are not grain contacts and are skipped.
+Packing readParticleSnapshot(const std::string& file);
+
+}  // namespace cfddem::orch

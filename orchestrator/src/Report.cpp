@@ -1,0 +1,159 @@
+#include "Report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "DepositAnalysis.hpp"
+#include "Plot.hpp"
+#include "Xdmf.hpp"
+#include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/Log.hpp"
+#include "cfddem/common/Strings.hpp"
+
+namespace cfddem::orch {
+namespace fs = std::filesystem;
+
+namespace {
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::vector<double> series(const Hdf5File& f, const std::string& name, size_t n) {
+  if (!f.exists(name)) return std::vector<double>(n, std::nan(""));
+  auto v = f.read<double>(name);
+  v.resize(n, std::nan(""));
+  return v;
+}
+
+plot::SphereSet sceneOf(const Packing& p, const DepositStats& s) {
+  plot::SphereSet set;
+  for (size_t g = 0; g < p.grainRadius.size(); ++g) {
+    set.centre.push_back(p.grainCentre[g]);
+    set.radius.push_back(p.grainRadius[g]);
+    set.colour.push_back({170, 170, 175});
+  }
+  for (size_t i = 0; i < p.radius.size(); ++i) {
+    set.centre.push_back(p.position[i]);
+    set.radius.push_back(p.radius[i]);
+    set.colour.push_back(s.isDeposited[i] ? plot::Rgb{200, 110, 30} : plot::Rgb{40, 110, 200});
+  }
+  return set;
+}
+}  // namespace
+
+nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
+  const std::string diagFile = runDir + "/diagnostics.h5";
+  const std::string snapDir = runDir + "/snapshots";
+  nlohmann::json r = nlohmann::json::object();
+
+  // ---- time series
+  std::vector<double> t, dp, gen, pen, dep;
+  if (fs::exists(diagFile)) {
+    Hdf5File f(diagFile, Hdf5File::Mode::ReadOnly);
+    t = f.read<double>("/time");
+    dp = series(f, "/fluid/pressure_drop", t.size());
+    gen = series(f, "/dem/generated", t.size());
+    pen = series(f, "/dem/penetrated", t.size());
+    dep = series(f, "/dem/deposited", t.size());
+  }
+  std::vector<double> capture(t.size(), std::nan(""));
+  for (size_t i = 0; i < t.size(); ++i)
+    if (gen[i] > 0) capture[i] = dep[i] / gen[i];
+  double dpMax = std::nan(""), dpFinal = std::nan("");
+  for (double v : dp)
+    if (std::isfinite(v)) dpMax = std::isfinite(dpMax) ? std::max(dpMax, v) : v;
+  if (!dp.empty()) dpFinal = dp.back();
+
+  // ---- deposit analysis of the last particle snapshot
+  const auto index = loadSnapshotIndex(snapDir + "/dem_index.json");
+  DepositOptions opt;
+  opt.voxel = cfg.geometricVoxel;
+  opt.regionPad = cfg.depositRegionPad;
+  DepositStats last;
+  Packing lastPacking;
+  bool haveDeposit = false;
+  if (!index.empty()) {
+    const auto& rec = index.back();
+    if (rec.done.files_size() > 0) {
+      lastPacking = readParticleSnapshot(snapDir + "/" + rec.done.files(0));
+      last = analyseDeposit(lastPacking, opt);
+      haveDeposit = true;
+    }
+  }
+  double generated = gen.empty() ? 0.0 : gen.back(), penetrated = pen.empty() ? 0.0 : pen.back();
+  const double deposited = haveDeposit ? static_cast<double>(last.deposited) : 0.0;
+  const double inDomain = haveDeposit ? static_cast<double>(last.particles) : 0.0;
+  r["particles_generated"] = generated;
+  r["particles_deposited"] = deposited;
+  r["particles_penetrated"] = penetrated;
+  r["particles_suspended"] = inDomain - deposited;
+  r["capture_efficiency"] = generated > 0 ? num(deposited / generated) : nlohmann::json(nullptr);
+  r["mean_coordination_number"] = {{"including_grains", num(last.meanCoordinationAll)},
+                                   {"particles_only", num(last.meanCoordinationPP)},
+                                   {"definition", "mean over deposited particles of the number of live contacts; "
+                                                  "including_grains counts particle-grain contacts too"}};
+  nlohmann::json hist = nlohmann::json::array(), histPP = nlohmann::json::array();
+  for (size_t v : last.histogramAll) hist.push_back(v);
+  for (size_t v : last.histogramPP) histPP.push_back(v);
+  r["coordination_histogram"] = {{"including_grains", hist}, {"particles_only", histPP},
+                                 {"definition", "number of deposited particles with 0, 1, 2, ... contacts"}};
+  r["pm_contact_share"] = num(last.pmContactShare);
+  r["contacts_particle_particle"] = last.contactsPP;
+  r["contacts_particle_particle_all"] = lastPacking.ppContacts.size();  // deposited or not
+  r["contacts_particle_grain"] = last.contactsPG;
+  r["porosity_eq17"] = num(last.porosityEq17);
+  r["porosity_yang"] = num(last.porosityYang);
+  r["porosity_geometric"] = num(last.porosityGeometric);
+  r["porosity_from_particles_only_q"] = {{"eq17", num(last.porosityEq17PP)}, {"yang", num(last.porosityYangPP)}};
+  r["porosity_definitions"] = {
+      {"porosity_eq17", "study eq. 17 with Q including grain contacts"},
+      {"porosity_yang", "inverse of Yang, Zou & Yu (2000) with Q including grain contacts"},
+      {"porosity_geometric", "1 - sphere volume / region volume on voxels; region = union of cubes of half-side r + "
+                             "pad around deposited particles, outside grains"}};
+  r["pressure_drop_final"] = num(dpFinal);
+  r["pressure_drop_max"] = num(dpMax);
+
+  // ---- merge into summary.json
+  const std::string summaryPath = runDir + "/summary.json";
+  nlohmann::json summary = nlohmann::json::object();
+  if (fs::exists(summaryPath)) summary = nlohmann::json::parse(readFile(summaryPath));
+  for (auto it = r.begin(); it != r.end(); ++it) summary[it.key()] = it.value();
+  writeFile(summaryPath, summary.dump(2) + "\n");
+
+  // ---- plots
+  if (cfg.plots) {
+    const std::string pd = runDir + "/plots";
+    fs::create_directories(pd);
+    std::vector<double> tus(t.size());
+    for (size_t i = 0; i < t.size(); ++i) tus[i] = t[i] * 1e6;
+    plot::linePlot(pd + "/pressure_drop.png", "PRESSURE DROP", "TIME (US)", "PRESSURE DROP (PA)", {{"", tus, dp}});
+    plot::linePlot(pd + "/penetrated.png", "PENETRATED PARTICLES", "TIME (US)", "CUMULATIVE COUNT",
+                   {{"penetrated", tus, pen}, {"deposited", tus, dep}, {"generated", tus, gen}});
+    plot::linePlot(pd + "/capture_efficiency.png", "CAPTURE EFFICIENCY", "TIME (US)", "DEPOSITED / GENERATED",
+                   {{"", tus, capture}});
+    std::vector<double> h(last.histogramAll.begin(), last.histogramAll.end());
+    plot::barPlot(pd + "/coordination_histogram.png", "COORDINATION NUMBER (INCL. GRAINS)", "CONTACTS",
+                  "DEPOSITED PARTICLES", h);
+    // Deposit pictures at the snapshot closest to each requested time (and the last).
+    std::vector<double> times = cfg.pictureTimes;
+    if (times.empty() && !index.empty()) times.push_back(index.back().time);
+    const auto& lo = cfg.demConfigure.dem().domain().lo();
+    const auto& hi = cfg.demConfigure.dem().domain().hi();
+    const std::array<double, 3> blo{lo.x(), lo.y(), lo.z()}, bhi{hi.x(), hi.y(), hi.z()};
+    for (double want : times) {
+      const SnapshotRecord* best = nullptr;
+      for (const auto& rec : index)
+        if (!best || std::fabs(rec.time - want) < std::fabs(best->time - want)) best = &rec;
+      if (!best || best->done.files_size() == 0) continue;
+      const Packing pk = readParticleSnapshot(snapDir + "/" + best->done.files(0));
+      const DepositStats st = analyseDeposit(pk, opt);
+      const auto scene = sceneOf(pk, st);
+      const std::string tag = strformat("%012llu", static_cast<unsigned long long>(best->window));
+      const std::string label = strformat("T = %.4g US, %zu DEPOSITED", best->time * 1e6, st.deposited);
+      plot::spherePicture(pd + "/deposit_side_" + tag + ".png", "SIDE (ALONG Y) " + label, scene, 1, blo, bhi);
+      plot::spherePicture(pd + "/deposit_inlet_" + tag + ".png", "FROM INLET (ALONG Z) " + label, scene, 2, blo, bhi);
+    }
+  }
+  return r;
+}
+
+}  // namespace cfddem::orch

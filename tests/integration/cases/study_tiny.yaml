@@ -1,0 +1,71 @@
+# The study's physics through the real services, small enough for the integration test
+# (tests/integration/test_study.cpp): the study's geometry, materials and time steps; 120
+# particles inserted 10 um upstream of the grain, inside its shadow (margin 6 um from the
+# side faces), so that many reach it within 5e-5 s; a coarse fluid grid (2 um cells).
+# Viscosity: 1.467e-3 Pa s, the likelier value for black liquor (the study prints
+# 1.467 Pa s; configs/study_printed_viscosity.yaml runs that one). This is the default.
+run:
+  name: study_tiny
+  end_time: 5.0e-5          # s
+  seed: 20240601
+time:
+  dt_fluid: 1.0e-8          # s, CFD step
+  dt_dem: 1.0e-10           # s, DEM step (Rayleigh step of the lignin spheres: 1.3e-9 s)
+coupling:
+  scheme: serial            # DEM then fluid in each window; parallel overlaps them on two cores
+services:
+  fluid: {command: [fluid_service], endpoint: ipc}
+  dem: {command: [dem_service], endpoint: ipc}
+checkpoint:
+  every_windows: 2000
+  keep: 3
+supervision:
+  reply_timeout: 120
+  startup_timeout: 30
+  max_consecutive_failures: 3
+output:
+  diagnostics_every_windows: 100
+  snapshot_every_windows: 2500
+  progress_interval: 60
+  picture_times: [2.5e-5, 5.0e-5]
+domain:
+  lo: [0.0, 0.0, 0.0]
+  hi: [20.0e-6, 20.0e-6, 60.0e-6]
+  fluid_sides: symmetry     # the case's symmetry planes
+  particle_sides: reflecting  # the particle-side mirror of the symmetry planes (a particle
+                              # reflected at x = 0 is the image of one entering the next pore)
+gravity: [0.0, 0.0, 0.0]    # micron particles in a 0.5 m/s flow: gravity is negligible
+materials:
+  particle: {name: lignin, density: 1451.0, shear_modulus: 2.0e7, poisson_ratio: 0.25}
+  grain: {name: ceramic, density: 3100.0, shear_modulus: 7.0e10, poisson_ratio: 0.2}
+grains:
+  # Default arrangement: one grain of diameter 10e-6 at the centre of the cross-section,
+  # half-way along the flow; with the symmetry planes its images form a square array 20e-6
+  # apart with 10e-6 pores, which reproduces the study's clean-bed pressure drop.
+  spheres:
+    - {centre: [10.0e-6, 10.0e-6, 30.0e-6], radius: 5.0e-6}
+fluid:
+  density: 1004.0
+  viscosity: 1.467e-3       # Pa s, likelier value (see the header)
+  inlet_velocity: 0.5
+  outlet_pressure: 0.0
+  grid: {nx: 10, ny: 10, nz: 30}   # 2 um cells
+  solver: {algorithm: piso, correctors: 2, pressure_tolerance: 1.0e-6, pressure_rel_tolerance: 0.05,
+           momentum_tolerance: 1.0e-5}
+  kernel: {bandwidth: 1.0e-6, cutoff: 3.0, void_floor: 0.2}   # sigma = one particle diameter
+  drag: {law: gidaspow}     # the study's choice (Ergun / Wen & Yu)
+dem:
+  particle_diameter: 1.0e-6
+  contact: {normal: jkr, damping: hertz_mindlin, tangential: mindlin, rolling: cdt}
+  particle_particle: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.2, surface_energy: 0.6}
+  particle_grain: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.0, surface_energy: 1.0}
+  drag_integration: exponential
+  insertion:
+    plane_z: 15.0e-6        # 10 um upstream of the grain
+    margin: 6.0e-6          # inside the grain's shadow
+    rate: 1.2e7             # particles per second
+    total: 120
+    start_time: 0.0
+    end_time: 1.0e-5
+    velocity: [0.0, 0.0, 0.5]
+  threads: 1
