@@ -11,3 +11,8 @@ target_compile_definitions(dem_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CU
 add_executable(fluid_bench fluid_bench.cpp)
 target_link_libraries(fluid_bench PRIVATE fluid_core orchestrator_core cfddem_warnings)
 target_compile_definitions(fluid_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_executable(study_bench study_bench.cpp)
+target_link_libraries(study_bench PRIVATE yaml-cpp nlohmann_json::nlohmann_json cfddem_warnings)
+target_compile_definitions(study_bench PRIVATE CFDDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(study_bench orchestrator fluid_service dem_service)

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
 scripts/build.sh
-CASE=${CFDDEM_CASE:-configs/mock_quick.yaml}
+CASE=${CFDDEM_CASE:-configs/study_quick.yaml}
 OUT=${CFDDEM_OUT:-runs/default}
 if [ -e "$OUT/checkpoints" ] || [ -e "$OUT/final" ]; then
   OUT="$OUT-$(date +%Y%m%d-%H%M%S)"   # never overwrite an earlier run

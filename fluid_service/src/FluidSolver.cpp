@@ -181,6 +181,7 @@ void FluidSolver::buildStencils(int d) {
   const int nx = grid_.nx(), ny = grid_.ny();
   C.vol.assign(n, 0.0);
   C.area.assign(n, 0.0);
+  C.gdist.assign(n, 0.0);
   C.tanBc.assign(n, 0.0);
   C.cellLo.assign(n, -1);
   C.cellHi.assign(n, -1);
@@ -200,6 +201,7 @@ void FluidSolver::buildStencils(int d) {
         const double V = C.cvw[0][i] * C.cvw[1][j] * C.cvw[2][k];
         C.vol[c] = V;
         C.area[c] = faceArea(d, i, j, k);
+        C.gdist[c] = C.cvw[d][idx[d]];
         const int f = idx[d];
         const int lo = C.per[d] ? (f - 1 + md) % md : f - 1;
         const int hi = C.per[d] ? f % md : f;
@@ -675,19 +677,35 @@ void FluidSolver::sample(std::vector<double>& u, std::vector<double>& gradp, std
   gradp.assign(3 * n, 0.0);
   eps.assign(n, 1.0);
   beta.assign(n, 0.0);
-  // Cell-centre velocity and pressure gradient once, then the kernel sums per particle.
+  // Cell-centre velocity and pressure gradient once (from the faces, as cellVelocity and
+  // cellPressureGradient define them), then the kernel sums per particle.
   if (n > 0) {
     const size_t nc = grid_.cells();
-    cellU_.resize(3 * nc);
-    cellG_.resize(3 * nc);
-    for (size_t c = 0; c < nc; ++c) {
-      const auto uc = cellVelocity(c);
-      const auto gc = cellPressureGradient(c);
-      for (int q = 0; q < 3; ++q) {
-        cellU_[3 * c + q] = uc[q];
-        cellG_[3 * c + q] = gc[q];
+    cellU_.assign(3 * nc, 0.0);
+    cellG_.assign(3 * nc, 0.0);
+    cellN_.assign(3 * nc, 0);
+    const double po = prm_.outletPressure;
+    for (int d = 0; d < 3; ++d) {
+      const Comp& C = comp_[d];
+      for (size_t c = 0; c < C.size(); ++c) {
+        const int32_t lo = C.cellLo[c], hi = C.cellHi[c];
+        if (lo >= 0) cellU_[3 * lo + d] += 0.5 * C.u[c];
+        if (hi >= 0) cellU_[3 * hi + d] += 0.5 * C.u[c];
+        if (C.kind[c] == Fixed) continue;
+        const double pl = lo >= 0 ? p_[lo] : po, pr = hi >= 0 ? p_[hi] : po;
+        const double g = (pr - pl) / C.gdist[c];
+        if (lo >= 0) {
+          cellG_[3 * lo + d] += g;
+          ++cellN_[3 * lo + d];
+        }
+        if (hi >= 0) {
+          cellG_[3 * hi + d] += g;
+          ++cellN_[3 * hi + d];
+        }
       }
     }
+    for (size_t q = 0; q < 3 * nc; ++q)
+      cellG_[q] = (cellN_[q] ? cellG_[q] / cellN_[q] : 0.0) + prm_.meanPressureGradient[q % 3];
   }
   for (size_t p = 0; p < n; ++p) {
     if (!kernel_.mapped(p)) continue;

@@ -140,7 +140,7 @@ class FluidSolver {
     // absent), the cells below/above the face along d (-1 when absent), tangential
     // Dirichlet factor (wall/inlet faces half a cell away), index into the pressure
     // solver's face arrays (-1 for fixed and outlet faces), and the convective stencil.
-    std::vector<double> vol, area, tanBc;
+    std::vector<double> vol, area, tanBc, gdist;  // gdist: centre distance across the face
     std::vector<int32_t> nb[6];
     std::vector<double> gv[6];
     std::vector<int32_t> cellLo, cellHi, pface;
@@ -183,6 +183,7 @@ class FluidSolver {
   size_t unmapped_ = 0;
   std::vector<double> convScratch_;
   mutable std::vector<double> cellU_, cellG_;
+  mutable std::vector<int> cellN_;
 };
 
 }  // namespace cfddem::fluid

@@ -320,7 +320,14 @@ void spherePicture(const std::string& file, const std::string& title, const Sphe
   c.line(pad, h - pad, w - pad, h - pad, k);
   c.line(pad, pad, pad, h - pad, k);
   c.line(w - pad, pad, w - pad, h - pad, k);
-  c.text(pad, 12, title, k, 2);
+  // Title on two lines when it does not fit: "VIEW" then the rest after the first comma.
+  if (Canvas::textWidth(title) <= w - 20) {
+    c.text(10, 14, title, k, 2);
+  } else {
+    const size_t cut = title.find(' ', title.size() / 2);
+    c.text(10, 6, title.substr(0, cut), k, 2);
+    if (cut != std::string::npos) c.text(10, 24, title.substr(cut + 1), k, 2);
+  }
   const char* names = "xyz";
   c.text(w - pad - 12, h - pad + 10, std::string(1, names[ha]), k, 2);
   c.text(pad - 20, pad, std::string(1, names[va]), k, 2);
