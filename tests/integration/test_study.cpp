@@ -125,3 +125,26 @@ TEST(Study, BadSweepFileIsRefusedBeforeAnythingStarts) {
   EXPECT_TRUE(test::contains(r.output, "sweep.jobs: unknown key")) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
+
+// The printed viscosity (1.467 Pa s): the particle relaxation time 5.5e-11 s is below the
+// DEM step and the drag coefficient per cell volume is ~1e3 rho/dt; both services must stay
+// stable (exact drag relaxation in the DEM, semi-implicit source in the fluid).
+TEST(Study, PrintedViscosityRunsStably) {
+  test::TempDir dir("study-printed");
+  const std::string cfg = dir / "printed.yaml";
+  test::writeCase(tinyCase(), {{"fluid.viscosity", "1.467"}, {"run.end_time", "1.0e-5"}, {"run.name", "printed"}}, cfg);
+  const auto s = runCase(cfg, dir / "run");
+  ASSERT_EQ(s["status"], "complete");
+  const auto& d = s["final_diagnostics"];
+  const double dp = d["fluid/pressure_drop"];
+  // Stokes scaling: 1000 x the ~500 Pa of the likelier viscosity on this grid.
+  EXPECT_GT(dp, 1e5);
+  EXPECT_LT(dp, 5e6);
+  EXPECT_LT(d["fluid/continuity_residual"].get<double>(), 1e-6);
+  // The particles move with the fluid (about the inlet speed), not faster: no blow-up.
+  const double n = d["dem/in_domain"], ke = d["dem/kinetic_energy"];
+  const double m = 1451.0 * M_PI / 6.0 * 1e-18;
+  const double vrms = std::sqrt(2 * ke / (n * m));
+  EXPECT_GT(vrms, 0.1);
+  EXPECT_LT(vrms, 1.5);
+}
