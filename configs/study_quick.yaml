@@ -1,7 +1,7 @@
 # Quick version of configs/study.yaml (the README's main command): the same physics,
 # geometry, materials and time steps, with 150 particles inserted at 5e6 per second for
 # 3e-5 s and 2e-4 s simulated (long enough for nearly every particle to deposit or leave
-# through the outlet), on a coarser fluid grid (1.25 um cells). About 4 minutes here.
+# through the outlet), on a coarser fluid grid (1.25 um cells). About 3 minutes here.
 # Viscosity: 1.467e-3 Pa s, the likelier value for black liquor (the study prints
 # 1.467 Pa s; configs/study_printed_viscosity.yaml runs that one). This is the default.
 run:

@@ -220,7 +220,10 @@ void PressureSolver::vcycle(size_t l) {
     }
     return;
   }
+  // Pre-smoothing forward then backward, post-smoothing the same pair: the V-cycle stays
+  // symmetric (the post-smoother is the adjoint of the pre-smoother), as CG needs.
   smooth(L, true);
+  smooth(L, false);
   residual(L, L.x, L.b, L.r);
   Level& C = levels_[l + 1];
   std::fill(C.b.begin(), C.b.end(), 0.0);
@@ -231,6 +234,7 @@ void PressureSolver::vcycle(size_t l) {
   for (int k = 0; k < L.nz; ++k)
     for (int j = 0; j < L.ny; ++j)
       for (int i = 0; i < L.nx; ++i) L.x[L.fz(i, j, k)] += C.x[C.fz(i / 2, j / 2, k / 2)];
+  smooth(L, true);
   smooth(L, false);
 }
 
