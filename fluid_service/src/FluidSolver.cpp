@@ -121,6 +121,14 @@ void FluidSolver::buildComponent(int d) {
       }
     }
   }
+  for (int a = 0; a < 3; ++a) {
+    C.invPlus[a].resize(C.dPlus[a].size());
+    C.invMinus[a].resize(C.dMinus[a].size());
+    for (size_t q = 0; q < C.dPlus[a].size(); ++q) {
+      C.invPlus[a][q] = C.dPlus[a][q] > 0 ? 1.0 / C.dPlus[a][q] : 0.0;
+      C.invMinus[a][q] = C.dMinus[a][q] > 0 ? 1.0 / C.dMinus[a][q] : 0.0;
+    }
+  }
   std::vector<uint8_t> inGrain(n, 0);
   for (int k = 0; k < C.n[2]; ++k)
     for (int j = 0; j < C.n[1]; ++j)
@@ -179,27 +187,19 @@ void FluidSolver::buildStencils(int d) {
   const size_t n = C.size();
   const int md = grid_.ax[d].n();
   const int nx = grid_.nx(), ny = grid_.ny();
-  C.vol.assign(n, 0.0);
   C.area.assign(n, 0.0);
   C.gdist.assign(n, 0.0);
-  C.tanBc.assign(n, 0.0);
   C.cellLo.assign(n, -1);
   C.cellHi.assign(n, -1);
   C.pface.assign(n, -1);
   for (int q = 0; q < 6; ++q) {
     C.nb[q].assign(n, 0);
-    C.gv[q].assign(n, 0.0);
-    C.cf0[q].assign(n, -1);
-    C.cf1[q].assign(n, -1);
-    C.cmode[q].assign(n, 3);
   }
   for (int k = 0; k < C.n[2]; ++k)
     for (int j = 0; j < C.n[1]; ++j)
       for (int i = 0; i < C.n[0]; ++i) {
         const size_t c = C.index(i, j, k);
         const int idx[3] = {i, j, k};
-        const double V = C.cvw[0][i] * C.cvw[1][j] * C.cvw[2][k];
-        C.vol[c] = V;
         C.area[c] = faceArea(d, i, j, k);
         C.gdist[c] = C.cvw[d][idx[d]];
         const int f = idx[d];
@@ -221,59 +221,14 @@ void FluidSolver::buildStencils(int d) {
           else fi = (static_cast<size_t>(k) * ny + j) * nx + i;
           C.pface[c] = static_cast<int32_t>(fi);
         }
-        for (int a = 0; a < 3; ++a) {
-          const double areaA = V / C.cvw[a][idx[a]];
+        // Neighbour per arm (itself when the arm is absent), for the PISO corrector.
+        for (int a = 0; a < 3; ++a)
           for (int s = 0; s < 2; ++s) {
-            const int arm = 2 * a + s;
             const double len = s ? C.dPlus[a][idx[a]] : C.dMinus[a][idx[a]];
             int q[3] = {i, j, k};
             q[a] = (q[a] + (s ? 1 : -1) + C.n[a]) % C.n[a];
-            const size_t nbc = C.index(q[0], q[1], q[2]);
-            C.nb[arm][c] = static_cast<int32_t>(len > 0 ? nbc : c);
-            if (len > 0) C.gv[arm][c] = areaA / len;
-            else if (a != d) {
-              const Face fc = grid_.face[arm];
-              if (fc == Face::Wall || fc == Face::Inlet) C.tanBc[c] += areaA / (0.5 * grid_.ax[a].width[idx[a]]);
-            }
-            // Convective stencil (see convection()).
-            if (a == d) {
-              if (len > 0) {
-                C.cf0[arm][c] = static_cast<int32_t>(c);
-                C.cf1[arm][c] = static_cast<int32_t>(nbc);
-                C.cmode[arm][c] = 0;
-              } else if (C.kind[c] == Outlet) {
-                C.cf0[arm][c] = static_cast<int32_t>(c);
-                C.cmode[arm][c] = 1;
-              }
-            } else {
-              const Comp& A = comp_[a];
-              const int b = 3 - a - d;
-              const int m = grid_.ax[a].n();
-              int fa = s ? idx[a] + 1 : idx[a];
-              if (A.per[a]) fa %= m;
-              int cells[2] = {idx[d] - 1, idx[d]};
-              if (C.per[d]) cells[0] = (cells[0] + md) % md;
-              int32_t got[2] = {-1, -1};
-              int ng = 0;
-              for (int cd : cells) {
-                if (cd < 0 || cd >= md) continue;
-                int r[3];
-                r[a] = fa;
-                r[d] = cd;
-                r[b] = idx[b];
-                got[ng++] = static_cast<int32_t>(A.index(r[0], r[1], r[2]));
-              }
-              C.cf0[arm][c] = got[0];
-              C.cf1[arm][c] = got[1];
-              if (len > 0) {
-                C.cmode[arm][c] = 0;
-              } else {
-                const Face fc = grid_.face[arm];
-                C.cmode[arm][c] = fc == Face::Outlet ? 1 : (fc == Face::Inlet ? 2 : 3);
-              }
-            }
+            C.nb[2 * a + s][c] = static_cast<int32_t>(len > 0 ? C.index(q[0], q[1], q[2]) : c);
           }
-        }
       }
 }
 
@@ -300,68 +255,127 @@ void FluidSolver::computeFluxes() {
   }
 }
 
-// Explicit conservative central convection rho sum_f F_f u_f over the control volume of
-// each unknown (Harlow & Welch 1965 MAC form); F from the previous-step fluxes.
-void FluidSolver::convection(int d, std::vector<double>& out) const {
-  const Comp& C = comp_[d];
-  std::fill(out.begin(), out.end(), 0.0);
-  if (prm_.rho == 0.0) return;
-  for (size_t c = 0; c < C.size(); ++c) {
-    if (C.kind[c] == Fixed) continue;
-    double sum = 0;
-    for (int arm = 0; arm < 6; ++arm) {
-      const uint8_t mode = C.cmode[arm][c];
-      if (mode == 3) continue;
-      const std::vector<double>& fl = comp_[arm / 2 == d ? d : arm / 2].flux;
-      const int32_t f0 = C.cf0[arm][c], f1 = C.cf1[arm][c];
-      // Mode 1 on the d axis is the outlet face's own flux (weight 1); otherwise two halves.
-      const double F = (mode == 1 && arm / 2 == d ? 1.0 : 0.5) * ((f0 >= 0 ? fl[f0] : 0.0) + (f1 >= 0 ? fl[f1] : 0.0));
-      const double val = mode == 0 ? 0.5 * (C.u[c] + C.u[C.nb[arm][c]]) : (mode == 1 ? C.u[c] : 0.0);
-      sum += (arm & 1 ? F : -F) * val;
-    }
-    out[c] = prm_.rho * sum;
-  }
-}
 
+
+// Momentum coefficients and explicit terms in one pass over the unknowns, with the
+// geometry and the stencil recomputed from the per-axis arrays (the same expressions, in
+// the same order, as buildStencils() stores for the other phases), so that the pass
+// streams only the fields.
 void FluidSolver::assembleMomentum(int d, double dt) {
   Comp& C = comp_[d];
   Stencil7& M = C.m;
-  convScratch_.resize(C.size());
-  convection(d, convScratch_);
   const double body = prm_.rho * prm_.gravity[d] - prm_.meanPressureGradient[d];
-  const double mu = prm_.mu, rdt = prm_.rho / dt;
+  const double mu = prm_.mu, rdt = prm_.rho / dt, rho = prm_.rho;
   double* nbc[6] = {M.aW.data(), M.aE.data(), M.aS.data(), M.aN.data(), M.aB.data(), M.aT.data()};
-  for (size_t c = 0; c < C.size(); ++c) {
-    if (C.kind[c] == Fixed) {
-      for (double* q : nbc) q[c] = 0.0;
-      M.aP[c] = 1.0;
-      C.bNoP[c] = C.fixed[c];
-      continue;
-    }
-    const double V = C.vol[c];
-    const double e = C.epsF[c];
-    double aP = rdt * e * V + C.kimp[c] + mu * e * C.tanBc[c];
-    const double b = rdt * C.epsFOld[c] * C.uOld[c] * V + C.kimp[c] * C.uOld[c] + C.src[c] + e * V * body -
-                     convScratch_[c];
-    for (int arm = 0; arm < 6; ++arm) {
-      const double g = C.gv[arm][c];
-      double coef = 0;
-      if (g > 0) {
-        double ev;
-        if (arm / 2 == d) ev = eps_[arm & 1 ? C.cellHi[c] : C.cellLo[c]];
-        else ev = 0.5 * (e + C.epsF[C.nb[arm][c]]);
-        coef = mu * ev * g;
+  const int n0 = C.n[0], n1 = C.n[1], n2 = C.n[2];
+  const int64_t st[3] = {1, n0, static_cast<int64_t>(n0) * n1};
+  const int cells[3] = {grid_.ax[0].n(), grid_.ax[1].n(), grid_.ax[2].n()};
+  const int md = cells[d];
+  const double* u = C.u.data();
+  for (int k = 0; k < n2; ++k)
+    for (int j = 0; j < n1; ++j)
+      for (int i = 0; i < n0; ++i) {
+        const size_t c = C.index(i, j, k);
+        if (C.kind[c] == Fixed) {
+          for (double* q : nbc) q[c] = 0.0;
+          M.aP[c] = 1.0;
+          C.bNoP[c] = C.fixed[c];
+          continue;
+        }
+        const int idx[3] = {i, j, k};
+        const double V = C.cvw[0][i] * C.cvw[1][j] * C.cvw[2][k];
+        const double e = C.epsF[c];
+        double tan = 0, conv = 0;
+        double coef[6];
+        for (int a = 0; a < 3; ++a) {
+          const double areaA = C.cvw[(a + 1) % 3][idx[(a + 1) % 3]] * C.cvw[(a + 2) % 3][idx[(a + 2) % 3]];
+          for (int s = 0; s < 2; ++s) {
+            const int arm = 2 * a + s;
+            const double len = s ? C.dPlus[a][idx[a]] : C.dMinus[a][idx[a]];
+            const double invLen = s ? C.invPlus[a][idx[a]] : C.invMinus[a][idx[a]];
+            size_t nb = c;
+            if (len > 0) {
+              int q = idx[a] + (s ? 1 : -1);
+              if (q < 0) q += C.n[a];
+              else if (q >= C.n[a]) q -= C.n[a];
+              nb = static_cast<size_t>(static_cast<int64_t>(c) + (q - idx[a]) * st[a]);
+            }
+            // Viscous coefficient.
+            coef[arm] = 0;
+            if (len > 0) {
+              const double g = areaA * invLen;
+              double ev;
+              if (a == d) {
+                int cd = s ? idx[d] : idx[d] - 1;
+                if (cd < 0) cd += md;
+                if (cd >= md) cd -= md;
+                int r[3] = {i, j, k};
+                r[d] = cd;
+                ev = eps_[grid_.cell(r[0], r[1], r[2])];
+              } else {
+                ev = 0.5 * (e + C.epsF[nb]);
+              }
+              coef[arm] = mu * ev * g;
+            } else if (a != d) {
+              const Face fc = grid_.face[arm];
+              if (fc == Face::Wall || fc == Face::Inlet) tan += areaA * 2.0 / grid_.ax[a].width[idx[a]];
+            }
+            // Convective flux through this face of the control volume, and its value.
+            if (rho == 0.0) continue;
+            double F, val;
+            if (a == d) {
+              if (len > 0) {
+                F = 0.5 * (C.flux[c] + C.flux[nb]);
+                val = 0.5 * (u[c] + u[nb]);
+              } else if (C.kind[c] == Outlet) {
+                F = 1.0 * (C.flux[c] + 0.0);
+                val = u[c];
+              } else {
+                continue;
+              }
+            } else {
+              uint8_t mode = 0;
+              if (!(len > 0)) {
+                const Face fc = grid_.face[arm];
+                mode = fc == Face::Outlet ? 1 : (fc == Face::Inlet ? 2 : 3);
+              }
+              if (mode == 3) continue;
+              const Comp& A = comp_[a];
+              const int b = 3 - a - d;
+              const int m = cells[a];
+              int fa = s ? idx[a] + 1 : idx[a];
+              if (A.per[a]) fa %= m;
+              int cs[2] = {idx[d] - 1, idx[d]};
+              if (C.per[d]) cs[0] = (cs[0] + md) % md;
+              double f[2] = {0.0, 0.0};
+              int ng = 0;
+              for (int cd : cs) {
+                if (cd < 0 || cd >= md) continue;
+                int r[3];
+                r[a] = fa;
+                r[d] = cd;
+                r[b] = idx[b];
+                f[ng++] = A.flux[A.index(r[0], r[1], r[2])];
+              }
+              F = 0.5 * (f[0] + f[1]);
+              val = mode == 0 ? 0.5 * (u[c] + u[nb]) : (mode == 1 ? u[c] : 0.0);
+            }
+            conv += (s ? F : -F) * val;
+          }
+        }
+        double aP = rdt * e * V + C.kimp[c] + mu * e * tan;
+        const double bb = rdt * C.epsFOld[c] * C.uOld[c] * V + C.kimp[c] * C.uOld[c] + C.src[c] + e * V * body -
+                          rho * conv;
+        for (int arm = 0; arm < 6; ++arm) {
+          nbc[arm][c] = coef[arm];
+          aP += coef[arm];
+        }
+        M.aP[c] = aP;
+        C.bNoP[c] = bb;
       }
-      nbc[arm][c] = coef;
-      aP += coef;
-    }
-    M.aP[c] = aP;
-    C.bNoP[c] = b;
-  }
-  // Shortley-Weller: the arm to a grain unknown ends at the surface, theta * arm away.
   for (const Cut& cut : C.cuts) {
-    const double coef = nbc[cut.arm][cut.index];
-    M.aP[cut.index] += coef * (1.0 / cut.theta - 1.0);
+    const double cf = nbc[cut.arm][cut.index];
+    M.aP[cut.index] += cf * (1.0 / cut.theta - 1.0);
     nbc[cut.arm][cut.index] = 0.0;
   }
 }

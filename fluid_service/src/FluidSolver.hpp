@@ -131,21 +131,19 @@ class FluidSolver {
     std::vector<double> epsFOld;
     std::vector<double> src, kimp;             // spread source force (N) and K (kg/s) per unknown
     std::vector<double> cvw[3], dPlus[3], dMinus[3];  // control-volume widths, arm lengths
+    std::vector<double> invPlus[3], invMinus[3];      // 1 / arm length (0 when absent)
     std::vector<Cut> cuts;
     std::vector<double> hbya, rAU;             // PISO: H/a_P and 1/a_P
     std::vector<double> bNoP;                  // b without the pressure term
     Stencil7 m;
-    // Static geometry per unknown (built once): control volume, face area, neighbour
-    // indices per arm (-x,+x,-y,+y,-z,+z; self when absent), area/arm-length per arm (0 when
-    // absent), the cells below/above the face along d (-1 when absent), tangential
-    // Dirichlet factor (wall/inlet faces half a cell away), index into the pressure
-    // solver's face arrays (-1 for fixed and outlet faces), and the convective stencil.
-    std::vector<double> vol, area, tanBc, gdist;  // gdist: centre distance across the face
+    // Static data per unknown for the passes after the assembly (which recomputes its
+    // geometry from the axis arrays): face area, centre distance across the face,
+    // neighbour per arm (-x,+x,-y,+y,-z,+z; itself when absent), the cells below/above
+    // the face along d (-1 when absent), index into the pressure solver's face arrays
+    // (-1 for fixed and outlet faces).
+    std::vector<double> area, gdist;
     std::vector<int32_t> nb[6];
-    std::vector<double> gv[6];
     std::vector<int32_t> cellLo, cellHi, pface;
-    std::vector<int32_t> cf0[6], cf1[6];
-    std::vector<uint8_t> cmode[6];
     size_t index(int i, int j, int k) const { return (static_cast<size_t>(k) * n[1] + j) * n[0] + i; }
     size_t size() const { return kind.size(); }
   };
@@ -159,7 +157,6 @@ class FluidSolver {
   void correctorStage(bool final, StepStats& st);
   double faceArea(int d, int i, int j, int k) const;
   bool insideGrain(const std::array<double, 3>& x) const;
-  void convection(int d, std::vector<double>& out) const;
 
   Grid grid_;
   std::vector<Sphere> grains_;
@@ -181,7 +178,6 @@ class FluidSolver {
   Kernel scratchKernel_;
   std::array<double, 3> sourceTotal_{}, sourceLost_{};
   size_t unmapped_ = 0;
-  std::vector<double> convScratch_;
   mutable std::vector<double> cellU_, cellG_;
   mutable std::vector<int> cellN_;
 };
