@@ -81,6 +81,16 @@ TEST(Study, DepositFormsOnTheGrainWithConsistentBookkeeping) {
     EXPECT_TRUE(problems.empty()) << x << ": " << (problems.empty() ? "" : problems.front());
     EXPECT_GT(items, 0) << x;
   }
+  // Both real services restart bit-identically from a checkpoint.
+  const std::string b = dir / "restarted";
+  auto rr = test::runProcess({test::bin("orchestrator"), "run", tinyCase(), "--out", b, "--quiet", "--restart",
+                              a + "/checkpoints/4000"},
+                             600s);
+  ASSERT_EQ(rr.exitCode, 0) << rr.output;
+  for (const char* f : {"/final/fluid.h5", "/final/dem.h5"}) {
+    std::string report;
+    EXPECT_TRUE(test::h5Identical(a + f, b + f, &report)) << f << ": " << report;
+  }
   // `orchestrator report` regenerates the plots from the HDF5 files.
   fs::remove_all(a + "/plots");
   auto r = test::runProcess({test::bin("orchestrator"), "report", a}, 120s);
