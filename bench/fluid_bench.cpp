@@ -12,7 +12,8 @@
 
 using namespace cfddem;
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   std::string config = std::string(CFDDEM_BENCH_SOURCE_DIR) + "/fluid_bench.yaml";
   int n[3] = {29, 29, 86}, warmup = 20, steps = 100;
   for (int i = 1; i < argc; ++i) {
@@ -23,11 +24,26 @@ int main(int argc, char** argv) {
       }
       return std::string(argv[++i]);
     };
-    if (!std::strcmp(argv[i], "--nx")) n[0] = std::stoi(next("--nx"));
-    else if (!std::strcmp(argv[i], "--ny")) n[1] = std::stoi(next("--ny"));
-    else if (!std::strcmp(argv[i], "--nz")) n[2] = std::stoi(next("--nz"));
-    else if (!std::strcmp(argv[i], "--warmup")) warmup = std::stoi(next("--warmup"));
-    else if (!std::strcmp(argv[i], "--steps")) steps = std::stoi(next("--steps"));
+    auto count = [&](const char* name, int lo) {
+      const std::string v = next(name);
+      size_t used = 0;
+      int x = 0;
+      try {
+        x = std::stoi(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || x < lo) {
+        std::fprintf(stderr, "fluid_bench: %s expects an integer >= %d, got '%s'\n", name, lo, v.c_str());
+        std::exit(2);
+      }
+      return x;
+    };
+    if (!std::strcmp(argv[i], "--nx")) n[0] = count("--nx", 1);
+    else if (!std::strcmp(argv[i], "--ny")) n[1] = count("--ny", 1);
+    else if (!std::strcmp(argv[i], "--nz")) n[2] = count("--nz", 1);
+    else if (!std::strcmp(argv[i], "--warmup")) warmup = count("--warmup", 0);
+    else if (!std::strcmp(argv[i], "--steps")) steps = count("--steps", 1);
     else if (!std::strcmp(argv[i], "--config")) config = next("--config");
     else {
       std::fprintf(stderr, "fluid_bench: unknown argument '%s'\n", argv[i]);
@@ -48,7 +64,12 @@ int main(int argc, char** argv) {
   fluid::Grid grid;
   std::vector<fluid::Sphere> grains;
   fluid::FluidParams prm;
-  fluid::buildFromSetup(c, grid, grains, prm);
+  try {
+    fluid::buildFromSetup(c, grid, grains, prm);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "fluid_bench: %s: %s\n", config.c_str(), e.what());
+    return 2;
+  }
   fluid::FluidSolver s;
   s.setup(grid, grains, prm);
   size_t solid = 0;
@@ -81,3 +102,6 @@ int main(int argc, char** argv) {
               static_cast<double>(mit) / steps);
   return 0;
 }
+}  // namespace
+
+int main(int argc, char** argv) { return run(argc, argv); }

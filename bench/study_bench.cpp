@@ -74,6 +74,18 @@ Result runPoint(const std::string& base, const Point& pt, int windows, const std
   return r;
 }
 
+int positive(const std::string& option, const std::string& v) {
+  size_t used = 0;
+  int x = 0;
+  try {
+    x = std::stoi(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || x < 1) throw std::invalid_argument(option + " expects positive integers, got '" + v + "'");
+  return x;
+}
+
 std::vector<std::string> splitList(const std::string& s) {
   std::vector<std::string> v;
   std::stringstream ss(s);
@@ -83,7 +95,18 @@ std::vector<std::string> splitList(const std::string& s) {
 }
 }  // namespace
 
+int run(int argc, char** argv);
+
 int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "study_bench: %s\n", e.what());
+    return 2;
+  }
+}
+
+int run(int argc, char** argv) {
   std::string config = std::string(CFDDEM_SOURCE_DIR) + "/configs/study.yaml";
   int windows = 1000;
   std::vector<int> particles{100, 300, 1000};
@@ -96,10 +119,10 @@ int main(int argc, char** argv) {
     }
     const std::string v = argv[++i];
     if (a == "--config") config = v;
-    else if (a == "--windows") windows = std::stoi(v);
+    else if (a == "--windows") windows = positive(a, v);
     else if (a == "--particles") {
       particles.clear();
-      for (auto& p : splitList(v)) particles.push_back(std::stoi(p));
+      for (auto& p : splitList(v)) particles.push_back(positive(a, p));
     } else if (a == "--cells") {
       cells.clear();
       for (auto& c : splitList(v)) {

@@ -18,6 +18,7 @@ add_library(protocol
   src/Channel.cpp
   src/Messages.cpp
   src/ServiceRuntime.cpp
+  src/StateFile.cpp
   $<TARGET_OBJECTS:cfddem_proto_gen>)
 target_include_directories(protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(protocol SYSTEM PUBLIC ${PROTO_OUT})

@@ -5,6 +5,7 @@
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Messages.hpp"
+#include "cfddem/protocol/StateFile.hpp"
 
 namespace cfddem::dem {
 
@@ -99,12 +100,8 @@ void DemService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
 std::vector<std::string> DemService::writeState(const std::string& dir, uint64_t nextWindow) {
   try {
     Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::Create);
-    f.setAttribute("/", "implementation", implementation());
-    f.setAttribute("/", "window", static_cast<int64_t>(nextWindow));
+    protocol::writeStateHeader(f, implementation(), nextWindow, system_->configure());
     f.setAttribute("/", "contact_law", system_->law().describe());
-    std::string setup;
-    system_->configure().SerializeToString(&setup);
-    f.writeBytes("/setup", setup);
     system_->writeState(f);
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
@@ -115,14 +112,11 @@ std::vector<std::string> DemService::writeState(const std::string& dir, uint64_t
 uint64_t DemService::readState(const std::string& dir, const std::vector<std::string>&) {
   try {
     Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::ReadOnly);
-    pb::Configure stored;
-    if (!stored.ParseFromString(f.readBytes("/setup")))
-      throw ServiceError(pb::ERROR_CODE_STATE_IO, dir + "/dem.h5: unreadable /setup");
     // The checkpoint's own setup, through the same factory as a fresh configure.
     pb::ConfigureDone ignored;
-    configure(stored, ignored);
+    configure(protocol::readStateSetup(f, dir + "/dem.h5"), ignored);
     system_->readState(f);
-    return static_cast<uint64_t>(f.intAttribute("/", "window"));
+    return protocol::readStateWindow(f);
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   } catch (const SetupError& e) {
@@ -204,13 +198,7 @@ void DemService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done) 
   done.add_files(file);
   done.set_topology("polyvertex");
   auto add = [&](const char* path, const char* attr, std::vector<uint64_t> shape, const char* type) {
-    auto* d = done.add_datasets();
-    d->set_file(file);
-    d->set_path(path);
-    for (auto x0 : shape) d->add_shape(x0);
-    d->set_type(type);
-    d->set_center("Node");
-    d->set_attribute(attr);
+    protocol::addDataset(done, file, path, shape, type, attr);
   };
   add("/position", "geometry", {n, 3}, "float64");
   add("/velocity", "velocity", {n, 3}, "float64");

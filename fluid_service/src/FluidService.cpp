@@ -7,6 +7,7 @@
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Messages.hpp"
+#include "cfddem/protocol/StateFile.hpp"
 
 namespace cfddem::fluid {
 using protocol::ServiceError;
@@ -191,11 +192,7 @@ std::vector<std::string> FluidService::writeState(const std::string& dir, uint64
   if (!solver_) throw ServiceError(pb::ERROR_CODE_UNEXPECTED, "checkpoint before configure");
   try {
     Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::Create);
-    f.setAttribute("/", "implementation", implementation());
-    f.setAttribute("/", "window", static_cast<int64_t>(nextWindow));
-    std::string setup;
-    cfg_.SerializeToString(&setup);
-    f.writeBytes("/setup", setup);
+    protocol::writeStateHeader(f, implementation(), nextWindow, cfg_);
     solver_->writeState(f);
     f.write<double>("/momentum_exchanged", {impulse_[0], impulse_[1], impulse_[2]});
   } catch (const Hdf5Error& e) {
@@ -207,15 +204,12 @@ std::vector<std::string> FluidService::writeState(const std::string& dir, uint64
 uint64_t FluidService::readState(const std::string& dir, const std::vector<std::string>&) {
   try {
     Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::ReadOnly);
-    pb::Configure stored;
-    if (!stored.ParseFromString(f.readBytes("/setup")))
-      throw ServiceError(pb::ERROR_CODE_STATE_IO, dir + "/fluid.h5: unreadable /setup");
     pb::ConfigureDone ignored;
-    configure(stored, ignored);  // the checkpoint's own setup, through the same path
+    configure(protocol::readStateSetup(f, dir + "/fluid.h5"), ignored);  // the checkpoint's own setup
     solver_->readState(f);
     const auto m = f.readExact<double>("/momentum_exchanged", 3);
     for (int q = 0; q < 3; ++q) impulse_[q] = m[q];
-    window_ = static_cast<uint64_t>(f.intAttribute("/", "window"));
+    window_ = protocol::readStateWindow(f);
     return window_;
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
@@ -226,18 +220,7 @@ void FluidService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done
   if (!solver_) throw ServiceError(pb::ERROR_CODE_UNEXPECTED, "snapshot before configure");
   const FluidSolver& s = *solver_;
   const Grid& g = s.grid();
-  const size_t nc = g.cells();
-  std::vector<double> vel(3 * nc), grad(3 * nc);
-  std::vector<int32_t> solid(nc);
-  for (size_t c = 0; c < nc; ++c) {
-    const auto u = s.cellVelocity(c);
-    const auto gp = s.cellPressureGradient(c);
-    for (int q = 0; q < 3; ++q) {
-      vel[3 * c + q] = u[q];
-      grad[3 * c + q] = gp[q];
-    }
-    solid[c] = s.solidCells()[c];
-  }
+  const std::vector<int32_t> solid(s.solidCells().begin(), s.solidCells().end());
   const std::string file = req.stem() + ".h5";
   const uint64_t nx = static_cast<uint64_t>(g.nx()), ny = static_cast<uint64_t>(g.ny()),
                  nz = static_cast<uint64_t>(g.nz());
@@ -250,8 +233,8 @@ void FluidService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done
     f.write<double>("/z_nodes", g.ax[2].node);
     f.write<double>("/pressure", s.pressure(), {nz, ny, nx});
     f.write<double>("/void_fraction", s.voidFraction(), {nz, ny, nx});
-    f.write<double>("/velocity", vel, {nz, ny, nx, 3});
-    f.write<double>("/pressure_gradient", grad, {nz, ny, nx, 3});
+    f.write<double>("/velocity", s.cellVelocities(), {nz, ny, nx, 3});
+    f.write<double>("/pressure_gradient", s.cellPressureGradients(), {nz, ny, nx, 3});
     f.write<int32_t>("/solid", solid, {nz, ny, nx});
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
@@ -259,13 +242,7 @@ void FluidService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done
   done.add_files(file);
   done.set_topology("rectilinear");
   auto add = [&](const char* path, const char* attr, std::vector<uint64_t> shape, const char* type, const char* centre) {
-    auto* d = done.add_datasets();
-    d->set_file(file);
-    d->set_path(path);
-    for (auto x0 : shape) d->add_shape(x0);
-    d->set_type(type);
-    d->set_center(centre);
-    d->set_attribute(attr);
+    protocol::addDataset(done, file, path, shape, type, attr, centre);
   };
   add("/x_nodes", "x_nodes", {nx + 1}, "float64", "Node");
   add("/y_nodes", "y_nodes", {ny + 1}, "float64", "Node");

@@ -80,6 +80,7 @@ void FluidSolver::setup(const Grid& grid, const std::vector<Sphere>& grains, con
   computeFluxes();
   sourceTotal_ = {0, 0, 0};
   sourceLost_ = {0, 0, 0};
+  cellFieldsValid_ = false;
 }
 
 void FluidSolver::buildComponent(int d) {
@@ -522,6 +523,7 @@ StepStats FluidSolver::step(double dt) {
     st.continuityResidual = worst;
   }
   epsOld_ = eps_;
+  cellFieldsValid_ = false;
   return st;
 }
 
@@ -634,54 +636,46 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
   }
 }
 
-std::array<double, 3> FluidSolver::cellVelocity(size_t cell) const {
-  const int nx = grid_.nx(), ny = grid_.ny();
-  const int idx[3] = {static_cast<int>(cell % nx), static_cast<int>((cell / nx) % ny), static_cast<int>(cell / (static_cast<size_t>(nx) * ny))};
-  std::array<double, 3> u{};
+void FluidSolver::updateCellFields() const {
+  if (cellFieldsValid_) return;
+  const size_t nc = grid_.cells();
+  cellU_.assign(3 * nc, 0.0);
+  cellG_.assign(3 * nc, 0.0);
+  cellN_.assign(3 * nc, 0);
+  const double po = prm_.outletPressure;
   for (int d = 0; d < 3; ++d) {
     const Comp& C = comp_[d];
-    int q[3] = {idx[0], idx[1], idx[2]};
-    const double a = C.u[C.index(q[0], q[1], q[2])];
-    q[d] = C.per[d] ? (idx[d] + 1) % grid_.ax[d].n() : idx[d] + 1;
-    u[d] = 0.5 * (a + C.u[C.index(q[0], q[1], q[2])]);
+    for (size_t c = 0; c < C.size(); ++c) {
+      const int32_t lo = C.cellLo[c], hi = C.cellHi[c];
+      if (lo >= 0) cellU_[3 * lo + d] += 0.5 * C.u[c];
+      if (hi >= 0) cellU_[3 * hi + d] += 0.5 * C.u[c];
+      if (C.kind[c] == Fixed) continue;
+      const double pl = lo >= 0 ? p_[lo] : po, pr = hi >= 0 ? p_[hi] : po;
+      const double g = (pr - pl) / C.gdist[c];
+      if (lo >= 0) {
+        cellG_[3 * lo + d] += g;
+        ++cellN_[3 * lo + d];
+      }
+      if (hi >= 0) {
+        cellG_[3 * hi + d] += g;
+        ++cellN_[3 * hi + d];
+      }
+    }
   }
-  return u;
+  // Periodic cases carry the imposed mean gradient outside p.
+  for (size_t q = 0; q < 3 * nc; ++q)
+    cellG_[q] = (cellN_[q] ? cellG_[q] / cellN_[q] : 0.0) + prm_.meanPressureGradient[q % 3];
+  cellFieldsValid_ = true;
 }
 
-std::array<double, 3> FluidSolver::cellPressureGradient(size_t cell) const {
-  const int nx = grid_.nx(), ny = grid_.ny();
-  const int idx[3] = {static_cast<int>(cell % nx), static_cast<int>((cell / nx) % ny), static_cast<int>(cell / (static_cast<size_t>(nx) * ny))};
-  std::array<double, 3> g{};
-  const double pc = p_[cell];
-  for (int d = 0; d < 3; ++d) {
-    const Comp& C = comp_[d];
-    const Axis& A = grid_.ax[d];
-    const int md = A.n();
-    double sum = 0;
-    int cnt = 0;
-    for (int s = 0; s < 2; ++s) {
-      int q[3] = {idx[0], idx[1], idx[2]};
-      const int f = s ? idx[d] + 1 : idx[d];
-      q[d] = C.per[d] ? f % md : f;
-      const size_t fc = C.index(q[0], q[1], q[2]);
-      if (C.kind[fc] == Fixed) continue;
-      if (C.kind[fc] == Outlet) {
-        const double h = 0.5 * A.width[idx[d]];
-        sum += s ? (prm_.outletPressure - pc) / h : (pc - prm_.outletPressure) / h;
-      } else {
-        int r[3] = {idx[0], idx[1], idx[2]};
-        r[d] = s ? (idx[d] + 1) % md : (idx[d] - 1 + md) % md;
-        const double pn = p_[grid_.cell(r[0], r[1], r[2])];
-        const double h = A.centreDistance(f % md == 0 && C.per[d] ? 0 : f);
-        sum += s ? (pn - pc) / h : (pc - pn) / h;
-      }
-      ++cnt;
-    }
-    g[d] = cnt ? sum / cnt : 0.0;
-    // Periodic cases carry the imposed mean gradient outside p.
-    g[d] += prm_.meanPressureGradient[d];
-  }
-  return g;
+const std::vector<double>& FluidSolver::cellVelocities() const {
+  updateCellFields();
+  return cellU_;
+}
+
+const std::vector<double>& FluidSolver::cellPressureGradients() const {
+  updateCellFields();
+  return cellG_;
 }
 
 void FluidSolver::sample(std::vector<double>& u, std::vector<double>& gradp, std::vector<double>& eps,
@@ -691,36 +685,9 @@ void FluidSolver::sample(std::vector<double>& u, std::vector<double>& gradp, std
   gradp.assign(3 * n, 0.0);
   eps.assign(n, 1.0);
   beta.assign(n, 0.0);
-  // Cell-centre velocity and pressure gradient once (from the faces, as cellVelocity and
-  // cellPressureGradient define them), then the kernel sums per particle.
-  if (n > 0) {
-    const size_t nc = grid_.cells();
-    cellU_.assign(3 * nc, 0.0);
-    cellG_.assign(3 * nc, 0.0);
-    cellN_.assign(3 * nc, 0);
-    const double po = prm_.outletPressure;
-    for (int d = 0; d < 3; ++d) {
-      const Comp& C = comp_[d];
-      for (size_t c = 0; c < C.size(); ++c) {
-        const int32_t lo = C.cellLo[c], hi = C.cellHi[c];
-        if (lo >= 0) cellU_[3 * lo + d] += 0.5 * C.u[c];
-        if (hi >= 0) cellU_[3 * hi + d] += 0.5 * C.u[c];
-        if (C.kind[c] == Fixed) continue;
-        const double pl = lo >= 0 ? p_[lo] : po, pr = hi >= 0 ? p_[hi] : po;
-        const double g = (pr - pl) / C.gdist[c];
-        if (lo >= 0) {
-          cellG_[3 * lo + d] += g;
-          ++cellN_[3 * lo + d];
-        }
-        if (hi >= 0) {
-          cellG_[3 * hi + d] += g;
-          ++cellN_[3 * hi + d];
-        }
-      }
-    }
-    for (size_t q = 0; q < 3 * nc; ++q)
-      cellG_[q] = (cellN_[q] ? cellG_[q] / cellN_[q] : 0.0) + prm_.meanPressureGradient[q % 3];
-  }
+  // Cell-centre fields once per field state (setParticles and the sample after the step
+  // of the previous window see the same fields), then the kernel sums per particle.
+  if (n > 0) updateCellFields();
   for (size_t p = 0; p < n; ++p) {
     if (!kernel_.mapped(p)) continue;
     double su[3] = {0, 0, 0}, sg[3] = {0, 0, 0}, se = 0;
@@ -826,6 +793,7 @@ void FluidSolver::readState(Hdf5File& f) {
     computeFaceEps(eps_, d, comp_[d].epsF);
   }
   computeFluxes();
+  cellFieldsValid_ = false;
 }
 
 }  // namespace cfddem::fluid

@@ -102,10 +102,11 @@ class FluidSolver {
   const std::vector<double>& voidFraction() const { return eps_; }
   const std::vector<double>& velocity(int d) const { return comp_[d].u; }
   const std::vector<uint8_t>& solidCells() const { return solidCell_; }
-  /// Cell-centre velocity (average of the two faces per component).
-  std::array<double, 3> cellVelocity(size_t cell) const;
-  /// Cell-centre pressure gradient from the fluid faces around the cell.
-  std::array<double, 3> cellPressureGradient(size_t cell) const;
+  /// Cell-centre velocity (mean of the two faces per component), 3 per cell.
+  const std::vector<double>& cellVelocities() const;
+  /// Cell-centre pressure gradient (mean over the cell's non-fixed faces of the face
+  /// gradient, plus the imposed mean gradient), 3 per cell.
+  const std::vector<double>& cellPressureGradients() const;
   /// Face-array shape of component d.
   std::array<int, 3> componentShape(int d) const { return {comp_[d].n[0], comp_[d].n[1], comp_[d].n[2]}; }
   /// Position of velocity unknown (i,j,k) of component d.
@@ -178,8 +179,10 @@ class FluidSolver {
   Kernel scratchKernel_;
   std::array<double, 3> sourceTotal_{}, sourceLost_{};
   size_t unmapped_ = 0;
+  void updateCellFields() const;
   mutable std::vector<double> cellU_, cellG_;
   mutable std::vector<int> cellN_;
+  mutable bool cellFieldsValid_ = false;
 };
 
 }  // namespace cfddem::fluid

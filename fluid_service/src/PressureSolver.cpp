@@ -241,14 +241,7 @@ void PressureSolver::vcycle(size_t l) {
 double PressureSolver::normFactor(const std::vector<double>& x, const std::vector<double>& b,
                                   const std::vector<double>& Ax) const {
   const Level& L = levels_[0];
-  double mean = 0;
-  size_t count = 0;
-  for (size_t c = 0; c < L.n(); ++c)
-    if (L.diag[c] > 0) {
-      mean += x[c];
-      ++count;
-    }
-  mean = count ? mean / static_cast<double>(count) : 0.0;
+  const double mean = activeMean(x);
   double s = 0;
   for (size_t c = 0; c < L.n(); ++c) {
     const double axbar = mean * L.dext[c];  // A applied to a constant field
@@ -257,7 +250,7 @@ double PressureSolver::normFactor(const std::vector<double>& x, const std::vecto
   return s + 1e-300;
 }
 
-void PressureSolver::removeMean(std::vector<double>& v) const {
+double PressureSolver::activeMean(const std::vector<double>& v) const {
   const Level& L = levels_[0];
   double mean = 0;
   size_t count = 0;
@@ -266,8 +259,12 @@ void PressureSolver::removeMean(std::vector<double>& v) const {
       mean += v[c];
       ++count;
     }
-  if (!count) return;
-  mean /= static_cast<double>(count);
+  return count ? mean / static_cast<double>(count) : 0.0;
+}
+
+void PressureSolver::removeMean(std::vector<double>& v) const {
+  const Level& L = levels_[0];
+  const double mean = activeMean(v);
   for (size_t c = 0; c < L.n(); ++c)
     if (L.diag[c] > 0) v[c] -= mean;
 }

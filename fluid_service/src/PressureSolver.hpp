@@ -59,6 +59,7 @@ class PressureSolver {
   void vcycle(size_t l);
   double normFactor(const std::vector<double>& x, const std::vector<double>& b, const std::vector<double>& Ax) const;
   void removeMean(std::vector<double>& v) const;
+  double activeMean(const std::vector<double>& v) const;  // mean over cells with a non-zero diagonal
 
   std::vector<Level> levels_;
   size_t nlev_ = 0;

@@ -28,12 +28,6 @@ void Stencil7::resize(int nx, int ny, int nz, bool px, bool py, bool pz) {
   wrap(nz, pz, km_, kp_);
 }
 
-double Stencil7::neighbourSum(const std::vector<double>& x, int i, int j, int k) const {
-  const size_t c = index(i, j, k);
-  return aW[c] * x[index(im_[i], j, k)] + aE[c] * x[index(ip_[i], j, k)] + aS[c] * x[index(i, jm_[j], k)] +
-         aN[c] * x[index(i, jp_[j], k)] + aB[c] * x[index(i, j, km_[k])] + aT[c] * x[index(i, j, kp_[k])];
-}
-
 void Stencil7::apply(const std::vector<double>& x, std::vector<double>& y) const {
   for (int k = 0; k < nz_; ++k)
     for (int j = 0; j < ny_; ++j) {

@@ -25,8 +25,6 @@ class Stencil7 {
   /// Coefficients: W/E along x, S/N along y, B/T along z (minus/plus neighbours).
   std::vector<double> aP, aW, aE, aS, aN, aB, aT, b;
 
-  /// sum_nb a_nb x_nb at cell c.
-  double neighbourSum(const std::vector<double>& x, int i, int j, int k) const;
   /// Solves to a normalised residual below max(tol, relTol * initial); x is the warm start.
   LinearStats solve(std::vector<double>& x, double tol, double relTol, int maxIterations);
 

@@ -144,8 +144,16 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
       for (const auto& rec : index)
         if (!best || std::fabs(rec.time - want) < std::fabs(best->time - want)) best = &rec;
       if (!best || best->done.files_size() == 0) continue;
-      const Packing pk = readParticleSnapshot(snapDir + "/" + best->done.files(0));
-      const DepositStats st = analyseDeposit(pk, opt);
+      // The last snapshot is analysed above already.
+      const bool isLast = haveDeposit && best == &index.back();
+      Packing other;
+      DepositStats otherStats;
+      if (!isLast) {
+        other = readParticleSnapshot(snapDir + "/" + best->done.files(0));
+        otherStats = analyseDeposit(other, opt);
+      }
+      const Packing& pk = isLast ? lastPacking : other;
+      const DepositStats& st = isLast ? last : otherStats;
       const auto scene = sceneOf(pk, st);
       const std::string tag = strformat("%012llu", static_cast<unsigned long long>(best->window));
       const std::string label = strformat("T = %.4g US, %zu DEPOSITED", best->time * 1e6, st.deposited);

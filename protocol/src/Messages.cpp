@@ -45,4 +45,16 @@ const char* serviceKindName(pb::ServiceKind kind) {
   }
 }
 
+void addDataset(pb::SnapshotDone& done, const std::string& file, const std::string& path,
+                const std::vector<uint64_t>& shape, const std::string& type, const std::string& attribute,
+                const std::string& center) {
+  auto* d = done.add_datasets();
+  d->set_file(file);
+  d->set_path(path);
+  for (uint64_t x : shape) d->add_shape(x);
+  d->set_type(type);
+  d->set_center(center);
+  d->set_attribute(attribute);
+}
+
 }  // namespace cfddem::protocol

@@ -13,6 +13,7 @@
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Messages.hpp"
+#include "cfddem/protocol/StateFile.hpp"
 #include "cfddem/protocol/ServiceRuntime.hpp"
 
 namespace cfddem::mocks {
@@ -109,11 +110,7 @@ class MockDem final : public protocol::ServiceHandler {
 
   std::vector<std::string> writeState(const std::string& dir, uint64_t window) override {
     Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::Create);
-    f.setAttribute("/", "implementation", implementation());
-    f.setAttribute("/", "window", static_cast<int64_t>(window));
-    std::string setup;
-    cfg_.SerializeToString(&setup);
-    f.writeBytes("/setup", setup);
+    protocol::writeStateHeader(f, implementation(), window, cfg_);
     f.write<uint64_t>("/particles/id", ids_);
     f.write<double>("/particles/position", x_, {ids_.size(), 3});
     f.write<double>("/particles/velocity", v_, {ids_.size(), 3});
@@ -127,11 +124,8 @@ class MockDem final : public protocol::ServiceHandler {
   uint64_t readState(const std::string& dir, const std::vector<std::string>& files) override {
     try {
       Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::ReadOnly);
-      pb::Configure stored;
-      if (!stored.ParseFromString(f.readBytes("/setup")))
-        throw ServiceError(pb::ERROR_CODE_STATE_IO, "dem.h5: corrupt /setup");
       pb::ConfigureDone ignored;
-      configure(stored, ignored);  // same factory path as a fresh configure
+      configure(protocol::readStateSetup(f, dir + "/dem.h5"), ignored);  // same factory path as a fresh configure
       ids_ = f.read<uint64_t>("/particles/id");
       x_ = f.readExact<double>("/particles/position", 3 * ids_.size());
       v_ = f.readExact<double>("/particles/velocity", 3 * ids_.size());
@@ -140,7 +134,7 @@ class MockDem final : public protocol::ServiceHandler {
       penetrated_ = c[1];
       std::istringstream rng(f.readBytes("/rng"));
       rng >> rng_;
-      return static_cast<uint64_t>(f.intAttribute("/", "window"));
+      return protocol::readStateWindow(f);
     } catch (const Hdf5Error& e) {
       throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
     }
@@ -155,13 +149,7 @@ class MockDem final : public protocol::ServiceHandler {
     done.add_files(file);
     done.set_topology("polyvertex");
     auto add = [&](const char* path, const char* attr, std::vector<uint64_t> shape, const char* type) {
-      auto* d = done.add_datasets();
-      d->set_file(file);
-      d->set_path(path);
-      for (auto x : shape) d->add_shape(x);
-      d->set_type(type);
-      d->set_center("Node");
-      d->set_attribute(attr);
+      protocol::addDataset(done, file, path, shape, type, attr);
     };
     add("/position", "geometry", {ids_.size(), 3}, "float64");
     add("/velocity", "velocity", {ids_.size(), 3}, "float64");

@@ -9,6 +9,7 @@
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/protocol/Messages.hpp"
+#include "cfddem/protocol/StateFile.hpp"
 #include "cfddem/protocol/ServiceRuntime.hpp"
 
 namespace cfddem::mocks {
@@ -66,11 +67,7 @@ class MockFluid final : public protocol::ServiceHandler {
 
   std::vector<std::string> writeState(const std::string& dir, uint64_t window) override {
     Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::Create);
-    f.setAttribute("/", "implementation", implementation());
-    f.setAttribute("/", "window", static_cast<int64_t>(window));
-    std::string setup;
-    cfg_.SerializeToString(&setup);
-    f.writeBytes("/setup", setup);
+    protocol::writeStateHeader(f, implementation(), window, cfg_);
     f.write<double>("/momentum_received", {momentum_[0], momentum_[1], momentum_[2]});
     f.write<uint64_t>("/particle_windows", {particleWindows_});
     return {"fluid.h5"};
@@ -79,15 +76,12 @@ class MockFluid final : public protocol::ServiceHandler {
   uint64_t readState(const std::string& dir, const std::vector<std::string>&) override {
     try {
       Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::ReadOnly);
-      pb::Configure stored;
-      if (!stored.ParseFromString(f.readBytes("/setup")))
-        throw ServiceError(pb::ERROR_CODE_STATE_IO, "fluid.h5: corrupt /setup");
       pb::ConfigureDone ignored;
-      configure(stored, ignored);
+      configure(protocol::readStateSetup(f, dir + "/fluid.h5"), ignored);
       auto m = f.readExact<double>("/momentum_received", 3);
       for (int c = 0; c < 3; ++c) momentum_[c] = m[c];
       particleWindows_ = f.readExact<uint64_t>("/particle_windows", 1)[0];
-      return static_cast<uint64_t>(f.intAttribute("/", "window"));
+      return protocol::readStateWindow(f);
     } catch (const Hdf5Error& e) {
       throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
     }

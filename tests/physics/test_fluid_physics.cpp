@@ -129,10 +129,9 @@ TEST(FluidPhysics, StokesFlowThroughSimpleCubicArrayMatchesZickHomsy) {
 }
 
 namespace {
-// The study's box (20 x 20 x 60 um, symmetry sides, inlet/outlet along z) with its grain.
-FluidSolver studyBox(int nx, int ny, int nz, double sigma, const std::string& law = "gidaspow", double inlet = 0.5) {
-  Grid g = makeGrid({20e-6, 20e-6, 60e-6}, {nx, ny, nz},
-                    {Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Inlet, Face::Outlet});
+// Black liquor at the likelier viscosity (spec/case.md) with the given inlet speed, kernel
+// bandwidth and drag law, for 1-um particles.
+FluidParams liquor(double inlet, double sigma, const std::string& law) {
   FluidParams p;
   p.rho = 1004;
   p.mu = 1.467e-3;
@@ -145,8 +144,21 @@ FluidSolver studyBox(int nx, int ny, int nz, double sigma, const std::string& la
   p.drag.rho = p.rho;
   p.drag.mu = p.mu;
   p.drag.d = 1e-6;
+  return p;
+}
+
+// A box L x L x Lz with symmetry sides and inlet/outlet along z.
+Grid channel(double L, double Lz, int n, int nz) {
+  return makeGrid({L, L, Lz}, {n, n, nz},
+                  {Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Inlet, Face::Outlet});
+}
+
+// The study's box (20 x 20 x 60 um, symmetry sides, inlet/outlet along z) with its grain.
+FluidSolver studyBox(int nx, int ny, int nz, double sigma, const std::string& law = "gidaspow", double inlet = 0.5) {
+  Grid g = makeGrid({20e-6, 20e-6, 60e-6}, {nx, ny, nz},
+                    {Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Inlet, Face::Outlet});
   FluidSolver s;
-  s.setup(g, {Sphere{{10e-6, 10e-6, 30e-6}, 5e-6}}, p);
+  s.setup(g, {Sphere{{10e-6, 10e-6, 30e-6}, 5e-6}}, liquor(inlet, sigma, law));
   return s;
 }
 
@@ -214,17 +226,8 @@ TEST(FluidPhysics, KernelConservesVolumeAndForceNextToWallsAndGrains) {
 // report it; the fluid's momentum source equals minus their sum to round-off.
 TEST(FluidPhysics, FixedBedPressureDropMatchesErgun) {
   const double Lx = 10e-6, Lz = 40e-6, d = 1e-6, U = 0.02;
-  Grid g = makeGrid({Lx, Lx, Lz}, {20, 20, 80},
-                    {Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Inlet, Face::Outlet});
-  FluidParams p;
-  p.rho = 1004;
-  p.mu = 1.467e-3;
-  p.inletVelocity = U;
-  p.initialVelocity = U;
-  p.kernelSigma = 1e-6;
-  p.dragLaw = "gidaspow";
-  p.drag.rho = p.rho;
-  p.drag.mu = p.mu;
+  Grid g = channel(Lx, Lz, 20, 80);
+  FluidParams p = liquor(U, 1e-6, "gidaspow");
   p.drag.d = d;
   p.pressureTolerance = 1e-10;
   p.pressureRelTolerance = 0;
@@ -294,18 +297,8 @@ struct DriftResult {
 };
 DriftResult driftingParticle(double sigma) {
   const double L = 10e-6, Lz = 30e-6;
-  Grid g = makeGrid({L, L, Lz}, {20, 20, 60},
-                    {Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Symmetry, Face::Inlet, Face::Outlet});
-  FluidParams p;
-  p.rho = 1004;
-  p.mu = 1.467e-3;
-  p.inletVelocity = 0.0;
-  p.initialVelocity = 0.0;
-  p.kernelSigma = sigma;
-  p.dragLaw = "stokes";
-  p.drag.rho = p.rho;
-  p.drag.mu = p.mu;
-  p.drag.d = 1e-6;
+  Grid g = channel(L, Lz, 20, 60);
+  FluidParams p = liquor(0.0, sigma, "stokes");
   p.pressureTolerance = 1e-10;
   p.pressureRelTolerance = 0;
   p.momentumTolerance = 1e-10;

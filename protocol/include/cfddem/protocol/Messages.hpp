@@ -19,4 +19,10 @@ double scalar(const pb::Diagnostics& d, const std::string& name, double fallback
 
 const char* serviceKindName(pb::ServiceKind kind);
 
+/// Declares one dataset of a snapshot file for the XDMF descriptor: HDF5 path, shape, type
+/// (float64 | int64 | uint64 | int32), centring (Node | Cell) and attribute name.
+void addDataset(pb::SnapshotDone& done, const std::string& file, const std::string& path,
+                const std::vector<uint64_t>& shape, const std::string& type, const std::string& attribute,
+                const std::string& center = "Node");
+
 }  // namespace cfddem::protocol
