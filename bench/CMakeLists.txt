@@ -5,11 +5,11 @@ target_compile_definitions(coupling_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMA
 add_dependencies(coupling_bench mock_dem mock_fluid)
 
 add_executable(dem_bench dem_bench.cpp)
-target_link_libraries(dem_bench PRIVATE dem_core orchestrator_core cfddem_warnings)
+target_link_libraries(dem_bench PRIVATE dem_core cfddem_config cfddem_warnings)
 target_compile_definitions(dem_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(fluid_bench fluid_bench.cpp)
-target_link_libraries(fluid_bench PRIVATE fluid_core orchestrator_core cfddem_warnings)
+target_link_libraries(fluid_bench PRIVATE fluid_core cfddem_config cfddem_warnings)
 target_compile_definitions(fluid_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(study_bench study_bench.cpp)

@@ -39,7 +39,7 @@ target_link_libraries(test_deposit_analysis PRIVATE orchestrator_core)
 cfddem_test(test_dem_kernels unit 60 unit/test_dem_kernels.cpp)
 target_link_libraries(test_dem_kernels PRIVATE dem_core)
 cfddem_test(test_dem_physics physics 300 physics/test_dem_physics.cpp)
-target_link_libraries(test_dem_physics PRIVATE dem_core orchestrator_core)
+target_link_libraries(test_dem_physics PRIVATE dem_core cfddem_config)
 
 cfddem_test(test_fluid_physics physics 600 physics/test_fluid_physics.cpp)
 target_link_libraries(test_fluid_physics PRIVATE fluid_core)

@@ -4,6 +4,7 @@
 
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
+#include "cfddem/protocol/Completeness.hpp"
 #include "cfddem/protocol/Messages.hpp"
 #include "cfddem/protocol/StateFile.hpp"
 
@@ -14,6 +15,7 @@ using protocol::ServiceError;
 std::string DemService::implementation() const { return "cfddem dem_service 0.1"; }
 
 void DemService::configure(const pb::Configure& request, pb::ConfigureDone& done) {
+  protocol::requireComplete(request);
   try {
     system_ = std::make_unique<DemSystem>(request);
   } catch (const SetupError& e) {

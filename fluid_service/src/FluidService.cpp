@@ -6,6 +6,7 @@
 
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
+#include "cfddem/protocol/Completeness.hpp"
 #include "cfddem/protocol/Messages.hpp"
 #include "cfddem/protocol/StateFile.hpp"
 
@@ -102,6 +103,7 @@ void buildFromSetup(const pb::Configure& c, Grid& grid, std::vector<Sphere>& gra
 }
 
 void FluidService::configure(const pb::Configure& request, pb::ConfigureDone& done) {
+  protocol::requireComplete(request);
   Grid grid;
   std::vector<Sphere> grains;
   FluidParams prm;

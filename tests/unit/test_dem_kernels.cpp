@@ -132,7 +132,8 @@ TEST(Rng, StateRoundTripAndRange) {
 #include "DemService.hpp"
 #include "cfddem/protocol/ProtocolError.hpp"
 
-TEST(DemServiceHandler, BadSetupIsATypedErrorNamingTheField) {
+// A Configure that lacks values is refused naming them (the service keeps no defaults).
+TEST(DemServiceHandler, IncompleteSetupIsATypedErrorNamingTheFields) {
   cfddem::dem::DemService svc;
   cfddem::v1::Configure c;
   c.set_dt_dem(1e-10);
@@ -148,6 +149,9 @@ TEST(DemServiceHandler, BadSetupIsATypedErrorNamingTheField) {
     FAIL();
   } catch (const cfddem::protocol::ServiceError& e) {
     EXPECT_EQ(e.code(), cfddem::v1::ERROR_CODE_INVALID_ARGUMENT);
-    EXPECT_NE(std::string(e.what()).find("particle_material.poisson_ratio"), std::string::npos) << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find("dem.insertion"), std::string::npos) << what;
+    EXPECT_NE(what.find("dem.particle_material.name"), std::string::npos) << what;
+    EXPECT_EQ(what.find("dem.particle_material.density"), std::string::npos) << what;  // given
   }
 }

@@ -311,7 +311,7 @@ TEST_F(RuntimeFixture, WrongVersionIsRefusedNamingBoth) {
   auto rep = orch_->receive(5000ms);
   ASSERT_TRUE(rep && rep->has_error());
   EXPECT_EQ(rep->error().code(), pb::ERROR_CODE_VERSION_MISMATCH);
-  EXPECT_NE(rep->error().message().find(std::to_string(kMajor + 5) + ".0"), std::string::npos);
+  EXPECT_NE(rep->error().message().find(std::to_string(kMajor + 5) + "." + std::to_string(kMinor)), std::string::npos);
 }
 
 TEST_F(RuntimeFixture, HandlerErrorsAreTypedAndBlockUntilRestore) {

@@ -358,7 +358,6 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
       dr->set_schiller_coefficient(drag.number("schiller_coefficient", 0.15, Range::nonNegative()));
       dr->set_schiller_exponent(drag.number("schiller_exponent", 0.687, Range::positive()));
       dr->set_gidaspow_switch(drag.number("gidaspow_switch", 0.8, Range::open(0.0, 1.0)));
-      fl.set_coupling_pairing("model_a");
     }
 
     // ---- fill the shared parts
@@ -371,10 +370,8 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
     *dem.mutable_wall_material() = wallMat;
     fillObstacles(*dem.mutable_obstacles(), geo, grainMat.name());
     fillObstacles(*fl.mutable_obstacles(), geo, grainMat.name());
-    fl.set_particle_density(particleMat.density());
     fl.set_particle_diameter(dem.particle_diameter());
     dem.set_seed(rc.seed);
-    dem.set_dt_substep(rc.dtDem);
   }  // every ConfigNode reports its unknown keys here
   if (!ctx->problems.empty()) throw ConfigError(ctx->problems);
 
@@ -383,7 +380,6 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
     c->set_dt_dem(rc.dtDem);
     c->set_substeps(rc.substeps);
     c->set_seed(rc.seed);
-    c->set_case_name(rc.name);
   }
   rc.configHash = hashInputs(rc);
   return rc;
