@@ -8,24 +8,23 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# -O2 plus native-independent vectorisation; no -ffast-math (determinism and IEEE semantics).
+# Release: -O3, assertions off; no -ffast-math (IEEE semantics: a run is reproducible bit
+# for bit from its config and seed).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-# Instruction set: x86-64-v3 (AVX2, FMA) when the build machine has it, since the build and
-# the runs happen on the same machine; CFDDEM_ARCH overrides (e.g. -DCFDDEM_ARCH=x86-64).
-if(NOT DEFINED CFDDEM_ARCH)
-  set(CFDDEM_ARCH "x86-64")
-  if(EXISTS /proc/cpuinfo)
-    file(READ /proc/cpuinfo _cpuinfo LIMIT 20000)
-    if(_cpuinfo MATCHES " avx2 " AND _cpuinfo MATCHES " fma " AND _cpuinfo MATCHES " bmi2 ")
-      set(CFDDEM_ARCH "x86-64-v3")
-    endif()
-  endif()
+# Instruction set. Default: the compiler's portable baseline (x86-64 here), so a build made
+# on one machine runs on any other. CFDDEM_ARCH picks another -march, e.g. native or
+# x86-64-v3 (AVX2 + FMA): faster on machines that have it, and a different floating-point
+# rounding (fused multiply-adds), so results differ from a portable build at round-off.
+set(CFDDEM_ARCH "" CACHE STRING "-march for every target (empty: the compiler's portable default)")
+if(CFDDEM_ARCH)
+  message(STATUS "cfddem: -march=${CFDDEM_ARCH}")
+  add_compile_options(-march=${CFDDEM_ARCH})
+else()
+  message(STATUS "cfddem: portable instruction set (set CFDDEM_ARCH=native for this machine's)")
 endif()
-message(STATUS "cfddem: -march=${CFDDEM_ARCH}")
-add_compile_options(-march=${CFDDEM_ARCH})
 
 option(CFDDEM_BUILD_TESTS "Build the test suite" ON)
 option(CFDDEM_BUILD_BENCHMARKS "Build the benchmarks" ON)
