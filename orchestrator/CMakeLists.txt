@@ -7,22 +7,48 @@ add_library(cfddem_config
 target_include_directories(cfddem_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config)
 target_link_libraries(cfddem_config PUBLIC protocol cfddem_common yaml-cpp PRIVATE cfddem_warnings)
 
+# The run-directory format (what a run leaves on disk): diagnostics series, snapshot index
+# and XDMF descriptors, summary.json keys and writing, the directory layout.
+add_library(cfddem_rundir
+  rundir/DiagnosticsSeries.cpp
+  rundir/Summary.cpp
+  rundir/Xdmf.cpp)
+target_include_directories(cfddem_rundir PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/rundir)
+target_link_libraries(cfddem_rundir
+  PUBLIC protocol cfddem_common nlohmann_json::nlohmann_json
+  PRIVATE cfddem_warnings)
+
+# Post-processing of a finished run: deposit analysis, the report, PNG plots and pictures.
+# Reads runs only through cfddem_rundir and the data schema (protocol/SCHEMA.md).
+add_library(cfddem_analysis
+  analysis/DepositAnalysis.cpp
+  analysis/Plot.cpp
+  analysis/Report.cpp)
+target_include_directories(cfddem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/analysis)
+target_link_libraries(cfddem_analysis
+  PUBLIC cfddem_rundir cfddem_config cfddem_common nlohmann_json::nlohmann_json
+  PRIVATE PNG::PNG cfddem_warnings)
+
+# Run control: launching and supervising the services, coupling schemes, checkpoints,
+# signals and the window loop.
 add_library(orchestrator_core
   src/ChildProcess.cpp
   src/ServiceClient.cpp
   src/CouplingScheme.cpp
   src/CheckpointStore.cpp
-  src/DiagnosticsSeries.cpp
-  src/Xdmf.cpp
-  src/Orchestrator.cpp
-  src/DepositAnalysis.cpp
-  src/Plot.cpp
-  src/Report.cpp
-  src/Sweep.cpp)
+  src/Orchestrator.cpp)
 target_include_directories(orchestrator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(orchestrator_core
-  PUBLIC cfddem_config protocol cfddem_common yaml-cpp nlohmann_json::nlohmann_json PNG::PNG
-  PRIVATE cfddem_warnings)
+  PUBLIC cfddem_config cfddem_rundir protocol cfddem_common nlohmann_json::nlohmann_json
+  PRIVATE cfddem_analysis cfddem_warnings)
+
+# The rolling-friction sweep: child orchestrators (run control) and its tables and plots
+# (analysis).
+add_library(cfddem_sweep sweep/Sweep.cpp)
+target_include_directories(cfddem_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sweep)
+target_link_libraries(cfddem_sweep
+  PUBLIC cfddem_config
+  PRIVATE orchestrator_core cfddem_analysis cfddem_rundir yaml-cpp nlohmann_json::nlohmann_json cfddem_warnings)
 
 add_executable(orchestrator src/main.cpp)
-target_link_libraries(orchestrator PRIVATE orchestrator_core cfddem_warnings)
+target_link_libraries(orchestrator PRIVATE orchestrator_core cfddem_analysis cfddem_sweep cfddem_warnings)

@@ -12,7 +12,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "Report.hpp"
+#include "RunLayout.hpp"
+#include "Summary.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
@@ -376,18 +377,10 @@ void Orchestrator::progress(uint64_t window, const WindowResult& result, bool fo
 }
 
 void Orchestrator::writeSummary(const std::string& status) {
-  nlohmann::json j;
-  const std::string path = opts_.outDir + "/summary.json";
-  if (fs::exists(path)) {
-    try {
-      j = nlohmann::json::parse(readFile(path));
-    } catch (...) {
-      j = nlohmann::json::object();
-    }
-  }
-  j["status"] = status;
+  nlohmann::json j = summary::read(opts_.outDir, true);
+  j[summary::kStatus] = status;
   j["run"] = cfg_.name;
-  j["config_hash"] = cfg_.configHash;
+  j[summary::kConfigHash] = cfg_.configHash;
   j["coupling_scheme"] = cfg_.scheme;
   j["windows"] = cfg_.windows;
   j["simulated_time"] = cfg_.timeOf(cfg_.windows);
@@ -403,8 +396,8 @@ void Orchestrator::writeSummary(const std::string& status) {
   nlohmann::json fin = nlohmann::json::object();
   for (const auto& s : lastResult_.fluid.scalars()) fin["fluid/" + s.name()] = s.value();
   for (const auto& s : lastResult_.dem.scalars()) fin["dem/" + s.name()] = s.value();
-  j["final_diagnostics"] = fin;
-  writeFile(path, j.dump(2) + "\n");
+  j[summary::kFinalDiagnostics] = fin;
+  summary::write(opts_.outDir, j);
 }
 
 void Orchestrator::stopServices(const std::string& reason) {
@@ -470,13 +463,12 @@ int Orchestrator::run() {
       stopServices("run complete");
       writeSummary("complete");
       series_.reset();  // close diagnostics.h5 before the report reads it
-      try {
-        const auto rep = writeReport(opts_.outDir, cfg_);
-        log::info(strformat("deposit: %s deposited, %s penetrated of %s generated; plots in %s/plots",
-                            rep["particles_deposited"].dump().c_str(), rep["particles_penetrated"].dump().c_str(),
-                            rep["particles_generated"].dump().c_str(), opts_.outDir.c_str()));
-      } catch (const std::exception& e) {
-        log::warn(std::string("report: ") + e.what() + " (the run itself is complete; rerun 'orchestrator report')");
+      if (opts_.afterComplete) {
+        try {
+          opts_.afterComplete(opts_.outDir, cfg_);
+        } catch (const std::exception& e) {
+          log::warn(std::string("report: ") + e.what() + " (the run itself is complete; rerun 'orchestrator report')");
+        }
       }
       log::info(strformat("run complete: %llu windows, t = %s s, wall %s", static_cast<unsigned long long>(cfg_.windows),
                           formatDouble(cfg_.timeOf(cfg_.windows)).c_str(),

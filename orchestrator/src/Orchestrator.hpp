@@ -2,6 +2,7 @@
 // Owns simulated time: launches the two services, drives integer-numbered coupling
 // windows through a coupling scheme, writes checkpoints and outputs, recovers from
 // service failures, and stops cleanly on SIGINT/SIGTERM.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,6 +25,9 @@ struct RunOptions {
   bool force = false;       // accept a checkpoint whose config hash differs
   std::string exeDir;       // directory of the orchestrator executable
   bool quiet = false;       // no progress lines on stdout
+  /// Called once the run is complete and its files are closed (main: the report). An
+  /// exception it throws is logged as a warning; the run stays complete.
+  std::function<void(const std::string& outDir, const RunConfig& cfg)> afterComplete;
 };
 
 /// A run that cannot start or go on for a reason that is not a service failure.

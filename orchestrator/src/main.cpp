@@ -13,6 +13,7 @@
 #include "Sweep.hpp"
 #include "cfddem/common/Allocator.hpp"
 #include "cfddem/common/Log.hpp"
+#include "cfddem/common/Strings.hpp"
 
 namespace {
 
@@ -140,6 +141,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (!haveOut) opts.outDir = "runs/" + cfg.name;
+  opts.afterComplete = [](const std::string& outDir, const orch::RunConfig& c) {
+    const auto rep = orch::writeReport(outDir, c);
+    log::info(strformat("deposit: %s deposited, %s penetrated of %s generated; plots in %s/plots",
+                        rep["particles_deposited"].dump().c_str(), rep["particles_penetrated"].dump().c_str(),
+                        rep["particles_generated"].dump().c_str(), outDir.c_str()));
+  };
   orch::installStopHandlers();
   try {
     orch::Orchestrator o(std::move(cfg), opts);

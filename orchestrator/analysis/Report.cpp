@@ -6,6 +6,8 @@
 
 #include "DepositAnalysis.hpp"
 #include "Plot.hpp"
+#include "RunLayout.hpp"
+#include "Summary.hpp"
 #include "Xdmf.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
@@ -113,11 +115,7 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
   r["pressure_drop_max"] = num(dpMax);
 
   // ---- merge into summary.json
-  const std::string summaryPath = runDir + "/summary.json";
-  nlohmann::json summary = nlohmann::json::object();
-  if (fs::exists(summaryPath)) summary = nlohmann::json::parse(readFile(summaryPath));
-  for (auto it = r.begin(); it != r.end(); ++it) summary[it.key()] = it.value();
-  writeFile(summaryPath, summary.dump(2) + "\n");
+  summary::merge(runDir, r);
 
   // ---- plots
   if (cfg.plots) {
