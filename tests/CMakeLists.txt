@@ -33,6 +33,9 @@ target_link_libraries(test_config PRIVATE cfddem_config)
 cfddem_test(test_checkpoint_store unit 60 unit/test_checkpoint_store.cpp)
 target_link_libraries(test_checkpoint_store PRIVATE orchestrator_core cfddem_rundir)
 
+cfddem_test(test_data_schema unit 60 unit/test_data_schema.cpp)
+target_link_libraries(test_data_schema PRIVATE protocol)
+
 cfddem_test(test_deposit_analysis unit 60 unit/test_deposit_analysis.cpp)
 target_link_libraries(test_deposit_analysis PRIVATE cfddem_analysis)
 
@@ -51,6 +54,10 @@ add_dependencies(test_fluid_service orchestrator fluid_service mock_dem)
 cfddem_test(test_study integration 900 integration/test_study.cpp)
 target_link_libraries(test_study PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_study orchestrator fluid_service dem_service)
+
+cfddem_test(test_schema_services integration 300 integration/test_schema_services.cpp)
+target_link_libraries(test_schema_services PRIVATE protocol nlohmann_json::nlohmann_json)
+add_dependencies(test_schema_services orchestrator fluid_service dem_service)
 
 cfddem_test(test_backbone integration 180 integration/test_backbone.cpp)
 target_link_libraries(test_backbone PRIVATE protocol nlohmann_json::nlohmann_json)

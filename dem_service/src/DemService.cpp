@@ -5,12 +5,15 @@
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Completeness.hpp"
+#include "cfddem/protocol/DataSchema.hpp"
 #include "cfddem/protocol/Messages.hpp"
+#include "cfddem/protocol/SchemaFile.hpp"
 #include "cfddem/protocol/StateFile.hpp"
 
 namespace cfddem::dem {
 
 using protocol::ServiceError;
+namespace schema = protocol::schema;
 
 std::string DemService::implementation() const { return "cfddem dem_service 0.1"; }
 
@@ -80,22 +83,22 @@ void DemService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
   }
   const DemDiagnostics d = s.diagnostics();
   auto* diag = done.mutable_diagnostics();
-  protocol::addScalar(*diag, "generated", static_cast<double>(d.generated));
-  protocol::addScalar(*diag, "in_domain", static_cast<double>(d.inDomain));
-  protocol::addScalar(*diag, "penetrated", static_cast<double>(d.penetrated));
-  protocol::addScalar(*diag, "deposited", static_cast<double>(d.deposited));
-  protocol::addScalar(*diag, "contacts_pp", static_cast<double>(d.contactsPP));
-  protocol::addScalar(*diag, "contacts_pg", static_cast<double>(d.contactsPG));
-  protocol::addScalar(*diag, "contacts_pw", static_cast<double>(d.contactsPW));
-  protocol::addScalar(*diag, "max_overlap_ratio", d.maxOverlapRatio);
-  protocol::addScalar(*diag, "kinetic_energy", d.kineticEnergy);
-  protocol::addScalar(*diag, "rotational_energy", d.rotationalEnergy);
-  protocol::addScalar(*diag, "insertion_deferred", static_cast<double>(d.insertionDeferred));
-  protocol::addScalar(*diag, "neighbor_builds", static_cast<double>(d.neighborBuilds));
+  protocol::addScalar(*diag, schema::dem_keys::kGenerated, static_cast<double>(d.generated));
+  protocol::addScalar(*diag, schema::dem_keys::kInDomain, static_cast<double>(d.inDomain));
+  protocol::addScalar(*diag, schema::dem_keys::kPenetrated, static_cast<double>(d.penetrated));
+  protocol::addScalar(*diag, schema::dem_keys::kDeposited, static_cast<double>(d.deposited));
+  protocol::addScalar(*diag, schema::dem_keys::kContactsPP, static_cast<double>(d.contactsPP));
+  protocol::addScalar(*diag, schema::dem_keys::kContactsPG, static_cast<double>(d.contactsPG));
+  protocol::addScalar(*diag, schema::dem_keys::kContactsPW, static_cast<double>(d.contactsPW));
+  protocol::addScalar(*diag, schema::dem_keys::kMaxOverlapRatio, d.maxOverlapRatio);
+  protocol::addScalar(*diag, schema::dem_keys::kKineticEnergy, d.kineticEnergy);
+  protocol::addScalar(*diag, schema::dem_keys::kRotationalEnergy, d.rotationalEnergy);
+  protocol::addScalar(*diag, schema::dem_keys::kInsertionDeferred, static_cast<double>(d.insertionDeferred));
+  protocol::addScalar(*diag, schema::dem_keys::kNeighborBuilds, static_cast<double>(d.neighborBuilds));
   const double bound = s.configure().dem().overlap_warn() > 0 ? s.configure().dem().overlap_warn() : 0.05;
   if (d.maxOverlapRatio > bound && overlapWarnings_++ % 1000 == 0)
     diag->add_warnings(strformat("largest overlap is %.3g of the diameter (bound %.3g)", d.maxOverlapRatio, bound));
-  protocol::addScalar(*diag, "compute_seconds",
+  protocol::addScalar(*diag, schema::kComputeSeconds,
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
@@ -172,44 +175,41 @@ void DemService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done) 
     gr.push_back(st.radius);
     gplane.push_back(st.plane ? 1 : 0);
   }
+  namespace P = protocol::schema::particles;
+  using protocol::schema::writeDataset;
+  protocol::schema::Extents ext;
+  ext.particles = n;
+  ext.contacts = ci.size();
+  ext.statics = gr.size();
   try {
     Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
     f.setAttribute("/", "time", req.time());
     f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
-    f.write<double>("/position", x, {n, 3});
-    f.write<double>("/velocity", v, {n, 3});
-    f.write<double>("/angular_velocity", w, {n, 3});
-    f.write<uint64_t>("/id", s.ids());
-    f.write<double>("/radius", radius);
-    f.write<int32_t>("/coordination", coord);
-    f.write<int32_t>("/grain_contacts", grainContacts);
-    f.write<int32_t>("/deposited", deposited);
-    f.write<uint64_t>("/contacts/id_i", ci);
-    f.write<uint64_t>("/contacts/id_j", cj);
-    f.write<int64_t>("/contacts/static_partner", cpartner);
-    f.write<double>("/contacts/overlap", coverlap);
-    f.write<double>("/statics/centre", gc, {gr.size(), 3});
-    f.write<double>("/statics/radius", gr);
-    f.write<int32_t>("/statics/plane", gplane);
+    writeDataset(f, P::kPosition, x, ext, done, file);
+    writeDataset(f, P::kVelocity, v, ext, done, file);
+    writeDataset(f, P::kAngularVelocity, w, ext, done, file);
+    writeDataset(f, P::kId, s.ids(), ext, done, file);
+    writeDataset(f, P::kRadius, radius, ext, done, file);
+    writeDataset(f, P::kCoordination, coord, ext, done, file);
+    writeDataset(f, P::kGrainContacts, grainContacts, ext, done, file);
+    writeDataset(f, P::kDeposited, deposited, ext, done, file);
+    writeDataset(f, P::kContactI, ci, ext, done, file);
+    writeDataset(f, P::kContactJ, cj, ext, done, file);
+    writeDataset(f, P::kContactStatic, cpartner, ext, done, file);
+    writeDataset(f, P::kContactOverlap, coverlap, ext, done, file);
+    writeDataset(f, P::kStaticCentre, gc, ext, done, file);
+    writeDataset(f, P::kStaticRadius, gr, ext, done, file);
+    writeDataset(f, P::kStaticPlane, gplane, ext, done, file);
     const auto d = s.diagnostics();
-    f.write<double>("/counters", {static_cast<double>(d.generated), static_cast<double>(d.penetrated),
-                                  static_cast<double>(d.inDomain), static_cast<double>(d.deposited)});
+    writeDataset(f, P::kCounters,
+                 std::vector<double>{static_cast<double>(d.generated), static_cast<double>(d.penetrated),
+                                     static_cast<double>(d.inDomain), static_cast<double>(d.deposited)},
+                 ext, done, file);
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
   done.add_files(file);
-  done.set_topology("polyvertex");
-  auto add = [&](const char* path, const char* attr, std::vector<uint64_t> shape, const char* type) {
-    protocol::addDataset(done, file, path, shape, type, attr);
-  };
-  add("/position", "geometry", {n, 3}, "float64");
-  add("/velocity", "velocity", {n, 3}, "float64");
-  add("/angular_velocity", "angular_velocity", {n, 3}, "float64");
-  add("/id", "id", {n}, "uint64");
-  add("/radius", "radius", {n}, "float64");
-  add("/coordination", "coordination", {n}, "int32");
-  add("/grain_contacts", "grain_contacts", {n}, "int32");
-  add("/deposited", "deposited", {n}, "int32");
+  done.set_topology(P::kTopology);
 }
 
 }  // namespace cfddem::dem

@@ -7,11 +7,14 @@
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Completeness.hpp"
+#include "cfddem/protocol/DataSchema.hpp"
 #include "cfddem/protocol/Messages.hpp"
+#include "cfddem/protocol/SchemaFile.hpp"
 #include "cfddem/protocol/StateFile.hpp"
 
 namespace cfddem::fluid {
 using protocol::ServiceError;
+namespace schema = protocol::schema;
 
 namespace {
 void require(bool ok, const std::string& what) {
@@ -172,21 +175,21 @@ void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
   out->mutable_drag_coefficient()->Add(beta.begin(), beta.end());
   ++window_;
   auto* d = done.mutable_diagnostics();
-  protocol::addScalar(*d, "pressure_drop", dp);
-  protocol::addScalar(*d, "continuity_residual", st.continuityResidual);
-  protocol::addScalar(*d, "drag_force_z", force[2]);
-  protocol::addScalar(*d, "momentum_exchanged_x", impulse_[0]);
-  protocol::addScalar(*d, "momentum_exchanged_y", impulse_[1]);
-  protocol::addScalar(*d, "momentum_exchanged_z", impulse_[2]);
-  protocol::addScalar(*d, "force_lost_to_solids_z", s.sourceLost()[2]);
-  protocol::addScalar(*d, "min_void_fraction", s.minVoidFraction());
-  protocol::addScalar(*d, "courant", s.courant(a.dt()));
-  protocol::addScalar(*d, "superficial_velocity_z", s.superficialVelocity(2));
-  protocol::addScalar(*d, "pressure_iterations", st.pressureIterations);
-  protocol::addScalar(*d, "momentum_iterations", st.momentumIterations);
-  protocol::addScalar(*d, "particles", n);
-  protocol::addScalar(*d, "unmapped_particles", static_cast<double>(s.unmappedParticles()));
-  protocol::addScalar(*d, "compute_seconds",
+  protocol::addScalar(*d, schema::fluid_keys::kPressureDrop, dp);
+  protocol::addScalar(*d, schema::fluid_keys::kContinuityResidual, st.continuityResidual);
+  protocol::addScalar(*d, schema::fluid_keys::kDragForceZ, force[2]);
+  protocol::addScalar(*d, schema::fluid_keys::kMomentumExchangedX, impulse_[0]);
+  protocol::addScalar(*d, schema::fluid_keys::kMomentumExchangedY, impulse_[1]);
+  protocol::addScalar(*d, schema::fluid_keys::kMomentumExchangedZ, impulse_[2]);
+  protocol::addScalar(*d, schema::fluid_keys::kForceLostToSolidsZ, s.sourceLost()[2]);
+  protocol::addScalar(*d, schema::fluid_keys::kMinVoidFraction, s.minVoidFraction());
+  protocol::addScalar(*d, schema::fluid_keys::kCourant, s.courant(a.dt()));
+  protocol::addScalar(*d, schema::fluid_keys::kSuperficialVelocityZ, s.superficialVelocity(2));
+  protocol::addScalar(*d, schema::fluid_keys::kPressureIterations, st.pressureIterations);
+  protocol::addScalar(*d, schema::fluid_keys::kMomentumIterations, st.momentumIterations);
+  protocol::addScalar(*d, schema::fluid_keys::kParticles, n);
+  protocol::addScalar(*d, schema::fluid_keys::kUnmappedParticles, static_cast<double>(s.unmappedParticles()));
+  protocol::addScalar(*d, schema::kComputeSeconds,
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
@@ -226,34 +229,29 @@ void FluidService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done
   const std::string file = req.stem() + ".h5";
   const uint64_t nx = static_cast<uint64_t>(g.nx()), ny = static_cast<uint64_t>(g.ny()),
                  nz = static_cast<uint64_t>(g.nz());
+  namespace F = protocol::schema::fluid;
+  using protocol::schema::writeDataset;
+  protocol::schema::Extents ext;
+  ext.cells[0] = nx;
+  ext.cells[1] = ny;
+  ext.cells[2] = nz;
   try {
     Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
     f.setAttribute("/", "time", req.time());
     f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
-    f.write<double>("/x_nodes", g.ax[0].node);
-    f.write<double>("/y_nodes", g.ax[1].node);
-    f.write<double>("/z_nodes", g.ax[2].node);
-    f.write<double>("/pressure", s.pressure(), {nz, ny, nx});
-    f.write<double>("/void_fraction", s.voidFraction(), {nz, ny, nx});
-    f.write<double>("/velocity", s.cellVelocities(), {nz, ny, nx, 3});
-    f.write<double>("/pressure_gradient", s.cellPressureGradients(), {nz, ny, nx, 3});
-    f.write<int32_t>("/solid", solid, {nz, ny, nx});
+    writeDataset(f, F::kXNodes, g.ax[0].node, ext, done, file);
+    writeDataset(f, F::kYNodes, g.ax[1].node, ext, done, file);
+    writeDataset(f, F::kZNodes, g.ax[2].node, ext, done, file);
+    writeDataset(f, F::kPressure, s.pressure(), ext, done, file);
+    writeDataset(f, F::kVoidFraction, s.voidFraction(), ext, done, file);
+    writeDataset(f, F::kVelocity, s.cellVelocities(), ext, done, file);
+    writeDataset(f, F::kPressureGradient, s.cellPressureGradients(), ext, done, file);
+    writeDataset(f, F::kSolid, solid, ext, done, file);
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
   done.add_files(file);
-  done.set_topology("rectilinear");
-  auto add = [&](const char* path, const char* attr, std::vector<uint64_t> shape, const char* type, const char* centre) {
-    protocol::addDataset(done, file, path, shape, type, attr, centre);
-  };
-  add("/x_nodes", "x_nodes", {nx + 1}, "float64", "Node");
-  add("/y_nodes", "y_nodes", {ny + 1}, "float64", "Node");
-  add("/z_nodes", "z_nodes", {nz + 1}, "float64", "Node");
-  add("/pressure", "pressure", {nz, ny, nx}, "float64", "Cell");
-  add("/void_fraction", "void_fraction", {nz, ny, nx}, "float64", "Cell");
-  add("/velocity", "velocity", {nz, ny, nx, 3}, "float64", "Cell");
-  add("/pressure_gradient", "pressure_gradient", {nz, ny, nx, 3}, "float64", "Cell");
-  add("/solid", "solid", {nz, ny, nx}, "int32", "Cell");
+  done.set_topology(F::kTopology);
 }
 
 }  // namespace cfddem::fluid

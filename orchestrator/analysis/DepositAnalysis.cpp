@@ -7,6 +7,9 @@
 #include <unordered_map>
 
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/Strings.hpp"
+#include "cfddem/protocol/DataSchema.hpp"
+#include "cfddem/protocol/SchemaFile.hpp"
 
 namespace cfddem::orch {
 
@@ -163,24 +166,31 @@ DepositStats analyseDeposit(const Packing& p, const DepositOptions& o) {
 }
 
 Packing readParticleSnapshot(const std::string& file) {
+  namespace P = protocol::schema::particles;
   Hdf5File f(file, Hdf5File::Mode::ReadOnly);
+  const auto missing = protocol::schema::missingDatasets(f, P::kForDeposit);
+  if (!missing.empty())
+    throw MissingSnapshotData(file + " lacks " + join(missing, ", ") +
+                              ", which the deposit analysis reads (protocol/SCHEMA.md; a DEM service that writes the "
+                              "contact network advertises the '" + protocol::schema::kCapabilityContacts +
+                              "' capability)");
   Packing p;
-  const auto ids = f.read<uint64_t>("/id");
+  const auto ids = f.read<uint64_t>(P::kId.path);
   const size_t n = ids.size();
-  const auto x = f.readExact<double>("/position", 3 * n);
-  p.radius = f.readExact<double>("/radius", n);
+  const auto x = f.readExact<double>(P::kPosition.path, 3 * n);
+  p.radius = f.readExact<double>(P::kRadius.path, n);
   p.position.resize(n);
   std::unordered_map<uint64_t, uint32_t> index;
   for (size_t i = 0; i < n; ++i) {
     p.position[i] = {x[3 * i], x[3 * i + 1], x[3 * i + 2]};
     index[ids[i]] = static_cast<uint32_t>(i);
   }
-  const auto ci = f.read<uint64_t>("/contacts/id_i");
-  const auto cj = f.readExact<uint64_t>("/contacts/id_j", ci.size());
-  const auto partner = f.readExact<int64_t>("/contacts/static_partner", ci.size());
-  const auto gr = f.read<double>("/statics/radius");
-  const auto gc = f.readExact<double>("/statics/centre", 3 * gr.size());
-  const auto plane = f.readExact<int32_t>("/statics/plane", gr.size());
+  const auto ci = f.read<uint64_t>(P::kContactI.path);
+  const auto cj = f.readExact<uint64_t>(P::kContactJ.path, ci.size());
+  const auto partner = f.readExact<int64_t>(P::kContactStatic.path, ci.size());
+  const auto gr = f.read<double>(P::kStaticRadius.path);
+  const auto gc = f.readExact<double>(P::kStaticCentre.path, 3 * gr.size());
+  const auto plane = f.readExact<int32_t>(P::kStaticPlane.path, gr.size());
   // Grains are the non-plane statics; map static index -> grain index.
   std::vector<int64_t> grainOf(gr.size(), -1);
   for (size_t s = 0; s < gr.size(); ++s)

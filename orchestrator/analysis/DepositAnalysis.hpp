@@ -21,6 +21,7 @@
 //   this is exactly the lattice block, porosity 1 - pi/6).
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -57,8 +58,16 @@ double porosityEq17(double q);
 double porosityYang(double q);
 DepositStats analyseDeposit(const Packing& p, const DepositOptions& o);
 
-/// Reads a dem_service particle snapshot (positions, radii, contacts, statics) into a packing.
-/// Particle-wall plane contacts are not grain contacts and are skipped.
+/// A snapshot that lacks what the analysis needs (protocol/SCHEMA.md); names the datasets.
+class MissingSnapshotData : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads a particle snapshot written to the data schema (protocol/DataSchema.hpp:
+/// positions, radii, the contact network, statics) into a packing. Particle-wall plane
+/// contacts are not grain contacts and are skipped (SCHEMA.md "deposited"). Throws
+/// MissingSnapshotData listing every dataset of schema::particles::kForDeposit it lacks.
 Packing readParticleSnapshot(const std::string& file);
 
 }  // namespace cfddem::orch

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "DepositAnalysis.hpp"
+#include "DiagnosticsSeries.hpp"
 #include "Plot.hpp"
 #include "RunLayout.hpp"
 #include "Summary.hpp"
@@ -12,6 +13,7 @@
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
+#include "cfddem/protocol/DataSchema.hpp"
 
 namespace cfddem::orch {
 namespace fs = std::filesystem;
@@ -43,19 +45,21 @@ plot::SphereSet sceneOf(const Packing& p, const DepositStats& s) {
 }  // namespace
 
 nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
-  const std::string diagFile = runDir + "/diagnostics.h5";
-  const std::string snapDir = runDir + "/snapshots";
+  const std::string diagFile = layout::path(runDir, layout::kDiagnostics);
+  const std::string snapDir = layout::path(runDir, layout::kSnapshots);
   nlohmann::json r = nlohmann::json::object();
 
   // ---- time series
   std::vector<double> t, dp, gen, pen, dep;
   if (fs::exists(diagFile)) {
     Hdf5File f(diagFile, Hdf5File::Mode::ReadOnly);
-    t = f.read<double>("/time");
-    dp = series(f, "/fluid/pressure_drop", t.size());
-    gen = series(f, "/dem/generated", t.size());
-    pen = series(f, "/dem/penetrated", t.size());
-    dep = series(f, "/dem/deposited", t.size());
+    namespace D = diagnostics;
+    namespace K = protocol::schema;
+    t = f.read<double>(std::string("/") + D::kTime);
+    dp = series(f, "/" + D::column(D::kFluid, K::fluid_keys::kPressureDrop), t.size());
+    gen = series(f, "/" + D::column(D::kDem, K::dem_keys::kGenerated), t.size());
+    pen = series(f, "/" + D::column(D::kDem, K::dem_keys::kPenetrated), t.size());
+    dep = series(f, "/" + D::column(D::kDem, K::dem_keys::kDeposited), t.size());
   }
   std::vector<double> capture(t.size(), std::nan(""));
   for (size_t i = 0; i < t.size(); ++i)
@@ -66,7 +70,7 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
   if (!dp.empty()) dpFinal = dp.back();
 
   // ---- deposit analysis of the last particle snapshot
-  const auto index = loadSnapshotIndex(snapDir + "/dem_index.json");
+  const auto index = loadSnapshotIndex(layout::snapshotIndex(runDir, "dem"));
   DepositOptions opt;
   opt.voxel = cfg.geometricVoxel;
   opt.regionPad = cfg.depositRegionPad;
@@ -84,12 +88,12 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
   double generated = gen.empty() ? 0.0 : gen.back(), penetrated = pen.empty() ? 0.0 : pen.back();
   const double deposited = haveDeposit ? static_cast<double>(last.deposited) : 0.0;
   const double inDomain = haveDeposit ? static_cast<double>(last.particles) : 0.0;
-  r["particles_generated"] = generated;
-  r["particles_deposited"] = deposited;
-  r["particles_penetrated"] = penetrated;
+  r[summary::kGenerated] = generated;
+  r[summary::kDeposited] = deposited;
+  r[summary::kPenetrated] = penetrated;
   r["particles_suspended"] = inDomain - deposited;
-  r["capture_efficiency"] = generated > 0 ? num(deposited / generated) : nlohmann::json(nullptr);
-  r["mean_coordination_number"] = {{"including_grains", num(last.meanCoordinationAll)},
+  r[summary::kCaptureEfficiency] = generated > 0 ? num(deposited / generated) : nlohmann::json(nullptr);
+  r[summary::kMeanCoordination] = {{"including_grains", num(last.meanCoordinationAll)},
                                    {"particles_only", num(last.meanCoordinationPP)},
                                    {"definition", "mean over deposited particles of the number of live contacts; "
                                                   "including_grains counts particle-grain contacts too"}};
@@ -98,20 +102,20 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
   for (size_t v : last.histogramPP) histPP.push_back(v);
   r["coordination_histogram"] = {{"including_grains", hist}, {"particles_only", histPP},
                                  {"definition", "number of deposited particles with 0, 1, 2, ... contacts"}};
-  r["pm_contact_share"] = num(last.pmContactShare);
+  r[summary::kPmContactShare] = num(last.pmContactShare);
   r["contacts_particle_particle"] = last.contactsPP;
   r["contacts_particle_particle_all"] = lastPacking.ppContacts.size();  // deposited or not
   r["contacts_particle_grain"] = last.contactsPG;
-  r["porosity_eq17"] = num(last.porosityEq17);
-  r["porosity_yang"] = num(last.porosityYang);
-  r["porosity_geometric"] = num(last.porosityGeometric);
+  r[summary::kPorosityEq17] = num(last.porosityEq17);
+  r[summary::kPorosityYang] = num(last.porosityYang);
+  r[summary::kPorosityGeometric] = num(last.porosityGeometric);
   r["porosity_from_particles_only_q"] = {{"eq17", num(last.porosityEq17PP)}, {"yang", num(last.porosityYangPP)}};
   r["porosity_definitions"] = {
       {"porosity_eq17", "study eq. 17 with Q including grain contacts"},
       {"porosity_yang", "inverse of Yang, Zou & Yu (2000) with Q including grain contacts"},
       {"porosity_geometric", "1 - sphere volume / region volume on voxels; region = union of cubes of half-side r + "
                              "pad around deposited particles, outside grains"}};
-  r["pressure_drop_final"] = num(dpFinal);
+  r[summary::kPressureDropFinal] = num(dpFinal);
   r["pressure_drop_max"] = num(dpMax);
 
   // ---- merge into summary.json
@@ -119,7 +123,7 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
 
   // ---- plots
   if (cfg.plots) {
-    const std::string pd = runDir + "/plots";
+    const std::string pd = layout::path(runDir, layout::kPlots);
     fs::create_directories(pd);
     std::vector<double> tus(t.size());
     for (size_t i = 0; i < t.size(); ++i) tus[i] = t[i] * 1e6;

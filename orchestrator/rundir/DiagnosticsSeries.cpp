@@ -26,7 +26,7 @@ DiagnosticsSeries::DiagnosticsSeries(const std::string& path) {
     }
     rows_ = columns_.empty() ? 0 : file_->shape(columns_.front()).at(0);
   } else {
-    for (const char* c : {"window", "time", "wall_seconds"}) ensureColumn(c);
+    for (const char* c : {diagnostics::kWindow, diagnostics::kTime, diagnostics::kWallSeconds}) ensureColumn(c);
   }
 }
 
@@ -41,11 +41,11 @@ void DiagnosticsSeries::ensureColumn(const std::string& name) {
 void DiagnosticsSeries::append(uint64_t window, double time, double wallSeconds, const ::cfddem::v1::Diagnostics& fluid,
                                const ::cfddem::v1::Diagnostics& dem) {
   std::map<std::string, double> row;
-  row["window"] = static_cast<double>(window);
-  row["time"] = time;
-  row["wall_seconds"] = wallSeconds;
-  for (const auto& s : fluid.scalars()) row["fluid/" + s.name()] = s.value();
-  for (const auto& s : dem.scalars()) row["dem/" + s.name()] = s.value();
+  row[diagnostics::kWindow] = static_cast<double>(window);
+  row[diagnostics::kTime] = time;
+  row[diagnostics::kWallSeconds] = wallSeconds;
+  for (const auto& s : fluid.scalars()) row[diagnostics::column(diagnostics::kFluid, s.name())] = s.value();
+  for (const auto& s : dem.scalars()) row[diagnostics::column(diagnostics::kDem, s.name())] = s.value();
   for (const auto& [k, v] : row) ensureColumn(k);
   for (const auto& c : columns_) {
     auto it = row.find(c);
@@ -56,7 +56,7 @@ void DiagnosticsSeries::append(uint64_t window, double time, double wallSeconds,
 
 void DiagnosticsSeries::truncateAfter(uint64_t window) {
   if (rows_ == 0) return;
-  const auto w = file_->read<double>("window");
+  const auto w = file_->read<double>(diagnostics::kWindow);
   uint64_t keep = 0;
   while (keep < w.size() && w[keep] <= static_cast<double>(window)) ++keep;
   for (const auto& c : columns_) file_->resizeSeries(c, keep);

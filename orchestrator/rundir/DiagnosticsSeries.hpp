@@ -12,6 +12,16 @@
 
 namespace cfddem::orch {
 
+namespace diagnostics {
+inline constexpr const char* kWindow = "window";
+inline constexpr const char* kTime = "time";
+inline constexpr const char* kWallSeconds = "wall_seconds";
+inline constexpr const char* kFluid = "fluid";  // group of the fluid service's keys
+inline constexpr const char* kDem = "dem";      // group of the DEM service's keys
+/// Column of a service's diagnostic key (protocol/DataSchema.hpp), e.g. "dem/generated".
+inline std::string column(const char* group, const std::string& key) { return std::string(group) + "/" + key; }
+}  // namespace diagnostics
+
 class DiagnosticsSeries {
  public:
   /// Opens (or creates) the file; existing rows are kept.

@@ -18,6 +18,7 @@
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Codec.hpp"
+#include "cfddem/protocol/DataSchema.hpp"
 #include "cfddem/protocol/Messages.hpp"
 #include "cfddem/protocol/Version.hpp"
 
@@ -58,7 +59,7 @@ std::string shortDiag(const pb::Diagnostics& d, size_t maxItems = 8) {
   std::string s;
   size_t n = 0;
   for (const auto& x : d.scalars()) {
-    if (x.name() == "compute_seconds") continue;
+    if (x.name() == protocol::schema::kComputeSeconds) continue;
     if (n++ >= maxItems) break;
     if (!s.empty()) s += " ";
     s += x.name() + "=" + strformat("%.4g", x.value());
@@ -192,6 +193,13 @@ void Orchestrator::launchAndConfigure(int attempt) {
   dem_ = std::make_unique<ServiceClient>("dem", pb::SERVICE_KIND_DEM, cfg_.dem, s, logDir, socketDir_, opts_.exeDir);
   fluid_->start(attempt);
   dem_->start(attempt);
+  // The report's deposit analysis reads the contact network of the particle snapshots.
+  if (attempt == 0 && dem_->hasCapability(protocol::schema::kCapabilitySnapshot) &&
+      !dem_->hasCapability(protocol::schema::kCapabilityContacts))
+    log::warn("dem service '" + dem_->implementation() + "' does not advertise '" +
+              protocol::schema::kCapabilityContacts +
+              "': its particle snapshots lack the contact network, so the report will have no deposit analysis "
+              "(protocol/SCHEMA.md)");
   for (auto* svc : {fluid_.get(), dem_.get()}) {
     auto env = makeEnvelope(0);
     *env.mutable_configure() = svc == fluid_.get() ? cfg_.fluidConfigure : cfg_.demConfigure;
@@ -324,7 +332,7 @@ bool Orchestrator::snapshotDue(uint64_t window) const {
 void Orchestrator::takeSnapshots(uint64_t window) {
   const std::string dir = opts_.outDir + "/snapshots";
   for (auto* svc : {dem_.get(), fluid_.get()}) {
-    if (!svc->hasCapability("snapshot")) continue;
+    if (!svc->hasCapability(protocol::schema::kCapabilitySnapshot)) continue;
     auto env = makeEnvelope(0);
     auto* s = env.mutable_snapshot();
     s->set_window(window);
@@ -346,8 +354,8 @@ void Orchestrator::takeSnapshots(uint64_t window) {
 void Orchestrator::afterWindow(uint64_t window, const WindowResult& result, const WindowTiming& timing) {
   demWait_ += timing.demSeconds;
   fluidWait_ += timing.fluidSeconds;
-  demCompute_ += protocol::scalar(result.dem, "compute_seconds", 0.0);
-  fluidCompute_ += protocol::scalar(result.fluid, "compute_seconds", 0.0);
+  demCompute_ += protocol::scalar(result.dem, protocol::schema::kComputeSeconds, 0.0);
+  fluidCompute_ += protocol::scalar(result.fluid, protocol::schema::kComputeSeconds, 0.0);
   if (window % cfg_.diagnosticsEvery == 0 || window == cfg_.windows) {
     series_->append(window, cfg_.timeOf(window), wallBase_ + (nowSeconds() - wallStart_), result.fluid, result.dem);
     for (const auto& w : result.dem.warnings()) log::warn("dem service: " + w);

@@ -8,6 +8,7 @@
 
 #include "ConfigNode.hpp"
 #include "Orchestrator.hpp"
+#include "DepositAnalysis.hpp"
 #include "Report.hpp"
 #include "RunConfig.hpp"
 #include "Sweep.hpp"
@@ -142,7 +143,13 @@ int main(int argc, char** argv) {
   }
   if (!haveOut) opts.outDir = "runs/" + cfg.name;
   opts.afterComplete = [](const std::string& outDir, const orch::RunConfig& c) {
-    const auto rep = orch::writeReport(outDir, c);
+    nlohmann::json rep;
+    try {
+      rep = orch::writeReport(outDir, c);
+    } catch (const orch::MissingSnapshotData& e) {
+      log::warn(std::string("report: no deposit analysis: ") + e.what());
+      return;
+    }
     log::info(strformat("deposit: %s deposited, %s penetrated of %s generated; plots in %s/plots",
                         rep["particles_deposited"].dump().c_str(), rep["particles_penetrated"].dump().c_str(),
                         rep["particles_generated"].dump().c_str(), outDir.c_str()));
