@@ -35,6 +35,7 @@ add_library(orchestrator_core
   src/ChildProcess.cpp
   src/ServiceClient.cpp
   src/CouplingScheme.cpp
+  src/StateRequests.cpp
   src/CheckpointStore.cpp
   src/Orchestrator.cpp)
 target_include_directories(orchestrator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -33,6 +33,9 @@ target_link_libraries(test_config PRIVATE cfddem_config)
 cfddem_test(test_checkpoint_store unit 60 unit/test_checkpoint_store.cpp)
 target_link_libraries(test_checkpoint_store PRIVATE orchestrator_core cfddem_rundir)
 
+cfddem_test(test_coupling_scheme unit 60 unit/test_coupling_scheme.cpp)
+target_link_libraries(test_coupling_scheme PRIVATE orchestrator_core)
+
 cfddem_test(test_data_schema unit 60 unit/test_data_schema.cpp)
 target_link_libraries(test_data_schema PRIVATE protocol)
 

@@ -27,7 +27,7 @@ std::string windowLabel(uint64_t w) { return "advance of window " + std::to_stri
 
 }  // namespace
 
-WindowResult SerialScheme::advance(uint64_t window, ServiceClient& fluid, ServiceClient& dem, ExchangeState& ex,
+WindowResult SerialScheme::advance(uint64_t window, CouplingPeer& fluid, CouplingPeer& dem, ExchangeState& ex,
                                    WindowTiming& timing) {
   WindowResult r;
   auto demReq = advanceRequest(window, dt_, substeps_);
@@ -49,7 +49,7 @@ WindowResult SerialScheme::advance(uint64_t window, ServiceClient& fluid, Servic
   return r;
 }
 
-WindowResult ParallelScheme::advance(uint64_t window, ServiceClient& fluid, ServiceClient& dem, ExchangeState& ex,
+WindowResult ParallelScheme::advance(uint64_t window, CouplingPeer& fluid, CouplingPeer& dem, ExchangeState& ex,
                                      WindowTiming& timing) {
   WindowResult r;
   auto demReq = advanceRequest(window, dt_, substeps_);

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "ServiceClient.hpp"
+#include "CouplingPeer.hpp"
 #include "cfddem/v1/cfddem.pb.h"
 
 namespace cfddem::orch {
@@ -32,7 +32,7 @@ class CouplingScheme {
   virtual ~CouplingScheme() = default;
   virtual std::string name() const = 0;
   /// Advances both services through window `window` ([t_k, t_k + dt_f)).
-  virtual WindowResult advance(uint64_t window, ServiceClient& fluid, ServiceClient& dem, ExchangeState& exchange,
+  virtual WindowResult advance(uint64_t window, CouplingPeer& fluid, CouplingPeer& dem, ExchangeState& exchange,
                                WindowTiming& timing) = 0;
 };
 
@@ -43,7 +43,7 @@ class SerialScheme final : public CouplingScheme {
  public:
   SerialScheme(double dt, uint32_t substeps) : dt_(dt), substeps_(substeps) {}
   std::string name() const override { return "serial"; }
-  WindowResult advance(uint64_t window, ServiceClient& fluid, ServiceClient& dem, ExchangeState& exchange,
+  WindowResult advance(uint64_t window, CouplingPeer& fluid, CouplingPeer& dem, ExchangeState& exchange,
                        WindowTiming& timing) override;
 
  private:
@@ -57,7 +57,7 @@ class ParallelScheme final : public CouplingScheme {
  public:
   ParallelScheme(double dt, uint32_t substeps) : dt_(dt), substeps_(substeps) {}
   std::string name() const override { return "parallel"; }
-  WindowResult advance(uint64_t window, ServiceClient& fluid, ServiceClient& dem, ExchangeState& exchange,
+  WindowResult advance(uint64_t window, CouplingPeer& fluid, CouplingPeer& dem, ExchangeState& exchange,
                        WindowTiming& timing) override;
 
  private:

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "RunLayout.hpp"
+#include "StateRequests.hpp"
 #include "Summary.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
@@ -224,16 +225,11 @@ void Orchestrator::resetFresh() {
 
 void Orchestrator::restore(const CheckpointInfo& info) {
   const auto& services = info.manifest.at("services");
+  const std::string dir = fs::absolute(info.path).string();
   for (auto* svc : {fluid_.get(), dem_.get()}) {
-    auto env = makeEnvelope(0);
-    auto* r = env.mutable_restore();
-    r->set_window(info.window);
-    r->set_directory(fs::absolute(info.path).string());
-    for (const auto& f : services.at(svc->name()).at("files")) r->add_files(f.get<std::string>());
-    auto rep = svc->call(std::move(env), "restore", std::max(cfg_.replyTimeout, cfg_.startupTimeout));
-    if (!rep.has_restore_done() || rep.restore_done().window() != info.window)
-      throw ServiceFailure(svc->name(), ServiceFailure::Kind::Protocol,
-                           svc->name() + " service did not restore window " + std::to_string(info.window), true);
+    std::vector<std::string> files;
+    for (const auto& f : services.at(svc->name()).at("files")) files.push_back(f.get<std::string>());
+    requestRestore(*svc, info.window, dir, files, std::max(cfg_.replyTimeout, cfg_.startupTimeout));
   }
   readOrchestratorState(info.path + "/orchestrator.h5", info.window);
   startWindow_ = info.window;
@@ -287,29 +283,14 @@ std::string Orchestrator::writeState(uint64_t window, const std::string& finalDi
   std::vector<std::string> files;
   nlohmann::json services = nlohmann::json::object();
   // Both services write at once; then the replies are collected.
-  std::vector<std::pair<ServiceClient*, uint64_t>> pending;
-  for (auto* svc : {fluid_.get(), dem_.get()}) {
-    auto env = makeEnvelope(0);
-    env.mutable_checkpoint()->set_window(window);
-    env.mutable_checkpoint()->set_directory(fs::absolute(tmp).string());
-    pending.emplace_back(svc, svc->send(std::move(env)));
-  }
-  for (auto& [svc, seq] : pending) {
-    auto rep = svc->await(seq, "checkpoint at window " + std::to_string(window));
-    if (!rep.has_checkpoint_done())
-      throw ServiceFailure(svc->name(), ServiceFailure::Kind::Protocol,
-                           svc->name() + " service answered checkpoint with " + protocol::bodyName(rep), true);
+  const std::vector<CouplingPeer*> peers{fluid_.get(), dem_.get()};
+  const auto reported = requestCheckpoint(peers, window, fs::absolute(tmp).string());
+  for (size_t i = 0; i < peers.size(); ++i) {
     nlohmann::json s;
-    s["implementation"] = svc->implementation();
-    std::vector<std::string> sf(rep.checkpoint_done().files().begin(), rep.checkpoint_done().files().end());
-    for (const auto& f : sf) {
-      if (f.find('/') != std::string::npos || !fs::exists(tmp + "/" + f))
-        throw ServiceFailure(svc->name(), ServiceFailure::Kind::Protocol,
-                             svc->name() + " service reported a state file it did not write: '" + f + "'", true);
-      files.push_back(f);
-    }
-    s["files"] = sf;
-    services[svc->name()] = s;
+    s["implementation"] = i == 0 ? fluid_->implementation() : dem_->implementation();
+    files.insert(files.end(), reported[i].begin(), reported[i].end());
+    s["files"] = reported[i];
+    services[peers[i]->name()] = s;
   }
   writeOrchestratorState(tmp + "/orchestrator.h5", window);
   files.push_back("orchestrator.h5");

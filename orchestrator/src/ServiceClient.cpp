@@ -184,11 +184,6 @@ protocol::pb::Envelope ServiceClient::await(uint64_t sequence, const std::string
   }
 }
 
-protocol::pb::Envelope ServiceClient::call(protocol::pb::Envelope env, const std::string& what,
-                                           double timeoutSeconds) {
-  return await(send(std::move(env)), what, timeoutSeconds);
-}
-
 void ServiceClient::stop(const std::string& reason, double graceSeconds) {
   if (!child_) return;
   const double grace = graceSeconds > 0 ? graceSeconds : settings_.shutdownGrace;

@@ -9,26 +9,11 @@
 #include <string>
 
 #include "ChildProcess.hpp"
+#include "CouplingPeer.hpp"
 #include "RunConfig.hpp"
 #include "cfddem/protocol/Channel.hpp"
 
 namespace cfddem::orch {
-
-class ServiceFailure : public std::runtime_error {
- public:
-  enum class Kind { Died, Timeout, Protocol, PeerError, Version, Launch };
-  ServiceFailure(std::string service, Kind kind, const std::string& what, bool retryable)
-      : std::runtime_error(what), service_(std::move(service)), kind_(kind), retryable_(retryable) {}
-  const std::string& service() const { return service_; }
-  Kind kind() const { return kind_; }
-  /// False for faults that a relaunch cannot cure (version mismatch, bad command).
-  bool retryable() const { return retryable_; }
-
- private:
-  std::string service_;
-  Kind kind_;
-  bool retryable_;
-};
 
 struct SupervisionSettings {
   double replyTimeout = 120;
@@ -36,14 +21,14 @@ struct SupervisionSettings {
   double shutdownGrace = 5;
 };
 
-class ServiceClient {
+class ServiceClient final : public CouplingPeer {
  public:
   /// `name` is "fluid" or "dem"; logs go to `logDir`; ipc sockets live in `socketDir`.
   ServiceClient(std::string name, pb::ServiceKind kind, ServiceLaunch launch, SupervisionSettings s,
                 std::string logDir, std::string socketDir, std::string exeDir);
   ~ServiceClient();
 
-  const std::string& name() const { return name_; }
+  const std::string& name() const override { return name_; }
   /// Launches the process and completes the handshake. `attempt` counts launches (0 first).
   void start(int attempt);
   /// Shutdown message, then SIGTERM/SIGKILL after the grace period (default: the
@@ -53,11 +38,10 @@ class ServiceClient {
   void kill();
   bool started() const { return child_ != nullptr; }
 
-  /// Sends a request, returns its sequence number.
-  uint64_t send(protocol::pb::Envelope env);
-  /// Waits for the reply to `sequence` (timeout: reply timeout unless given).
-  protocol::pb::Envelope await(uint64_t sequence, const std::string& what, double timeoutSeconds = -1);
-  protocol::pb::Envelope call(protocol::pb::Envelope env, const std::string& what, double timeoutSeconds = -1);
+  uint64_t send(protocol::pb::Envelope env) override;
+  /// Timeout: the reply timeout when <= 0.
+  protocol::pb::Envelope await(uint64_t sequence, const std::string& what, double timeoutSeconds) override;
+  using CouplingPeer::await;
 
   const std::string& implementation() const { return implementation_; }
   bool hasCapability(const std::string& c) const;
