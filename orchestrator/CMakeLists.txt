@@ -37,6 +37,11 @@ add_library(orchestrator_core
   src/CouplingScheme.cpp
   src/StateRequests.cpp
   src/CheckpointStore.cpp
+  src/CheckpointManifest.cpp
+  src/ExchangeStateFile.cpp
+  src/RunDirectory.cpp
+  src/Signals.cpp
+  src/SnapshotSchedule.cpp
   src/Orchestrator.cpp)
 target_include_directories(orchestrator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(orchestrator_core

@@ -1,27 +1,22 @@
 #include "Orchestrator.hpp"
 
-#include <signal.h>
-#include <stdlib.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "CheckpointManifest.hpp"
+#include "ExchangeStateFile.hpp"
 #include "RunLayout.hpp"
 #include "StateRequests.hpp"
 #include "Summary.hpp"
-#include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Codec.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
 #include "cfddem/protocol/Messages.hpp"
-#include "cfddem/protocol/Version.hpp"
 
 namespace cfddem::orch {
 
@@ -30,31 +25,11 @@ using protocol::makeEnvelope;
 
 namespace {
 
-volatile std::sig_atomic_t gStopSignals = 0;
-
-void onStopSignal(int) {
-  gStopSignals = gStopSignals + 1;
-  if (gStopSignals >= 2) {
-    const char msg[] = "\norchestrator: second interrupt, aborting without a checkpoint\n";
-    (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
-    ::_exit(130);  // the services die with us (PR_SET_PDEATHSIG)
-  }
-}
+constexpr const char* kStateFile = "orchestrator.h5";  // the orchestrator's own state in a checkpoint
 
 double nowSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-
-std::string isoNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-std::string protocolVersionText() { return strformat("%u.%u", protocol::kMajor, protocol::kMinor); }
 
 std::string shortDiag(const pb::Diagnostics& d, size_t maxItems = 8) {
   std::string s;
@@ -70,104 +45,32 @@ std::string shortDiag(const pb::Diagnostics& d, size_t maxItems = 8) {
 
 }  // namespace
 
-void installStopHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = onStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: waits return and the loop checks the flag
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  std::signal(SIGPIPE, SIG_IGN);
-}
-
-bool stopRequested() { return gStopSignals > 0; }
-
-Orchestrator::Orchestrator(RunConfig config, RunOptions options) : cfg_(std::move(config)), opts_(std::move(options)) {
+Orchestrator::Orchestrator(RunConfig config, RunOptions options)
+    : cfg_(std::move(config)), opts_(std::move(options)), snapshots_(cfg_) {
   scheme_ = makeCouplingScheme(cfg_.scheme, cfg_.dtFluid, cfg_.substeps);
-  for (uint64_t w = cfg_.snapshotEvery; cfg_.snapshotEvery > 0 && w <= cfg_.windows; w += cfg_.snapshotEvery)
-    snapshotWindows_.push_back(w);
-  for (double t : cfg_.pictureTimes) {
-    const auto w = static_cast<uint64_t>(std::llround(t / cfg_.dtFluid));
-    snapshotWindows_.push_back(std::min(w, cfg_.windows));
-  }
-  snapshotWindows_.push_back(cfg_.windows);  // the final state is always pictured
-  std::sort(snapshotWindows_.begin(), snapshotWindows_.end());
-  snapshotWindows_.erase(std::unique(snapshotWindows_.begin(), snapshotWindows_.end()), snapshotWindows_.end());
 }
 
-Orchestrator::~Orchestrator() {
-  killServices();
-  if (!socketDir_.empty()) {
-    std::error_code ec;
-    fs::remove_all(socketDir_, ec);
-  }
-}
+Orchestrator::~Orchestrator() { killServices(); }
 
 void Orchestrator::prepareOutput() {
-  const std::string& out = opts_.outDir;
-  fs::create_directories(out);
-  const bool hasRun = fs::exists(out + "/checkpoints") || fs::exists(out + "/diagnostics.h5") || fs::exists(out + "/final");
-  if (opts_.start == RunOptions::Start::Fresh && hasRun)
-    throw RunError("output directory '" + out +
-                   "' already holds a run; continue it with --resume, or choose another --out (nothing was changed)");
-  if (opts_.start == RunOptions::Start::Resume && !fs::exists(out + "/checkpoints"))
-    throw RunError("--resume: '" + out + "' has no checkpoints/ directory to resume from");
-  fs::create_directories(out + "/logs");
-  fs::create_directories(out + "/snapshots");
-  log::setFile(out + "/orchestrator.log");
-  store_ = std::make_unique<CheckpointStore>(out + "/checkpoints");
+  prepareRunDirectory(opts_.outDir, opts_.start, cfg_.yamlText);
+  store_ = std::make_unique<CheckpointStore>(layout::path(opts_.outDir, layout::kCheckpoints));
   store_->removeTemps();
-  if (opts_.start == RunOptions::Start::Fresh) {
-    writeFile(out + "/config.yaml", cfg_.yamlText);
-  } else if (!fs::exists(out + "/config.yaml") || readFile(out + "/config.yaml") != cfg_.yamlText) {
-    writeFile(out + "/config.resumed.yaml", cfg_.yamlText);
-  }
-  series_ = std::make_unique<DiagnosticsSeries>(out + "/diagnostics.h5");
-  demSnapshots_ = loadSnapshotIndex(out + "/snapshots/dem_index.json");
-  fluidSnapshots_ = loadSnapshotIndex(out + "/snapshots/fluid_index.json");
-
-  // ipc socket paths must stay short (about 100 bytes): a private directory in TMPDIR.
-  const char* tmp = std::getenv("TMPDIR");
-  std::string templ = std::string(tmp && *tmp ? tmp : "/tmp") + "/cfddem-XXXXXX";
-  std::vector<char> buf(templ.begin(), templ.end());
-  buf.push_back('\0');
-  if (!::mkdtemp(buf.data())) throw RunError("cannot create a directory for ipc sockets under " + templ);
-  socketDir_ = buf.data();
-}
-
-void Orchestrator::checkManifest(const CheckpointInfo& info, bool fatal) {
-  const auto& m = info.manifest;
-  const std::string hash = m.value("config_hash", "");
-  if (hash != cfg_.configHash) {
-    const std::string msg = strformat(
-        "checkpoint '%s' was written with a different configuration (hash %s, this config %s)", info.path.c_str(),
-        hash.substr(0, 12).c_str(), cfg_.configHash.substr(0, 12).c_str());
-    if (!opts_.force) {
-      if (fatal) throw RunError(msg + "; pass --force to restart from it anyway");
-      throw CheckpointError(msg);
-    }
-    log::warn(msg + " (--force: using it anyway)");
-  }
-  const std::string pv = m.value("protocol_version", "");
-  if (pv.substr(0, pv.find('.')) != std::to_string(protocol::kMajor))
-    throw RunError(strformat("checkpoint '%s' was written with protocol %s; this build speaks %s", info.path.c_str(),
-                             pv.c_str(), protocolVersionText().c_str()));
-  if (info.window > cfg_.windows)
-    throw RunError(strformat("checkpoint '%s' is at window %llu, beyond the end of this run (%llu windows)",
-                             info.path.c_str(), static_cast<unsigned long long>(info.window),
-                             static_cast<unsigned long long>(cfg_.windows)));
+  series_ = std::make_unique<DiagnosticsSeries>(layout::path(opts_.outDir, layout::kDiagnostics));
+  snapshots_.load(opts_.outDir);
+  sockets_ = std::make_unique<SocketDirectory>();
 }
 
 std::optional<CheckpointInfo> Orchestrator::startingCheckpoint() {
-  if (opts_.start == RunOptions::Start::Fresh) return std::nullopt;
-  if (opts_.start == RunOptions::Start::Restart) {
+  if (opts_.start == StartMode::Fresh) return std::nullopt;
+  if (opts_.start == StartMode::Restart) {
     CheckpointInfo info;
     try {
       info = CheckpointStore::verify(opts_.restartPath);
     } catch (const CheckpointError& e) {
       throw RunError(std::string("--restart: ") + e.what());
     }
-    checkManifest(info, true);
+    checkManifest(info, cfg_, opts_.force, true);
     return info;
   }
   std::vector<std::string> warnings;
@@ -175,7 +78,7 @@ std::optional<CheckpointInfo> Orchestrator::startingCheckpoint() {
   for (auto it = ws.rbegin(); it != ws.rend(); ++it) {
     try {
       auto info = CheckpointStore::verify(store_->pathFor(*it));
-      checkManifest(info, false);
+      checkManifest(info, cfg_, opts_.force, false);
       for (auto& w : warnings) log::warn(w);
       return info;
     } catch (const CheckpointError& e) {
@@ -189,9 +92,9 @@ std::optional<CheckpointInfo> Orchestrator::startingCheckpoint() {
 void Orchestrator::launchAndConfigure(int attempt) {
   SupervisionSettings s{cfg_.replyTimeout, cfg_.startupTimeout, cfg_.shutdownGrace};
   const std::string logDir = opts_.outDir + "/logs";
-  fluid_ = std::make_unique<ServiceClient>("fluid", pb::SERVICE_KIND_FLUID, cfg_.fluid, s, logDir, socketDir_,
+  fluid_ = std::make_unique<ServiceClient>("fluid", pb::SERVICE_KIND_FLUID, cfg_.fluid, s, logDir, sockets_->path(),
                                            opts_.exeDir);
-  dem_ = std::make_unique<ServiceClient>("dem", pb::SERVICE_KIND_DEM, cfg_.dem, s, logDir, socketDir_, opts_.exeDir);
+  dem_ = std::make_unique<ServiceClient>("dem", pb::SERVICE_KIND_DEM, cfg_.dem, s, logDir, sockets_->path(), opts_.exeDir);
   fluid_->start(attempt);
   dem_->start(attempt);
   // The report's deposit analysis reads the contact network of the particle snapshots.
@@ -216,11 +119,7 @@ void Orchestrator::resetFresh() {
   exchange_ = ExchangeState{};
   startWindow_ = 0;
   series_->truncateAfter(0);
-  auto prune = [](std::vector<SnapshotRecord>& v, uint64_t w) {
-    v.erase(std::remove_if(v.begin(), v.end(), [&](const SnapshotRecord& r) { return r.window > w; }), v.end());
-  };
-  prune(demSnapshots_, 0);
-  prune(fluidSnapshots_, 0);
+  snapshots_.dropAfter(0);
 }
 
 void Orchestrator::restore(const CheckpointInfo& info) {
@@ -231,55 +130,18 @@ void Orchestrator::restore(const CheckpointInfo& info) {
     for (const auto& f : services.at(svc->name()).at("files")) files.push_back(f.get<std::string>());
     requestRestore(*svc, info.window, dir, files, std::max(cfg_.replyTimeout, cfg_.startupTimeout));
   }
-  readOrchestratorState(info.path + "/orchestrator.h5", info.window);
+  exchange_ = readExchangeState(info.path + "/" + kStateFile, info.window, scheme_->name());
   startWindow_ = info.window;
   series_->truncateAfter(info.window);
-  auto prune = [](std::vector<SnapshotRecord>& v, uint64_t w) {
-    v.erase(std::remove_if(v.begin(), v.end(), [&](const SnapshotRecord& r) { return r.window > w; }), v.end());
-  };
-  prune(demSnapshots_, info.window);
-  prune(fluidSnapshots_, info.window);
+  snapshots_.dropAfter(info.window);
   wallBase_ = info.manifest.value("orchestrator", nlohmann::json::object()).value("wall_seconds", 0.0);
   log::info(strformat("restored both services from %s (window %llu, t = %s s)", info.path.c_str(),
                       static_cast<unsigned long long>(info.window), formatDouble(cfg_.timeOf(info.window)).c_str()));
 }
 
-void Orchestrator::writeOrchestratorState(const std::string& path, uint64_t window) const {
-  Hdf5File f(path, Hdf5File::Mode::Create);
-  f.setAttribute("/", "window", static_cast<int64_t>(window));
-  f.setAttribute("/", "scheme", scheme_->name());
-  f.setAttribute("/", "config_hash", cfg_.configHash);
-  std::string a, b;
-  exchange_.samplesForDem.SerializeToString(&a);
-  exchange_.particlesForFluid.SerializeToString(&b);
-  f.writeBytes("/exchange/samples_for_dem", a);
-  f.writeBytes("/exchange/particles_for_fluid", b);
-}
-
-void Orchestrator::readOrchestratorState(const std::string& path, uint64_t window) {
-  Hdf5File f(path, Hdf5File::Mode::ReadOnly);
-  if (static_cast<uint64_t>(f.intAttribute("/", "window")) != window)
-    throw RunError(path + ": orchestrator state is for another window");
-  if (f.stringAttribute("/", "scheme") != scheme_->name())
-    log::warn(strformat("%s: checkpoint written with the %s scheme, continuing with %s", path.c_str(),
-                        f.stringAttribute("/", "scheme").c_str(), scheme_->name().c_str()));
-  exchange_ = ExchangeState{};
-  if (!exchange_.samplesForDem.ParseFromString(f.readBytes("/exchange/samples_for_dem")) ||
-      !exchange_.particlesForFluid.ParseFromString(f.readBytes("/exchange/particles_for_fluid")))
-    throw RunError(path + ": corrupt exchange state");
-}
-
 std::string Orchestrator::writeState(uint64_t window, const std::string& finalDir) {
   const std::string tmp = store_->beginTemp(window);
-  nlohmann::json manifest;
-  manifest["format"] = "cfddem-checkpoint";
-  manifest["format_version"] = 1;
-  manifest["window"] = window;
-  manifest["time"] = cfg_.timeOf(window);
-  manifest["config_hash"] = cfg_.configHash;
-  manifest["config_file"] = cfg_.file;
-  manifest["protocol_version"] = protocolVersionText();
-  manifest["created"] = isoNow();
+  nlohmann::json manifest = newManifest(cfg_, window);
   std::vector<std::string> files;
   nlohmann::json services = nlohmann::json::object();
   // Both services write at once; then the replies are collected.
@@ -292,10 +154,10 @@ std::string Orchestrator::writeState(uint64_t window, const std::string& finalDi
     s["files"] = reported[i];
     services[peers[i]->name()] = s;
   }
-  writeOrchestratorState(tmp + "/orchestrator.h5", window);
-  files.push_back("orchestrator.h5");
+  writeExchangeState(tmp + "/" + kStateFile, window, scheme_->name(), cfg_.configHash, exchange_);
+  files.push_back(kStateFile);
   manifest["services"] = services;
-  manifest["orchestrator"] = {{"file", "orchestrator.h5"},
+  manifest["orchestrator"] = {{"file", kStateFile},
                               {"scheme", scheme_->name()},
                               {"windows_total", cfg_.windows},
                               {"wall_seconds", wallBase_ + (nowSeconds() - wallStart_)}};
@@ -304,32 +166,6 @@ std::string Orchestrator::writeState(uint64_t window, const std::string& finalDi
   if (finalDir.empty()) store_->prune(cfg_.checkpointKeep);
   log::info(strformat("wrote %s (window %llu)", target.c_str(), static_cast<unsigned long long>(window)));
   return target;
-}
-
-bool Orchestrator::snapshotDue(uint64_t window) const {
-  return std::binary_search(snapshotWindows_.begin(), snapshotWindows_.end(), window);
-}
-
-void Orchestrator::takeSnapshots(uint64_t window) {
-  const std::string dir = opts_.outDir + "/snapshots";
-  for (auto* svc : {dem_.get(), fluid_.get()}) {
-    if (!svc->hasCapability(protocol::schema::kCapabilitySnapshot)) continue;
-    auto env = makeEnvelope(0);
-    auto* s = env.mutable_snapshot();
-    s->set_window(window);
-    s->set_time(cfg_.timeOf(window));
-    s->set_directory(fs::absolute(dir).string());
-    s->set_stem(strformat("%s_%012llu", svc == dem_.get() ? "particles" : "fluid", static_cast<unsigned long long>(window)));
-    auto rep = svc->call(std::move(env), "snapshot at window " + std::to_string(window));
-    if (!rep.has_snapshot_done()) continue;
-    auto& records = svc == dem_.get() ? demSnapshots_ : fluidSnapshots_;
-    records.erase(std::remove_if(records.begin(), records.end(), [&](const SnapshotRecord& r) { return r.window >= window; }),
-                  records.end());
-    records.push_back({window, cfg_.timeOf(window), rep.snapshot_done()});
-    const std::string stem = svc == dem_.get() ? "particles" : "fluid";
-    writeXdmfSeries(dir + "/" + stem + ".xdmf", stem, records);
-    saveSnapshotIndex(dir + "/" + svc->name() + "_index.json", records);
-  }
 }
 
 void Orchestrator::afterWindow(uint64_t window, const WindowResult& result, const WindowTiming& timing) {
@@ -342,7 +178,7 @@ void Orchestrator::afterWindow(uint64_t window, const WindowResult& result, cons
     for (const auto& w : result.dem.warnings()) log::warn("dem service: " + w);
     for (const auto& w : result.fluid.warnings()) log::warn("fluid service: " + w);
   }
-  if (snapshotDue(window)) takeSnapshots(window);
+  if (snapshots_.due(window)) snapshots_.take(window, opts_.outDir, *dem_, *fluid_);
 }
 
 void Orchestrator::progress(uint64_t window, const WindowResult& result, bool force) {
@@ -418,7 +254,7 @@ int Orchestrator::run() {
         restore(*from);
       } else {
         resetFresh();
-        if (snapshotDue(0)) takeSnapshots(0);
+        if (snapshots_.due(0)) snapshots_.take(0, opts_.outDir, *dem_, *fluid_);
       }
       window = startWindow_;
       while (window < cfg_.windows) {
@@ -447,7 +283,7 @@ int Orchestrator::run() {
           return 0;
         }
       }
-      writeState(cfg_.windows, opts_.outDir + "/final");
+      writeState(cfg_.windows, layout::path(opts_.outDir, layout::kFinal));
       series_->flush();
       stopServices("run complete");
       writeSummary("complete");
@@ -486,7 +322,7 @@ int Orchestrator::run() {
       for (auto& w : warnings) log::warn(w);
       if (from) {
         try {
-          checkManifest(*from, true);
+          checkManifest(*from, cfg_, opts_.force, true);
         } catch (const std::exception& e) {
           log::error(e.what());
           return 1;

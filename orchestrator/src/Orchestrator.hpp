@@ -12,13 +12,16 @@
 #include "CouplingScheme.hpp"
 #include "DiagnosticsSeries.hpp"
 #include "RunConfig.hpp"
+#include "RunDirectory.hpp"
+#include "RunError.hpp"
 #include "ServiceClient.hpp"
-#include "Xdmf.hpp"
+#include "Signals.hpp"
+#include "SnapshotSchedule.hpp"
 
 namespace cfddem::orch {
 
 struct RunOptions {
-  enum class Start { Fresh, Resume, Restart };
+  using Start = StartMode;
   std::string outDir;
   Start start = Start::Fresh;
   std::string restartPath;
@@ -30,17 +33,6 @@ struct RunOptions {
   std::function<void(const std::string& outDir, const RunConfig& cfg)> afterComplete;
 };
 
-/// A run that cannot start or go on for a reason that is not a service failure.
-class RunError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// Installs the SIGINT/SIGTERM handlers: the first asks for checkpoint-and-stop after the
-/// current window, the second aborts.
-void installStopHandlers();
-bool stopRequested();
-
 class Orchestrator {
  public:
   Orchestrator(RunConfig config, RunOptions options);
@@ -51,16 +43,11 @@ class Orchestrator {
  private:
   void prepareOutput();
   std::optional<CheckpointInfo> startingCheckpoint();
-  void checkManifest(const CheckpointInfo& info, bool fatal);
   void launchAndConfigure(int attempt);
   void restore(const CheckpointInfo& info);
   void resetFresh();
   std::string writeState(uint64_t window, const std::string& finalDir);
-  void writeOrchestratorState(const std::string& path, uint64_t window) const;
-  void readOrchestratorState(const std::string& path, uint64_t window);
   void afterWindow(uint64_t window, const WindowResult& result, const WindowTiming& timing);
-  void takeSnapshots(uint64_t window);
-  bool snapshotDue(uint64_t window) const;
   void progress(uint64_t window, const WindowResult& result, bool force);
   void writeSummary(const std::string& status);
   void stopServices(const std::string& reason);
@@ -68,16 +55,14 @@ class Orchestrator {
 
   RunConfig cfg_;
   RunOptions opts_;
-  std::string socketDir_;
+  SnapshotSchedule snapshots_;
+  std::unique_ptr<SocketDirectory> sockets_;
   std::unique_ptr<ServiceClient> fluid_;
   std::unique_ptr<ServiceClient> dem_;
   std::unique_ptr<CouplingScheme> scheme_;
   std::unique_ptr<CheckpointStore> store_;
   std::unique_ptr<DiagnosticsSeries> series_;
   ExchangeState exchange_;
-  std::vector<std::string> checkpointsWritten_;
-  std::vector<uint64_t> snapshotWindows_;
-  std::vector<SnapshotRecord> demSnapshots_, fluidSnapshots_;
   WindowResult lastResult_;
   uint64_t startWindow_ = 0;
   uint64_t windowsThisSession_ = 0;

@@ -1,0 +1,66 @@
+#include "SnapshotSchedule.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "RunLayout.hpp"
+#include "cfddem/common/Strings.hpp"
+#include "cfddem/protocol/DataSchema.hpp"
+#include "cfddem/protocol/Messages.hpp"
+
+namespace cfddem::orch {
+
+namespace fs = std::filesystem;
+
+SnapshotSchedule::SnapshotSchedule(const RunConfig& cfg) : cfg_(cfg) {
+  for (uint64_t w = cfg.snapshotEvery; cfg.snapshotEvery > 0 && w <= cfg.windows; w += cfg.snapshotEvery)
+    windows_.push_back(w);
+  for (double t : cfg.pictureTimes) {
+    const auto w = static_cast<uint64_t>(std::llround(t / cfg.dtFluid));
+    windows_.push_back(std::min(w, cfg.windows));
+  }
+  windows_.push_back(cfg.windows);  // the final state is always pictured
+  std::sort(windows_.begin(), windows_.end());
+  windows_.erase(std::unique(windows_.begin(), windows_.end()), windows_.end());
+}
+
+bool SnapshotSchedule::due(uint64_t window) const { return std::binary_search(windows_.begin(), windows_.end(), window); }
+
+void SnapshotSchedule::load(const std::string& runDir) {
+  dem_ = loadSnapshotIndex(layout::snapshotIndex(runDir, "dem"));
+  fluid_ = loadSnapshotIndex(layout::snapshotIndex(runDir, "fluid"));
+}
+
+void SnapshotSchedule::dropAfter(uint64_t window) {
+  auto prune = [](std::vector<SnapshotRecord>& v, uint64_t w) {
+    v.erase(std::remove_if(v.begin(), v.end(), [&](const SnapshotRecord& r) { return r.window > w; }), v.end());
+  };
+  prune(dem_, window);
+  prune(fluid_, window);
+}
+
+void SnapshotSchedule::take(uint64_t window, const std::string& runDir, ServiceClient& dem, ServiceClient& fluid) {
+  const std::string dir = layout::path(runDir, layout::kSnapshots);
+  for (auto* svc : {&dem, &fluid}) {
+    if (!svc->hasCapability(protocol::schema::kCapabilitySnapshot)) continue;
+    const bool isDem = svc == &dem;
+    const std::string stem = isDem ? "particles" : "fluid";
+    auto env = protocol::makeEnvelope(0);
+    auto* s = env.mutable_snapshot();
+    s->set_window(window);
+    s->set_time(cfg_.timeOf(window));
+    s->set_directory(fs::absolute(dir).string());
+    s->set_stem(strformat("%s_%012llu", stem.c_str(), static_cast<unsigned long long>(window)));
+    auto rep = svc->call(std::move(env), "snapshot at window " + std::to_string(window));
+    if (!rep.has_snapshot_done()) continue;
+    auto& records = isDem ? dem_ : fluid_;
+    records.erase(std::remove_if(records.begin(), records.end(), [&](const SnapshotRecord& r) { return r.window >= window; }),
+                  records.end());
+    records.push_back({window, cfg_.timeOf(window), rep.snapshot_done()});
+    writeXdmfSeries(dir + "/" + stem + ".xdmf", stem, records);
+    saveSnapshotIndex(layout::snapshotIndex(runDir, svc->name()), records);
+  }
+}
+
+}  // namespace cfddem::orch
