@@ -10,13 +10,7 @@
 #include <cstring>
 #include <cerrno>
 
-#include "cfddem/common/Assert.hpp"
-
 namespace cfddem {
-
-void invariantFailed(const char* expr, const char* file, int line, const std::string& msg) {
-  throw InvariantError(strformat("invariant violated: %s (%s:%d): %s", expr, file, line, msg.c_str()));
-}
 
 std::string strformat(const char* fmt, ...) {
   va_list ap;

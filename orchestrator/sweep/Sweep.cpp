@@ -18,6 +18,8 @@
 #include "ConfigNode.hpp"
 #include "Plot.hpp"
 #include "RunConfig.hpp"
+#include "RunLayout.hpp"
+#include "Summary.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -149,11 +151,12 @@ int runSweep(const SweepConfig& c, const SweepOptions& o) {
   // Resumability: a case whose summary says complete for the same configuration is done.
   for (auto& k : cases) {
     const RunConfig rc = parseRunConfig(k.yaml, k.configFile);
-    const std::string sp = k.dir + "/summary.json";
+    const std::string sp = layout::path(k.dir, layout::kSummary);
     if (fs::exists(sp)) {
       try {
         const auto j = nlohmann::json::parse(readFile(sp));
-        if (j.value("status", "") == "complete" && j.value("config_hash", "") == rc.configHash && j.contains("porosity_eq17"))
+        if (j.value(summary::kStatus, "") == "complete" && j.value(summary::kConfigHash, "") == rc.configHash &&
+            j.contains(summary::kPorosityEq17))
           k.state = Case::Done;
       } catch (...) {
       }
@@ -249,7 +252,7 @@ void writeSweepReport(const SweepConfig& c, const std::string& outDir) {
   std::vector<Row> rows;
   for (double pp : c.muPP)
     for (double pm : c.muPM) {
-      const std::string sp = outDir + "/cases/" + sweepCaseName(pp, pm) + "/summary.json";
+      const std::string sp = layout::path(outDir + "/cases/" + sweepCaseName(pp, pm), layout::kSummary);
       nlohmann::json s = nlohmann::json::object();
       if (fs::exists(sp)) {
         try {
@@ -278,11 +281,12 @@ void writeSweepReport(const SweepConfig& c, const std::string& outDir) {
   md += "|\n";
   auto fmt = [](double v) { return std::isfinite(v) ? strformat("%.6g", v) : std::string("NA"); };
   for (const auto& r : rows) {
-    const std::string status = r.s.value("status", "missing");
-    const double vals[] = {get(r.s, "mean_coordination_number", "including_grains"),
-                           get(r.s, "mean_coordination_number", "particles_only"), get(r.s, "porosity_eq17"),
-                           get(r.s, "porosity_yang"), get(r.s, "porosity_geometric"), get(r.s, "pm_contact_share"),
-                           get(r.s, "capture_efficiency"), get(r.s, "pressure_drop_final")};
+    const std::string status = r.s.value(summary::kStatus, "missing");
+    const double vals[] = {get(r.s, summary::kMeanCoordination, "including_grains"),
+                           get(r.s, summary::kMeanCoordination, "particles_only"), get(r.s, summary::kPorosityEq17),
+                           get(r.s, summary::kPorosityYang), get(r.s, summary::kPorosityGeometric),
+                           get(r.s, summary::kPmContactShare), get(r.s, summary::kCaptureEfficiency),
+                           get(r.s, summary::kPressureDropFinal)};
     csv += fmt(r.pp) + "," + fmt(r.pm) + "," + status;
     md += "| " + fmt(r.pp) + " | " + fmt(r.pm) + " | " + status + " ";
     for (double v : vals) {

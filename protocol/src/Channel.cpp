@@ -47,10 +47,6 @@ Channel::~Channel() = default;
 
 std::string Channel::endpoint() const { return impl_->endpoint; }
 
-void Channel::setSendTimeout(std::chrono::milliseconds timeout) {
-  impl_->socket.set(zmq::sockopt::sndtimeo, static_cast<int>(timeout.count()));
-}
-
 void Channel::send(const pb::Envelope& env) {
   const size_t size = env.ByteSizeLong();
   zmq::message_t msg(size);

@@ -34,9 +34,6 @@ class Channel {
   std::optional<pb::Envelope> receive(std::chrono::milliseconds timeout);
   std::optional<std::string> receiveBytes(std::chrono::milliseconds timeout);
 
-  /// How long send() may block when the peer is not taking messages.
-  void setSendTimeout(std::chrono::milliseconds timeout);
-
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
