@@ -13,6 +13,7 @@
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Messages.hpp"
+#include "cfddem/protocol/SchemaFile.hpp"
 #include "cfddem/protocol/StateFile.hpp"
 #include "cfddem/protocol/ServiceRuntime.hpp"
 
@@ -141,19 +142,18 @@ class MockDem final : public protocol::ServiceHandler {
   }
 
   void writeSnapshot(const pb::Snapshot& s, pb::SnapshotDone& done) override {
+    // The schema's kinematics only (protocol/SCHEMA.md): no radii, no contact network,
+    // hence no "contacts" capability and no deposit analysis in the report.
+    namespace P = protocol::schema::particles;
     const std::string file = s.stem() + ".h5";
+    protocol::schema::Extents e;
+    e.particles = ids_.size();
     Hdf5File f(s.directory() + "/" + file, Hdf5File::Mode::Create);
-    f.write<double>("/position", x_, {ids_.size(), 3});
-    f.write<double>("/velocity", v_, {ids_.size(), 3});
-    f.write<uint64_t>("/id", ids_);
+    protocol::schema::writeDataset(f, P::kPosition, x_, e, done, file);
+    protocol::schema::writeDataset(f, P::kVelocity, v_, e, done, file);
+    protocol::schema::writeDataset(f, P::kId, ids_, e, done, file);
     done.add_files(file);
-    done.set_topology("polyvertex");
-    auto add = [&](const char* path, const char* attr, std::vector<uint64_t> shape, const char* type) {
-      protocol::addDataset(done, file, path, shape, type, attr);
-    };
-    add("/position", "geometry", {ids_.size(), 3}, "float64");
-    add("/velocity", "velocity", {ids_.size(), 3}, "float64");
-    add("/id", "id", {ids_.size()}, "uint64");
+    done.set_topology(P::kTopology);
   }
 
  private:
