@@ -46,7 +46,7 @@ add_library(orchestrator_core
 target_include_directories(orchestrator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(orchestrator_core
   PUBLIC cfddem_config cfddem_rundir protocol cfddem_common nlohmann_json::nlohmann_json
-  PRIVATE cfddem_analysis cfddem_warnings)
+  PRIVATE cfddem_warnings)
 
 # The rolling-friction sweep: child orchestrators (run control) and its tables and plots
 # (analysis).
