@@ -8,11 +8,13 @@
 
 #include "ConfigNode.hpp"
 #include "Orchestrator.hpp"
+#include "DepositAnalysis.hpp"
 #include "Report.hpp"
 #include "RunConfig.hpp"
 #include "Sweep.hpp"
 #include "cfddem/common/Allocator.hpp"
 #include "cfddem/common/Log.hpp"
+#include "cfddem/common/Strings.hpp"
 
 namespace {
 
@@ -140,6 +142,18 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (!haveOut) opts.outDir = "runs/" + cfg.name;
+  opts.afterComplete = [](const std::string& outDir, const orch::RunConfig& c) {
+    nlohmann::json rep;
+    try {
+      rep = orch::writeReport(outDir, c);
+    } catch (const orch::MissingSnapshotData& e) {
+      log::warn(std::string("report: no deposit analysis: ") + e.what());
+      return;
+    }
+    log::info(strformat("deposit: %s deposited, %s penetrated of %s generated; plots in %s/plots",
+                        rep["particles_deposited"].dump().c_str(), rep["particles_penetrated"].dump().c_str(),
+                        rep["particles_generated"].dump().c_str(), outDir.c_str()));
+  };
   orch::installStopHandlers();
   try {
     orch::Orchestrator o(std::move(cfg), opts);
