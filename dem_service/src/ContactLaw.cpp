@@ -2,82 +2,25 @@
 
 #include <stdexcept>
 
-#include "cfddem/common/Strings.hpp"
-
 namespace cfddem::dem {
-
-const std::vector<SubModelInfo>& subModelRegistry() {
-  static const std::vector<SubModelInfo> table = {
-      {"normal", "none", static_cast<int>(NormalKind::None), false, false, 0, "", "no normal force"},
-      {"normal", "hertz", static_cast<int>(NormalKind::Hertz), false, false, 0, "",
-       "F = 4/3 E* sqrt(R*) delta^3/2 (physics.md 1)"},
-      {"normal", "jkr", static_cast<int>(NormalKind::Jkr), true, true, 2, "",
-       "JKR, the study's eq. 6, hysteretic, breaks at delta_c (physics.md 1)"},
-      {"damping", "none", static_cast<int>(DampingKind::None), false, false, 0, "", "no damping"},
-      {"damping", "hertz_mindlin", static_cast<int>(DampingKind::HertzMindlin), false, false, 0, "normal",
-       "-2 sqrt(5/6) beta sqrt(S_n m*) v_n, S_n = 2 E* a (physics.md 1)"},
-      {"tangential", "none", static_cast<int>(TangentialKind::None), false, false, 0, "", "no tangential force"},
-      {"tangential", "mindlin", static_cast<int>(TangentialKind::Mindlin), false, false, 3, "normal",
-       "Mindlin no-slip spring S_t = 8 G* sqrt(R* delta+), damped, Coulomb cap mu_s F_crit (physics.md 1)"},
-      {"rolling", "none", static_cast<int>(RollingKind::None), false, false, 0, "", "no rolling resistance"},
-      {"rolling", "cdt", static_cast<int>(RollingKind::Cdt), false, false, 0, "normal",
-       "per-body directional constant torque -mu_r F_crit R_i w_i/|w_i| (the study's eq. 16, EDEM)"},
-      {"rolling", "cdt_relative", static_cast<int>(RollingKind::CdtRelative), false, false, 0, "normal",
-       "constant torque on the relative rolling spin with R* (physics.md 1)"},
-      {"rolling", "epsd", static_cast<int>(RollingKind::Epsd), false, false, 3, "normal",
-       "elastic-plastic spring-dashpot, k_r = 2.25 k_n mu_r^2 R*^2 (Ai et al. 2011)"},
-      {"rolling", "epsd2", static_cast<int>(RollingKind::Epsd2), false, false, 3, "tangential",
-       "LIGGGHTS epsd2, k_r = k_t R*^2, no damper"},
-  };
-  return table;
-}
-
-const SubModelInfo& findSubModel(const std::string& slot, const std::string& key) {
-  std::vector<std::string> known;
-  for (const auto& m : subModelRegistry()) {
-    if (slot != m.slot) continue;
-    if (key == m.key) return m;
-    known.push_back(m.key);
-  }
-  throw std::invalid_argument("contact." + slot + ": unknown model '" + key + "'; expected " + join(known, "|"));
-}
 
 void ContactLaw::init(const std::string& normalKey, const std::string& dampingKey, const std::string& tangentialKey,
                       const std::string& rollingKey) {
-  const SubModelInfo* chosen[4] = {&findSubModel("normal", normalKey), &findSubModel("damping", dampingKey),
-                                   &findSubModel("tangential", tangentialKey), &findSubModel("rolling", rollingKey)};
-  normal = static_cast<NormalKind>(chosen[0]->kind);
-  damping = static_cast<DampingKind>(chosen[1]->kind);
-  tangential = static_cast<TangentialKind>(chosen[2]->kind);
-  rolling = static_cast<RollingKind>(chosen[3]->kind);
-  // Combination check, once: every sub-model that needs another slot gets it.
-  for (const auto* m : chosen) {
-    const std::string needs = m->needs;
-    if (needs.empty()) continue;
-    const bool missing = (needs == "normal" && normal == NormalKind::None) ||
-                         (needs == "tangential" && tangential == TangentialKind::None);
-    if (missing)
-      throw std::invalid_argument(strformat("contact.%s: '%s' needs a %s model, but contact.%s is 'none'", m->slot,
-                                            m->key, needs.c_str(), needs.c_str()));
-  }
-}
-
-std::string ContactLaw::describe() const {
-  std::string s;
-  for (const auto& m : subModelRegistry()) {
-    const std::string slot = m.slot;
-    const int k = slot == "normal"       ? static_cast<int>(normal)
-                  : slot == "damping"    ? static_cast<int>(damping)
-                  : slot == "tangential" ? static_cast<int>(tangential)
-                                         : static_cast<int>(rolling);
-    if (k == m.kind) s += (s.empty() ? "" : ", ") + slot + "=" + m.key;
-  }
-  return s;
+  const ContactChoice c = ContactChoice::resolve(normalKey, dampingKey, tangentialKey, rollingKey);
+  // Combination check, once, through the registry (the config factory runs the same).
+  const auto problems = combinationProblems(c);
+  if (!problems.empty()) throw std::invalid_argument("contact." + problems[0].slot + ": " + problems[0].message);
+  choice_ = c;
+  normal = static_cast<NormalKind>(c.rows[0]->kind);
+  damping = static_cast<DampingKind>(c.rows[1]->kind);
+  tangential = static_cast<TangentialKind>(c.rows[2]->kind);
+  rolling = static_cast<RollingKind>(c.rows[3]->kind);
 }
 
 PairParams ContactLaw::makePair(const MaterialProps& mi, double Ri, const MaterialProps& mj, double Rj,
                                 bool fixedPartner, const InteractionProps& ip) const {
   using namespace kernels;
+  const SubModelInfo& nm = choice_.normal();
   PairParams p;
   const double Ei = mi.E(), Ej = mj.E();
   p.Es = effectiveModulus(Ei, mi.nu, Ej, mj.nu);
@@ -95,13 +38,14 @@ PairParams ContactLaw::makePair(const MaterialProps& mi, double Ri, const Materi
   p.beta = dampingRatio(ip.restitution);
   p.muS = ip.slidingFriction;
   p.muR = ip.rollingFriction;
-  p.gamma = normal == NormalKind::Jkr ? ip.surfaceEnergy : 0.0;
+  p.gamma = nm.takes("surface_energy") ? ip.surfaceEnergy : 0.0;
   p.rollDamping = ip.rollingDamping;
-  if (normal == NormalKind::Jkr && p.gamma > 0) {
+  if (nm.cohesive && p.gamma > 0) {
     p.pulloff = jkrPulloffForce(p.Rs, p.gamma);
     p.deltaBreak = jkrCriticalOverlap(p.Es, p.Rs, p.gamma);
   }
-  p.reach = p.Ri + p.Rj - p.deltaBreak;
+  // A model acting beyond contact holds the pair down to the break overlap (< 0).
+  p.reach = nm.beyondContact ? p.Ri + p.Rj - p.deltaBreak : p.Ri + p.Rj;
   p.jkrC = 2.0 * p.Rs * std::sqrt(M_PI * p.gamma / p.Es);
   p.fourEOver3R = 4.0 * p.Es / (3.0 * p.Rs);
   p.fourSqrtPiGammaE = 4.0 * std::sqrt(M_PI * p.gamma * p.Es);

@@ -92,7 +92,7 @@ void DemService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
   protocol::addScalar(*diag, "rotational_energy", d.rotationalEnergy);
   protocol::addScalar(*diag, "insertion_deferred", static_cast<double>(d.insertionDeferred));
   protocol::addScalar(*diag, "neighbor_builds", static_cast<double>(d.neighborBuilds));
-  const double bound = s.configure().dem().overlap_warn() > 0 ? s.configure().dem().overlap_warn() : 0.05;
+  const double bound = s.configure().dem().overlap_warn();
   if (d.maxOverlapRatio > bound && overlapWarnings_++ % 1000 == 0)
     diag->add_warnings(strformat("largest overlap is %.3g of the diameter (bound %.3g)", d.maxOverlapRatio, bound));
   protocol::addScalar(*diag, "compute_seconds",

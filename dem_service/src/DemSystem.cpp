@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "Deposited.hpp"
 #include "SpinBarrier.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
@@ -17,22 +18,36 @@ namespace {
 
 Vec3 toVec(const pb::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
+/// A material through the registry's ranges (the same table the config factory checks).
 MaterialProps materialFrom(const pb::Material& m, const std::string& field) {
-  if (!(m.density() > 0)) throw SetupError(field + ".density: expected > 0, got " + formatDouble(m.density()));
-  if (!(m.shear_modulus() > 0))
-    throw SetupError(field + ".shear_modulus: expected > 0, got " + formatDouble(m.shear_modulus()));
-  if (!(m.poisson_ratio() > -1.0 && m.poisson_ratio() < 0.5))
-    throw SetupError(field + ".poisson_ratio: expected in (-1, 0.5), got " + formatDouble(m.poisson_ratio()));
+  const double values[3] = {m.density(), m.shear_modulus(), m.poisson_ratio()};
+  const char* keys[3] = {"density", "shear_modulus", "poisson_ratio"};
+  for (int k = 0; k < 3; ++k) {
+    const std::string problem = rangeProblem(materialParameter(keys[k]), values[k], field + "." + keys[k]);
+    if (!problem.empty()) throw SetupError(problem);
+  }
   return {m.density(), m.shear_modulus(), m.poisson_ratio()};
 }
 
-InteractionProps interactionFrom(const pb::InteractionParams& p, const std::string& field) {
-  if (!(p.restitution() > 0 && p.restitution() <= 1))
-    throw SetupError(field + ".restitution: expected in (0, 1], got " + formatDouble(p.restitution()));
-  if (!(p.sliding_friction() >= 0) || !(p.rolling_friction() >= 0) || !(p.surface_energy() >= 0) ||
-      !(p.rolling_damping() >= 0))
-    throw SetupError(field + ": friction coefficients, surface energy and rolling damping must be >= 0");
-  return {p.restitution(), p.sliding_friction(), p.rolling_friction(), p.surface_energy(), p.rolling_damping()};
+/// The interaction parameters the chosen sub-models take, checked against their registry
+/// ranges (values a model does not take are carried but unused).
+InteractionProps interactionFrom(const pb::InteractionParams& p, const ContactChoice& choice, const std::string& field) {
+  const InteractionProps ip{p.restitution(), p.sliding_friction(), p.rolling_friction(), p.surface_energy(),
+                            p.rolling_damping()};
+  const std::pair<const char*, double> values[] = {{"restitution", ip.restitution},
+                                                   {"sliding_friction", ip.slidingFriction},
+                                                   {"rolling_friction", ip.rollingFriction},
+                                                   {"surface_energy", ip.surfaceEnergy},
+                                                   {"rolling_damping", ip.rollingDamping}};
+  for (const ParamSpec* spec : contactParameters()) {
+    if (spec->scope != ParamScope::Interaction || !choice.takes(spec->key)) continue;
+    for (const auto& [key, value] : values)
+      if (std::string(key) == spec->key) {
+        const std::string problem = rangeProblem(*spec, value, field + "." + key);
+        if (!problem.empty()) throw SetupError(problem);
+      }
+  }
+  return ip;
 }
 
 /// Per-thread slot, padded to its own cache line.
@@ -50,34 +65,41 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
   if (!(dt_ > 0)) throw SetupError("dt_dem: expected > 0, got " + formatDouble(dt_));
   if (!(d.particle_diameter() > 0))
     throw SetupError("particle_diameter: expected > 0, got " + formatDouble(d.particle_diameter()));
-  threads_ = static_cast<int>(std::max<uint32_t>(1, d.threads()));
+  // What would crash or hang the process is refused here; every other range is the
+  // config factory's (through the same registry where the contact law is concerned).
+  if (d.threads() < 1) throw SetupError("dem.threads: expected >= 1, got 0");
+  threads_ = static_cast<int>(d.threads());
+  if (!(d.neighbor_skin() > 0))
+    throw SetupError("dem.neighbor_skin: expected > 0, got " + formatDouble(d.neighbor_skin()));
   radius_ = 0.5 * d.particle_diameter();
-  const MaterialProps pm = materialFrom(d.particle_material(), "particle_material");
-  const MaterialProps gm = materialFrom(d.obstacle_material(), "obstacle_material");
-  const MaterialProps wm = materialFrom(d.wall_material(), "wall_material");
+  const MaterialProps pm = materialFrom(d.particle_material(), "dem.particle_material");
+  const MaterialProps gm = materialFrom(d.obstacle_material(), "dem.obstacle_material");
+  const MaterialProps wm = materialFrom(d.wall_material(), "dem.wall_material");
   volume_ = 4.0 / 3.0 * M_PI * radius_ * radius_ * radius_;
   mass_ = pm.density * volume_;
   inertia_ = 0.4 * mass_ * radius_ * radius_;  // I = 2/5 m R^2 (physics.md 1)
   gravity_ = toVec(d.gravity());
   fluidForces_ = d.fluid_forces();
   if (d.drag_integration() == "implicit") dragMode_ = DragIntegration::Implicit;
-  else if (d.drag_integration() == "exponential" || d.drag_integration().empty()) dragMode_ = DragIntegration::Exponential;
+  else if (d.drag_integration() == "exponential") dragMode_ = DragIntegration::Exponential;
   else throw SetupError("drag_integration: unknown '" + d.drag_integration() + "'; expected exponential|implicit");
 
   try {
     const auto& c = d.contact();
-    law_.init(c.normal().empty() ? "jkr" : c.normal(), c.damping().empty() ? "hertz_mindlin" : c.damping(),
-              c.tangential().empty() ? "mindlin" : c.tangential(), c.rolling().empty() ? "cdt" : c.rolling());
+    law_.init(c.normal(), c.damping(), c.tangential(), c.rolling());
     law_.restThreshold = c.rolling_rest_threshold();
   } catch (const std::invalid_argument& e) {
     throw SetupError(e.what());
   }
-  const InteractionProps ipp = interactionFrom(d.particle_particle(), "particle_particle");
-  const InteractionProps ipg = interactionFrom(d.particle_obstacle(), "particle_grain");
-  const InteractionProps ipw = interactionFrom(d.particle_wall(), "particle_wall");
+  const InteractionProps ipp = interactionFrom(d.particle_particle(), law_.choice(), "dem.particle_particle");
+  const InteractionProps ipg = interactionFrom(d.particle_obstacle(), law_.choice(), "dem.particle_obstacle");
+  const InteractionProps ipw = interactionFrom(d.particle_wall(), law_.choice(), "dem.particle_wall");
   pp_ = law_.makePair(pm, radius_, pm, radius_, false, ipp);
-  if (law_.normal == NormalKind::Hertz && (ipp.surfaceEnergy > 0 || ipg.surfaceEnergy > 0))
-    warnings_.push_back("contact.normal is hertz: surface energies are ignored (use jkr for adhesion)");
+  // Values for parameters no chosen sub-model takes have no effect: say so.
+  for (const auto& [field, ip] : {std::pair{"dem.particle_particle", ipp}, std::pair{"dem.particle_obstacle", ipg}})
+    if (!law_.choice().takes("surface_energy") && ip.surfaceEnergy > 0)
+      warnings_.push_back(std::string(field) + ".surface_energy is ignored: contact law " + law_.describe() +
+                          " takes none (use normal jkr for adhesion)");
 
   // ---- domain
   if (d.domain().particle_boundary_size() != 6) throw SetupError("domain.particle_boundary: expected 6 faces");
@@ -110,23 +132,15 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
     ps_.push_back(law_.makePair(pm, radius_, wm, 0.0, true, ipw));
   }
 
-  // ---- insertion
-  const auto& in = d.insertion();
-  if (in.total() > 0) {
-    if (!(in.rate() > 0)) throw SetupError("insertion.rate: expected > 0 when insertion.total > 0");
-    if (in.plane_z() - radius_ < box_.lo.z || in.plane_z() + radius_ > box_.hi.z)
-      throw SetupError("insertion.plane_z: particles would not lie inside the domain");
-  }
-
   // ---- time step against the Rayleigh time (physics.md 5)
   const double tR = kernels::rayleighTimeStep(radius_, pm.density, pm.G, pm.nu);
-  const double frac = d.rayleigh_fraction_warn() > 0 ? d.rayleigh_fraction_warn() : 0.2;
+  const double frac = d.rayleigh_fraction_warn();
   if (dt_ > frac * tR)
     warnings_.push_back(strformat("dt_dem = %s s exceeds %s of the Rayleigh time step %s s", formatDouble(dt_).c_str(),
                                   formatDouble(frac).c_str(), formatDouble(tR).c_str()));
 
   // ---- neighbour lists
-  const double skin = d.neighbor_skin() > 0 ? d.neighbor_skin() : 0.1 * d.particle_diameter();
+  const double skin = d.neighbor_skin();
   std::vector<double> reachPS;
   for (const auto& p : ps_) reachPS.push_back(p.reach);
   nl_.configure(box_, pp_.reach, reachPS, skin, threads_);
@@ -180,7 +194,7 @@ bool DemSystem::tryInsertOne() {
   const auto& in = cfg_.dem().insertion();
   const double margin = std::max(in.margin(), radius_);
   const double minDist = 2.0 * radius_ + in.min_gap();
-  const uint32_t attempts = in.max_attempts() > 0 ? in.max_attempts() : 200;
+  const uint32_t attempts = in.max_attempts();
   for (uint32_t k = 0; k < attempts; ++k) {
     const Vec3 p{rng_.uniform(box_.lo.x + margin, box_.hi.x - margin), rng_.uniform(box_.lo.y + margin, box_.hi.y - margin),
                  in.plane_z()};
@@ -577,31 +591,19 @@ std::vector<ContactRecord> DemSystem::contacts() const {
 }
 
 std::vector<char> DemSystem::depositedFlags() const {
-  // Breadth-first search over alive contacts from the particles touching a static partner.
+  // The alive contacts as a graph: particle pairs, and the particles on a grain (planes
+  // do not count, the definition of Deposited.hpp).
   const size_t n = x_.size();
-  std::vector<char> dep(n, 0);
-  if (nl_.start_.size() != n + 1) return dep;
-  std::vector<std::vector<uint32_t>> adj(n);
-  std::vector<uint32_t> queue;
+  if (nl_.start_.size() != n + 1) return std::vector<char>(n, 0);
+  std::vector<std::pair<uint32_t, uint32_t>> pp;
+  std::vector<uint32_t> onGrain;
   for (size_t i = 0; i < n; ++i) {
     for (uint32_t k = nl_.start_[i]; k < nl_.start_[i + 1]; ++k)
-      if (nl_.history_[k].alive != 0.0) {
-        adj[i].push_back(nl_.partner_[k]);
-        adj[nl_.partner_[k]].push_back(static_cast<uint32_t>(i));
-      }
+      if (nl_.history_[k].alive != 0.0) pp.emplace_back(static_cast<uint32_t>(i), nl_.partner_[k]);
     for (uint32_t k = nl_.sstart_[i]; k < nl_.sstart_[i + 1]; ++k)
-      if (nl_.shistory_[k].alive != 0.0 && !dep[i]) {
-        dep[i] = 1;
-        queue.push_back(static_cast<uint32_t>(i));
-      }
+      if (nl_.shistory_[k].alive != 0.0 && !statics_[nl_.spartner_[k]].plane) onGrain.push_back(static_cast<uint32_t>(i));
   }
-  for (size_t q = 0; q < queue.size(); ++q)
-    for (uint32_t j : adj[queue[q]])
-      if (!dep[j]) {
-        dep[j] = 1;
-        queue.push_back(j);
-      }
-  return dep;
+  return dem::depositedFlags(n, pp, onGrain);
 }
 
 DemDiagnostics DemSystem::diagnostics() const {

@@ -102,7 +102,8 @@ class DemSystem {
   /// Elastic energy stored in the contacts (Hertz only; 0 otherwise).
   double elasticEnergy() const;
   std::vector<ContactRecord> contacts() const;
-  /// Per particle: true when connected to a static partner through alive contacts.
+  /// Per particle: deposited, i.e. on a grain or connected to one through alive particle
+  /// contacts (Deposited.hpp; wall planes do not count).
   std::vector<char> depositedFlags() const;
   /// Current contact force on particle i from contacts, gravity and pressure gradient.
   const Vec3& force(size_t i) const { return f_[i]; }

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "ConfigNode.hpp"
+#include "DemSetupFactory.hpp"
 #include "cfddem/common/Sha256.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -29,21 +30,6 @@ uint64_t integerRatio(double a, double b) {
   const double n = std::round(r);
   if (n < 1 || std::fabs(r - n) > 1e-9 * n) return 0;
   return static_cast<uint64_t>(n);
-}
-
-void readMaterial(ConfigNode node, pb::Material& m, const std::string& fallbackName) {
-  m.set_name(node.text("name", fallbackName));
-  m.set_density(node.number("density", Range::positive()));
-  m.set_shear_modulus(node.number("shear_modulus", Range::positive()));
-  m.set_poisson_ratio(node.number("poisson_ratio", Range::open(-1.0, 0.5)));
-}
-
-void readInteraction(ConfigNode node, pb::InteractionParams& p) {
-  p.set_restitution(node.number("restitution", Range::openClosed(0.0, 1.0)));
-  p.set_sliding_friction(node.number("sliding_friction", Range::nonNegative()));
-  p.set_rolling_friction(node.number("rolling_friction", Range::nonNegative()));
-  p.set_surface_energy(node.number("surface_energy", 0.0, Range::nonNegative()));
-  p.set_rolling_damping(node.number("rolling_damping", 0.3, Range::nonNegative()));
 }
 
 struct Geometry {
@@ -248,9 +234,9 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
     pb::Material particleMat, grainMat, wallMat;
     {
       ConfigNode mats = root.child("materials");
-      readMaterial(mats.child("particle"), particleMat, "particle");
-      readMaterial(mats.child("grain"), grainMat, "grain");
-      if (mats.has("wall")) readMaterial(mats.child("wall"), wallMat, "wall");
+      readDemMaterial(mats.child("particle"), particleMat, "particle");
+      readDemMaterial(mats.child("grain"), grainMat, "grain");
+      if (mats.has("wall")) readDemMaterial(mats.child("wall"), wallMat, "wall");
       else wallMat = grainMat;
     }
 
@@ -260,56 +246,7 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
     pb::FluidSetup& fl = *fc.mutable_fluid();
 
     // ---- DEM section (read first: the particle diameter checks the grains)
-    {
-      ConfigNode d = root.child("dem");
-      dem.set_particle_diameter(d.number("particle_diameter", Range::positive()));
-      ConfigNode contact = d.childOrEmpty("contact");
-      auto* cm = dem.mutable_contact();
-      cm->set_normal(contact.choice("normal", "jkr", {"jkr", "hertz", "none"}));
-      cm->set_damping(contact.choice("damping", "hertz_mindlin", {"hertz_mindlin", "none"}));
-      cm->set_tangential(contact.choice("tangential", "mindlin", {"mindlin", "none"}));
-      cm->set_rolling(contact.choice("rolling", "cdt", {"cdt", "cdt_relative", "epsd", "epsd2", "none"}));
-      cm->set_rolling_rest_threshold(contact.number("rolling_rest_threshold", 0.0, Range::nonNegative()));
-      // Sub-models that need another slot (the DEM checks the same in ContactLaw::init).
-      for (const auto& [slot, value] : std::vector<std::pair<std::string, std::string>>{
-               {"damping", cm->damping()}, {"tangential", cm->tangential()}, {"rolling", cm->rolling()}})
-        if (value != "none" && cm->normal() == "none")
-          contact.problem(slot, "'" + value + "' needs a normal model, but contact.normal is 'none'");
-      if (cm->rolling() == "epsd2" && cm->tangential() == "none")
-        contact.problem("rolling", "'epsd2' needs a tangential model (k_r = k_t R*^2), but contact.tangential is 'none'");
-      readInteraction(d.child("particle_particle"), *dem.mutable_particle_particle());
-      readInteraction(d.child("particle_grain"), *dem.mutable_particle_obstacle());
-      if (d.has("particle_wall")) readInteraction(d.child("particle_wall"), *dem.mutable_particle_wall());
-      else *dem.mutable_particle_wall() = dem.particle_obstacle();
-      if (d.has("walls_z"))
-        for (double z : d.numbers("walls_z", Range{})) dem.add_wall_planes_z(z);
-
-      ConfigNode ins = d.child("insertion");
-      auto* in = dem.mutable_insertion();
-      in->set_plane_z(ins.number("plane_z", Range{}));
-      in->set_rate(ins.number("rate", Range::positive()));
-      in->set_total(static_cast<uint64_t>(ins.integer("total", 0, kMaxInt)));
-      in->set_start_time(ins.number("start_time", 0.0, Range::nonNegative()));
-      in->set_end_time(ins.number("end_time", Range::nonNegative()));
-      *in->mutable_velocity() = toVec3(ins.vec3("velocity", Range{}));
-      in->set_min_gap(ins.number("min_gap", 0.1 * dem.particle_diameter(), Range::nonNegative()));
-      in->set_margin(ins.number("margin", 0.5 * dem.particle_diameter(), Range::nonNegative()));
-      in->set_max_attempts(static_cast<uint32_t>(ins.integer("max_attempts", 200, 1, 1000000)));
-      if (in->end_time() < in->start_time())
-        ins.problem("end_time", "ends before start_time");
-      if (in->plane_z() - 0.5 * dem.particle_diameter() < geo.lo[2] ||
-          in->plane_z() + 0.5 * dem.particle_diameter() > geo.hi[2])
-        ins.problem("plane_z", strformat("%s: particles inserted there would not lie inside the domain along z",
-                                         formatDouble(in->plane_z()).c_str()));
-
-      dem.set_neighbor_skin(d.number("neighbor_skin", 0.1 * dem.particle_diameter(), Range::positive()));
-      dem.set_threads(static_cast<uint32_t>(d.integer("threads", 1, 1, kMaxThreads)));
-      dem.set_drag_integration(d.choice("drag_integration", "exponential", {"exponential", "implicit"}));
-      ConfigNode warn = d.childOrEmpty("warnings");
-      dem.set_rayleigh_fraction_warn(warn.number("rayleigh_fraction", 0.2, Range::openClosed(0.0, 10.0)));
-      dem.set_overlap_warn(warn.number("overlap", 0.05, Range::positive()));
-      dem.set_fluid_forces(d.boolean("fluid_forces", true));
-    }
+    readDemSection(root.child("dem"), geo.lo, geo.hi, dem);
 
     // ---- grains
     {

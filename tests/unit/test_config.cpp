@@ -64,7 +64,7 @@ const std::vector<BadCase>& badCases() {
       {"zero_viscosity", {{"fluid.viscosity", "0"}}, {"fluid.viscosity: 0 is out of range; expected a number > 0"}},
       {"one_cell", {{"fluid.grid.nx", "1"}}, {"fluid.grid.nx: 1 is out of range"}},
       {"unknown_rolling_model", {{"dem.contact", "{rolling: cdtt}"}},
-       {"dem.contact.rolling: unknown 'cdtt'; expected cdt|cdt_relative|epsd|epsd2|none"}},
+       {"dem.contact.rolling: unknown 'cdtt'; expected none|cdt|cdt_relative|epsd|epsd2"}},
       {"zero_restitution", {{"dem.particle_particle.restitution", "0"}},
        {"dem.particle_particle.restitution: 0 is out of range", "(0, 1]"}},
       {"insertion_ends_early", {{"dem.insertion.start_time", "5.0e-6"}}, {"dem.insertion.end_time: ends before start_time"}},

@@ -1,0 +1,141 @@
+#include "DemSetupFactory.hpp"
+
+#include <cstdint>
+
+#include "ContactRegistry.hpp"
+#include "cfddem/common/Strings.hpp"
+
+namespace cfddem::orch {
+namespace {
+
+constexpr int64_t kMaxThreads = 256;
+constexpr int64_t kMaxInt = int64_t{1} << 53;
+
+using dem::ContactChoice;
+using dem::ParamScope;
+using dem::ParamSpec;
+
+pb::Vec3 toVec3(const std::array<double, 3>& a) {
+  pb::Vec3 v;
+  v.set_x(a[0]);
+  v.set_y(a[1]);
+  v.set_z(a[2]);
+  return v;
+}
+
+Range rangeOf(const ParamSpec& s) { return Range{s.lo, s.hi, s.loOpen, s.hiOpen}; }
+
+/// The models that take `key`, "rolling=cdt|epsd" style, for messages.
+std::string takenBy(const std::string& key) {
+  std::string out;
+  for (const auto& m : dem::subModelRegistry())
+    if (m.takes(key)) out += (out.empty() ? "" : ", ") + std::string(m.slot) + "=" + m.key;
+  return out;
+}
+
+/// A parameter of the contact law: read when a chosen model takes it (the registry's
+/// default and range), refused when given but not taken, else set to the registry value.
+double readParameter(ConfigNode& node, const ParamSpec& spec, const ContactChoice* choice) {
+  if (choice != nullptr && !choice->takes(spec.key)) {
+    if (node.has(spec.key)) {
+      node.problem(spec.key, strformat("is not taken by the contact law %s; only %s take it (remove the key)",
+                                       choice->describe().c_str(), takenBy(spec.key).c_str()));
+      node.markUsed(spec.key);
+    }
+    return spec.defaultValue;
+  }
+  return spec.required ? node.number(spec.key, rangeOf(spec)) : node.number(spec.key, spec.defaultValue, rangeOf(spec));
+}
+
+void readInteraction(ConfigNode node, const ContactChoice* choice, pb::InteractionParams& p) {
+  for (const ParamSpec* spec : dem::contactParameters()) {
+    if (spec->scope != ParamScope::Interaction) continue;
+    const double v = readParameter(node, *spec, choice);
+    const std::string key = spec->key;
+    if (key == "restitution") p.set_restitution(v);
+    else if (key == "sliding_friction") p.set_sliding_friction(v);
+    else if (key == "rolling_friction") p.set_rolling_friction(v);
+    else if (key == "surface_energy") p.set_surface_energy(v);
+    else if (key == "rolling_damping") p.set_rolling_damping(v);
+    else node.problem(key, "registry parameter without a field in InteractionParams");
+  }
+}
+
+}  // namespace
+
+void readDemMaterial(ConfigNode node, pb::Material& m, const std::string& fallbackName) {
+  m.set_name(node.text("name", fallbackName));
+  m.set_density(node.number("density", rangeOf(dem::materialParameter("density"))));
+  m.set_shear_modulus(node.number("shear_modulus", rangeOf(dem::materialParameter("shear_modulus"))));
+  m.set_poisson_ratio(node.number("poisson_ratio", rangeOf(dem::materialParameter("poisson_ratio"))));
+}
+
+void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                    pb::DemSetup& dem) {
+  dem.set_particle_diameter(d.number("particle_diameter", Range::positive()));
+
+  // ---- contact law: keys and combinations through the registry
+  ConfigNode contact = d.childOrEmpty("contact");
+  auto* cm = dem.mutable_contact();
+  // The law when the case names none: the study's (case.md).
+  const std::pair<const char*, const char*> defaults[] = {
+      {"normal", "jkr"}, {"damping", "hertz_mindlin"}, {"tangential", "mindlin"}, {"rolling", "cdt"}};
+  std::string keys[4];
+  bool allKnown = true;
+  for (size_t s = 0; s < 4; ++s) {
+    const std::string& slot = dem::contactSlots()[s];
+    const auto known = dem::subModelKeys(slot);
+    const size_t before = contact.context().problems.size();
+    keys[s] = contact.choice(slot, defaults[s].second, known);
+    allKnown = allKnown && contact.context().problems.size() == before;
+  }
+  cm->set_normal(keys[0]);
+  cm->set_damping(keys[1]);
+  cm->set_tangential(keys[2]);
+  cm->set_rolling(keys[3]);
+  const ContactChoice choice = ContactChoice::resolve(keys[0], keys[1], keys[2], keys[3]);
+  // With an unknown key the law is not known: check parameters by range only.
+  const ContactChoice* law = allKnown ? &choice : nullptr;
+  if (law != nullptr)
+    for (const auto& p : dem::combinationProblems(choice)) contact.problem(p.slot, p.message);
+  for (const ParamSpec* spec : dem::contactParameters()) {
+    if (spec->scope != ParamScope::Contact) continue;
+    const double v = readParameter(contact, *spec, law);
+    if (std::string(spec->key) == "rolling_rest_threshold") cm->set_rolling_rest_threshold(v);
+    else contact.problem(spec->key, "registry parameter without a field in ContactModel");
+  }
+
+  readInteraction(d.child("particle_particle"), law, *dem.mutable_particle_particle());
+  readInteraction(d.child("particle_grain"), law, *dem.mutable_particle_obstacle());
+  if (d.has("particle_wall")) readInteraction(d.child("particle_wall"), law, *dem.mutable_particle_wall());
+  else *dem.mutable_particle_wall() = dem.particle_obstacle();
+  if (d.has("walls_z"))
+    for (double z : d.numbers("walls_z", Range{})) dem.add_wall_planes_z(z);
+
+  // ---- insertion
+  ConfigNode ins = d.child("insertion");
+  auto* in = dem.mutable_insertion();
+  in->set_plane_z(ins.number("plane_z", Range{}));
+  in->set_rate(ins.number("rate", Range::positive()));
+  in->set_total(static_cast<uint64_t>(ins.integer("total", 0, kMaxInt)));
+  in->set_start_time(ins.number("start_time", 0.0, Range::nonNegative()));
+  in->set_end_time(ins.number("end_time", Range::nonNegative()));
+  *in->mutable_velocity() = toVec3(ins.vec3("velocity", Range{}));
+  in->set_min_gap(ins.number("min_gap", 0.1 * dem.particle_diameter(), Range::nonNegative()));
+  in->set_margin(ins.number("margin", 0.5 * dem.particle_diameter(), Range::nonNegative()));
+  in->set_max_attempts(static_cast<uint32_t>(ins.integer("max_attempts", 200, 1, 1000000)));
+  if (in->end_time() < in->start_time()) ins.problem("end_time", "ends before start_time");
+  if (in->plane_z() - 0.5 * dem.particle_diameter() < lo[2] || in->plane_z() + 0.5 * dem.particle_diameter() > hi[2])
+    ins.problem("plane_z", strformat("%s: particles inserted there would not lie inside the domain along z",
+                                     formatDouble(in->plane_z()).c_str()));
+
+  dem.set_neighbor_skin(d.number("neighbor_skin", 0.1 * dem.particle_diameter(), Range::positive()));
+  dem.set_threads(static_cast<uint32_t>(d.integer("threads", 1, 1, kMaxThreads)));
+  dem.set_drag_integration(d.choice("drag_integration", "exponential", {"exponential", "implicit"}));
+  ConfigNode warn = d.childOrEmpty("warnings");
+  dem.set_rayleigh_fraction_warn(warn.number("rayleigh_fraction", 0.2, Range::openClosed(0.0, 10.0)));
+  dem.set_overlap_warn(warn.number("overlap", 0.05, Range::positive()));
+  dem.set_fluid_forces(d.boolean("fluid_forces", true));
+}
+
+}  // namespace cfddem::orch
