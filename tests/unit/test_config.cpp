@@ -65,6 +65,10 @@ const std::vector<BadCase>& badCases() {
       {"one_cell", {{"fluid.grid.nx", "1"}}, {"fluid.grid.nx: 1 is out of range"}},
       {"unknown_rolling_model", {{"dem.contact", "{rolling: cdtt}"}},
        {"dem.contact.rolling: unknown 'cdtt'; expected none|cdt|cdt_relative|epsd|epsd2"}},
+      {"parameter_not_taken", {{"dem.particle_particle.rolling_damping", "0.5"}},
+       {"dem.particle_particle.rolling_damping: is not taken by the contact law normal=jkr", "rolling=epsd take it"}},
+      {"rolling_needs_tangential", {{"dem.contact", "{rolling: epsd2, tangential: none}"}},
+       {"dem.contact.rolling: 'epsd2' needs a tangential model, but contact.tangential is 'none'"}},
       {"zero_restitution", {{"dem.particle_particle.restitution", "0"}},
        {"dem.particle_particle.restitution: 0 is out of range", "(0, 1]"}},
       {"insertion_ends_early", {{"dem.insertion.start_time", "5.0e-6"}}, {"dem.insertion.end_time: ends before start_time"}},
@@ -91,10 +95,10 @@ TEST_P(BadConfig, IsRefusedNamingTheKey) {
   EXPECT_NE(msg.find("case.yaml:"), std::string::npos) << "message does not name the file:\n" << msg;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCases, BadConfig, ::testing::Range<size_t>(0, 31),
+INSTANTIATE_TEST_SUITE_P(AllCases, BadConfig, ::testing::Range<size_t>(0, 33),
                          [](const ::testing::TestParamInfo<size_t>& i) { return std::string(badCases()[i.param].name); });
 
-TEST(Config, CaseCountCoversTheList) { EXPECT_EQ(badCases().size(), 31u); }
+TEST(Config, CaseCountCoversTheList) { EXPECT_EQ(badCases().size(), 33u); }
 
 TEST(Config, AllProblemsAreReportedAtOnce) {
   const std::string msg = errorFor({{"coupling.scheme", "x"}, {"fluid.viscosity", "-1"}, {"checkpoint.keep", "0"}}, "multi");

@@ -1,11 +1,11 @@
-// The contact formulas as pure functions against closed forms (style.md lesson 5), the
-// sub-model registry, the random generator.
+// The contact formulas (ContactKernels) as pure functions against closed forms (style.md
+// lesson 5) and the random generator. The sub-models: test_contact_models.cpp; the
+// registry: test_contact_registry.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "ContactKernels.hpp"
-#include "ContactLaw.hpp"
 #include "Rng.hpp"
 
 using namespace cfddem::dem;
@@ -97,25 +97,6 @@ TEST(Kernels, RayleighTimeOfTheStudyParticle) {
   EXPECT_GT(t, 100 * 1e-10);  // the study's dt_dem is well below it
 }
 
-TEST(Registry, UnknownKeyListsTheKnownOnes) {
-  try {
-    findSubModel("rolling", "cdtt");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("expected none|cdt|cdt_relative|epsd|epsd2"), std::string::npos) << e.what();
-  }
-}
-
-TEST(Registry, CombinationIsCheckedOnce) {
-  ContactLaw law;
-  EXPECT_THROW(law.init("none", "hertz_mindlin", "none", "none"), std::invalid_argument);
-  EXPECT_THROW(law.init("hertz", "none", "none", "epsd2"), std::invalid_argument);  // epsd2 needs a tangential spring
-  EXPECT_NO_THROW(law.init("jkr", "hertz_mindlin", "mindlin", "cdt"));
-  EXPECT_EQ(law.describe(), "normal=jkr, damping=hertz_mindlin, tangential=mindlin, rolling=cdt");
-  // Every slot has a real 'none'.
-  for (const char* slot : {"normal", "damping", "tangential", "rolling"}) EXPECT_NO_THROW(findSubModel(slot, "none"));
-}
-
 TEST(Rng, StateRoundTripAndRange) {
   Rng a(42);
   for (int i = 0; i < 10; ++i) a.next();
@@ -126,32 +107,5 @@ TEST(Rng, StateRoundTripAndRange) {
     EXPECT_EQ(u, b.uniform());
     EXPECT_GE(u, 0.0);
     EXPECT_LT(u, 1.0);
-  }
-}
-
-#include "DemService.hpp"
-#include "cfddem/protocol/ProtocolError.hpp"
-
-// A Configure that lacks values is refused naming them (the service keeps no defaults).
-TEST(DemServiceHandler, IncompleteSetupIsATypedErrorNamingTheFields) {
-  cfddem::dem::DemService svc;
-  cfddem::v1::Configure c;
-  c.set_dt_dem(1e-10);
-  c.set_dt_fluid(1e-8);
-  c.set_substeps(100);
-  c.mutable_dem()->set_particle_diameter(1e-6);
-  c.mutable_dem()->mutable_particle_material()->set_density(1451);
-  c.mutable_dem()->mutable_particle_material()->set_shear_modulus(2e7);
-  c.mutable_dem()->mutable_particle_material()->set_poisson_ratio(0.7);  // out of range
-  cfddem::v1::ConfigureDone done;
-  try {
-    svc.configure(c, done);
-    FAIL();
-  } catch (const cfddem::protocol::ServiceError& e) {
-    EXPECT_EQ(e.code(), cfddem::v1::ERROR_CODE_INVALID_ARGUMENT);
-    const std::string what = e.what();
-    EXPECT_NE(what.find("dem.insertion"), std::string::npos) << what;
-    EXPECT_NE(what.find("dem.particle_material.name"), std::string::npos) << what;
-    EXPECT_EQ(what.find("dem.particle_material.density"), std::string::npos) << what;  // given
   }
 }

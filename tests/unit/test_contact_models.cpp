@@ -1,0 +1,212 @@
+// Each contact sub-model (dem_service/models/contact/) as a pure function against its
+// closed form, no particle system around it (style.md lesson 5). The pair constants are
+// the study's lignin pair (spec/case.md) made by ContactLaw::makePair.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ContactKernels.hpp"
+#include "ContactLaw.hpp"
+
+using namespace cfddem::dem;
+using namespace cfddem::dem::contact;
+
+namespace {
+
+const MaterialProps kLignin{1451.0, 2e7, 0.25};
+const double kR = 0.5e-6;
+const InteractionProps kPair{0.1, 2.0, 1.2, 0.6, 0.3};
+
+PairParams pairFor(const char* normal, const char* damping, const char* tangential, const char* rolling,
+                   bool fixedPartner = false) {
+  ContactLaw law;
+  law.init(normal, damping, tangential, rolling);
+  return law.makePair(kLignin, kR, kLignin, kR, fixedPartner, kPair);
+}
+
+double relErr(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
+
+}  // namespace
+
+// ------------------------------------------------------------------ normal slot
+
+TEST(NormalHertz, ForceAndContactRadiusAreTheClosedForm) {
+  // physics.md 1: F = 4/3 E* sqrt(R*) delta^3/2, a = sqrt(R* delta).
+  const PairParams p = pairFor("hertz", "none", "none", "none");
+  for (double delta : {1e-10, 1e-9, 2e-8}) {
+    double u = 0, fe = 0;
+    ASSERT_TRUE(hertzNormal(p, delta, u, fe));
+    EXPECT_LT(relErr(fe, 4.0 / 3.0 * p.Es * std::sqrt(p.Rs) * std::pow(delta, 1.5)), 1e-14);
+    EXPECT_LT(relErr(u * u, std::sqrt(p.Rs * delta)), 1e-14);
+  }
+  double u = 0, fe = 0;
+  EXPECT_FALSE(hertzNormal(p, 0.0, u, fe));
+  EXPECT_FALSE(hertzNormal(p, -1e-10, u, fe));
+  EXPECT_EQ(p.pulloff, 0.0) << "hertz is not cohesive";
+  EXPECT_EQ(p.reach, 2 * kR) << "hertz acts only in contact";
+}
+
+TEST(NormalJkr, ForceOnTheStableBranchIsTheStudysEquation6) {
+  // The study's eq. 6: F(a) = 4 E* a^3/(3 R*) - 4 sqrt(pi gamma E*) a^3/2 at the a of delta(a).
+  const PairParams p = pairFor("jkr", "none", "none", "none");
+  const double ac = kernels::jkrCriticalRadius(p.Es, p.Rs, p.gamma);
+  ContactHistory alive;
+  alive.alive = 1.0;
+  for (double f : {1.05, 1.5, 3.0, 10.0}) {
+    const double a = f * ac;
+    const double delta = kernels::jkrOverlap(a, p.Es, p.Rs, p.gamma);
+    double u = 0, fe = 0;
+    ASSERT_TRUE(jkrNormal(p, delta, alive, u, fe)) << f;
+    EXPECT_LT(relErr(u * u, a), 1e-9) << f;
+    EXPECT_LT(relErr(fe, kernels::jkrForce(a, p.Es, p.Rs, p.gamma)), 1e-8) << f;
+    // The Newton warm start from a nearby history gives the same root.
+    ContactHistory warm = alive;
+    warm.sqrtRadius = std::sqrt(1.01 * a);
+    double uw = 0, few = 0;
+    ASSERT_TRUE(jkrNormal(p, delta, warm, uw, few));
+    EXPECT_LT(relErr(uw, u), 1e-12) << f;
+  }
+}
+
+TEST(NormalJkr, HysteresisFormsOnTouchingAndBreaksAtTheCriticalOverlap) {
+  // physics.md 1: no contact at negative overlap unless alive; alive down to delta_c.
+  const PairParams p = pairFor("jkr", "none", "none", "none");
+  const double dc = kernels::jkrCriticalOverlap(p.Es, p.Rs, p.gamma);
+  EXPECT_EQ(p.deltaBreak, dc);
+  EXPECT_EQ(p.reach, 2 * kR - dc) << "jkr acts beyond contact: the reach includes |delta_c|";
+  EXPECT_NEAR(p.pulloff, 3.0 * M_PI * p.gamma * p.Rs, 1e-18) << "pull-off 3 pi gamma R*";
+  ContactHistory fresh, alive;
+  alive.alive = 1.0;
+  double u = 0, fe = 0;
+  EXPECT_FALSE(jkrNormal(p, 0.5 * dc, fresh, u, fe)) << "does not form at negative overlap";
+  ASSERT_TRUE(jkrNormal(p, 0.5 * dc, alive, u, fe)) << "an alive neck holds in tension";
+  EXPECT_LT(fe, 0.0);
+  EXPECT_FALSE(jkrNormal(p, 1.001 * dc, alive, u, fe)) << "breaks beyond delta_c";
+}
+
+// ------------------------------------------------------------------ damping slot
+
+TEST(DampingHertzMindlin, CoefficientsAreTheClosedForms) {
+  // physics.md 1: eta_n = -2 sqrt(5/6) beta sqrt(2 E* a m*), eta_t = -2 sqrt(5/6) beta sqrt(8 G* sqrt(R* delta) m*).
+  const PairParams p = pairFor("hertz", "hertz_mindlin", "mindlin", "none");
+  const double beta = kernels::dampingRatio(0.1);
+  const double delta = 1e-9, a = std::sqrt(p.Rs * delta), vn = 0.3;
+  const double etaN = kernels::normalDampingCoefficient(beta, p.Es, a, p.ms);
+  EXPECT_GT(etaN, 0.0);
+  EXPECT_LT(relErr(hertzMindlinNormalDamping(p, std::sqrt(a), vn), etaN * vn), 1e-13);
+  const double etaT = -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(8.0 * p.Gs * a * p.ms);
+  EXPECT_LT(relErr(hertzMindlinTangentialDamping(p, a), etaT), 1e-13);
+  // Elastic pair (e = 1): no damping.
+  ContactLaw law;
+  law.init("hertz", "hertz_mindlin", "none", "none");
+  const PairParams el = law.makePair(kLignin, kR, kLignin, kR, false, {1.0, 0, 0, 0, 0});
+  EXPECT_EQ(hertzMindlinNormalDamping(el, std::sqrt(a), vn), 0.0);
+}
+
+// ------------------------------------------------------------------ tangential slot
+
+TEST(TangentialMindlin, ElasticStepIsTheSpringForceAndSlipIsCappedAtCoulomb) {
+  // physics.md 1: F_t = -S_t s - eta_t v_t with S_t = 8 G* sqrt(R* delta), s += dt v_t;
+  // |F_t| <= mu_s F_crit.
+  const PairParams p = pairFor("hertz", "none", "mindlin", "none");
+  const Vec3 n{0, 0, 1};
+  const double delta = 1e-9, dt = 1e-10, fcrit = kernels::hertzForce(delta, p.Es, p.Rs);
+  const double st = kernels::tangentialStiffness(p.Gs, p.Rs, delta);
+  Vec3 spring{};
+  const Vec3 vt{1e-4, 0, 0};
+  const Vec3 ft = mindlinTangential(p, n, vt, delta, dt, fcrit, false, spring);
+  EXPECT_LT(relErr(ft.x, -st * dt * vt.x), 1e-13);
+  EXPECT_LT(relErr(spring.x, dt * vt.x), 1e-13);
+  EXPECT_LT(std::fabs(ft.x), p.muS * fcrit) << "small step: below the cap";
+  // A large slip: the force is the Coulomb limit, opposite to the motion, and the spring
+  // is reset to the one that gives it.
+  Vec3 s2{};
+  const Vec3 fast{1e4, 0, 0};
+  const Vec3 fc = mindlinTangential(p, n, fast, delta, dt, fcrit, false, s2);
+  EXPECT_LT(relErr(norm(fc), p.muS * fcrit), 1e-13);
+  EXPECT_LT(fc.x, 0.0);
+  EXPECT_LT(relErr(-st * s2.x, fc.x), 1e-13);
+}
+
+// ------------------------------------------------------------------ rolling slot
+
+TEST(RollingCdt, MagnitudeIsMuRFcritRi) {
+  // The study's eq. 16: |M_i| = mu_r F_crit R_i (R_i the centre-to-contact distance).
+  const PairParams p = pairFor("jkr", "hertz_mindlin", "mindlin", "cdt");
+  const double fcrit = 3.7e-7;
+  EXPECT_DOUBLE_EQ(cdtRollingResistance(p, fcrit, kR), 1.2 * fcrit * kR);
+  EXPECT_EQ(cdtRollingResistance(p, 0.0, kR), 0.0);
+}
+
+TEST(RollingCdtRelative, ConstantTorqueAgainstTheRelativeSpinCappedAtOneStepStop) {
+  // M = -mu_r F_crit R* w_r/|w_r|, |M| <= I_red |w_r| / dt (physics.md 1).
+  const PairParams p = pairFor("jkr", "hertz_mindlin", "mindlin", "cdt_relative");
+  const double fcrit = 3.7e-7, dt = 1e-10;
+  const double Ired = p.Ii * p.Ij / (p.Ii + p.Ij);
+  Vec3 m;
+  // Fast spin: the constant torque.
+  const Vec3 fast{1e6, 0, 0};
+  ASSERT_TRUE(cdtRelativeTorque(p, fast, fcrit, dt, m));
+  EXPECT_LT(relErr(m.x, -1.2 * fcrit * p.Rs), 1e-14);
+  EXPECT_EQ(m.y, 0.0);
+  // Slow spin: capped at the torque that stops it in one step.
+  const Vec3 slow{0, 1e-3, 0};
+  ASSERT_TRUE(cdtRelativeTorque(p, slow, fcrit, dt, m));
+  EXPECT_LT(Ired * 1e-3 / dt, 1.2 * fcrit * p.Rs) << "the test must be in the capped regime";
+  EXPECT_LT(relErr(m.y, -Ired * 1e-3 / dt), 1e-14);
+  // A fixed partner: the body's own inertia.
+  const PairParams pf = pairFor("jkr", "hertz_mindlin", "mindlin", "cdt_relative", true);
+  ASSERT_TRUE(cdtRelativeTorque(pf, slow, fcrit, dt, m));
+  EXPECT_LT(relErr(m.y, -pf.Ii * 1e-3 / dt), 1e-14);
+  EXPECT_FALSE(cdtRelativeTorque(p, Vec3{}, fcrit, dt, m)) << "no spin, no torque";
+  // Only the spin in the tangent plane counts.
+  EXPECT_EQ(norm(relativeRollingSpin({0, 0, 5}, {0, 0, 1}, {0, 0, 1})), 0.0);
+}
+
+TEST(RollingEpsd, SpringAccumulatesBelowTheCapAndIsCappedAtMuRRstarFcrit) {
+  // Ai et al. 2011: M_k = M_(k-1) - k_r dt w_r, |M| <= mu_r R* F_crit,
+  // k_r = 2.25 k_n mu_r^2 R*^2, k_n = 2 E* a.
+  const PairParams p = pairFor("jkr", "hertz_mindlin", "mindlin", "epsd");
+  const double a = 1e-8, dt = 1e-10, fcrit = 3.7e-7;
+  const double kr = epsdRollingStiffness(p, a);
+  EXPECT_LT(relErr(kr, 2.25 * (2.0 * p.Es * a) * 1.2 * 1.2 * p.Rs * p.Rs), 1e-14);
+  const double limit = 1.2 * p.Rs * fcrit;
+  const Vec3 n{0, 0, 1}, wr{1.0, 0, 0};
+  Vec3 m{};
+  bool plastic = true;
+  for (int k = 1; k <= 5; ++k) {
+    m = epsdSpringTorque(m, n, wr, kr, dt, limit, plastic);
+    ASSERT_FALSE(plastic) << "step " << k << " must stay elastic for the check";
+    EXPECT_LT(relErr(m.x, -k * kr * dt * wr.x), 1e-12) << k;
+  }
+  // Far beyond: capped at the limit, opposite to the spin.
+  const Vec3 fast{1e12, 0, 0};
+  m = epsdSpringTorque(m, n, fast, kr, dt, limit, plastic);
+  EXPECT_TRUE(plastic);
+  EXPECT_LT(relErr(norm(m), limit), 1e-14);
+  EXPECT_LT(m.x, 0.0);
+  // A spring torque from a tilted normal is rotated into the new tangent plane, length kept.
+  const Vec3 tilted = epsdSpringTorque({3e-20, 0, 1e-20}, n, Vec3{}, kr, dt, limit, plastic);
+  EXPECT_EQ(tilted.z, 0.0);
+  EXPECT_LT(relErr(norm(tilted), std::sqrt(1e-39)), 1e-14);
+}
+
+TEST(RollingEpsd, DamperIsTwoEtaSqrtIrKr) {
+  // Ai et al. 2011: C_r = eta_r 2 sqrt(I_r k_r), I_r from I + m d^2 of each body.
+  const PairParams p = pairFor("jkr", "hertz_mindlin", "mindlin", "epsd");
+  const double kr = epsdRollingStiffness(p, 1e-8), d = 0.99 * kR;
+  const double A = p.Ii + p.mi * d * d;
+  EXPECT_LT(relErr(epsdDamperCoefficient(p, d, d, kr), 0.3 * 2.0 * std::sqrt(0.5 * A * kr)), 1e-14);
+  const PairParams pf = pairFor("jkr", "hertz_mindlin", "mindlin", "epsd", true);
+  EXPECT_LT(relErr(epsdDamperCoefficient(pf, d, 0.0, kr), 0.3 * 2.0 * std::sqrt(A * kr)), 1e-14)
+      << "a fixed partner: the body's own inertia about the contact";
+}
+
+TEST(RollingEpsd2, StiffnessIsKtRstarSquared) {
+  // LIGGGHTS epsd2: k_r = k_t R*^2, k_t = 8 G* sqrt(R* delta).
+  const PairParams p = pairFor("jkr", "hertz_mindlin", "mindlin", "epsd2");
+  for (double delta : {1e-10, 1e-9}) {
+    EXPECT_LT(relErr(epsd2RollingStiffness(p, delta), 8.0 * p.Gs * std::sqrt(p.Rs * delta) * p.Rs * p.Rs), 1e-14);
+  }
+  EXPECT_EQ(epsd2RollingStiffness(p, -1e-10), 0.0) << "no stiffness in tension";
+}
