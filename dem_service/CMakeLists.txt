@@ -10,6 +10,7 @@ target_link_libraries(dem_models PUBLIC cfddem_common PRIVATE cfddem_warnings)
 
 add_library(dem_core
   src/ContactLaw.cpp
+  src/Insertion.cpp
   src/NeighborList.cpp
   src/DemSystem.cpp
   src/DemService.cpp)

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include "Deposited.hpp"
 #include "SpinBarrier.hpp"
+#include "StateArrays.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -154,87 +156,30 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
     lowLimit_[a] = faceKind_[2 * a] == pb::BOUNDARY_KIND_OUTLET ? box_.lo[a] : box_.lo[a] + radius_;
     highLimit_[a] = faceKind_[2 * a + 1] == pb::BOUNDARY_KIND_OUTLET ? box_.hi[a] : box_.hi[a] - radius_;
   }
-  rng_.reseed(cfg_.seed() ^ 0x5deece66dull);
+  insertion_ = Insertion(d.insertion(), dt_, radius_, box_, cfg_.seed() ^ 0x5deece66dull);
 }
 
 // ------------------------------------------------------------------ particles
 
-void DemSystem::resizeParticleArrays() {
-  const size_t n = x_.size();
-  f_.resize(n);
-  t_.resize(n);
-  roll_.resize(n, 0.0);
-  beta_.resize(n, 0.0);
-  uf_.resize(n);
-  fp_.resize(n);
-  dragImpulse_.resize(n);
-  displacement_.resize(n);
-}
-
 uint64_t DemSystem::addParticle(const Vec3& x, const Vec3& v, const Vec3& w) {
   const uint64_t id = nextId_++;
-  id_.push_back(id);
-  x_.push_back(x);
-  v_.push_back(v);
-  w_.push_back(w);
-  resizeParticleArrays();
+  parts_.append(id, x, v, w);
   nl_.invalidate();
   forcesValid_ = false;
   return id;
 }
 
-double DemSystem::insertionTarget(uint64_t step) const {
-  const auto& in = cfg_.dem().insertion();
-  const double t = std::min(static_cast<double>(step + 1) * dt_, in.end_time());
-  if (t < in.start_time()) return 0;
-  return std::min(static_cast<double>(in.total()), std::floor(in.rate() * (t - in.start_time()) + 1e-9));
-}
-
-bool DemSystem::tryInsertOne() {
-  const auto& in = cfg_.dem().insertion();
-  const double margin = std::max(in.margin(), radius_);
-  const double minDist = 2.0 * radius_ + in.min_gap();
-  const uint32_t attempts = in.max_attempts();
-  for (uint32_t k = 0; k < attempts; ++k) {
-    const Vec3 p{rng_.uniform(box_.lo.x + margin, box_.hi.x - margin), rng_.uniform(box_.lo.y + margin, box_.hi.y - margin),
-                 in.plane_z()};
-    bool ok = true;
-    for (size_t i = 0; i < x_.size() && ok; ++i)
-      if (norm2(box_.minimumImage(x_[i] - p)) < minDist * minDist) ok = false;
-    for (const auto& s : statics_) {
-      if (!ok) break;
-      if (s.plane) ok = std::fabs(p.z - s.z0) > radius_ + in.min_gap();
-      else ok = norm(box_.minimumImage(s.centre - p)) > s.radius + radius_ + in.min_gap();
-    }
-    if (!ok) continue;
-    addParticle(p, toVec(in.velocity()));
-    ++generated_;
-    return true;
-  }
-  return false;
-}
-
-void DemSystem::insert(uint64_t step) {
-  const double target = insertionTarget(step);
-  while (static_cast<double>(generated_) < target) {
-    if (!tryInsertOne()) {
-      ++deferred_;  // the plane is crowded: try again at the next step
-      break;
-    }
-  }
-}
-
 // ------------------------------------------------------------------ fluid data
 
 void DemSystem::setFluidSamples(const pb::FluidSamples& s) {
-  std::fill(beta_.begin(), beta_.end(), 0.0);
-  std::fill(uf_.begin(), uf_.end(), Vec3{});
-  std::fill(fp_.begin(), fp_.end(), Vec3{});
+  std::fill(parts_.beta.begin(), parts_.beta.end(), 0.0);
+  std::fill(parts_.uf.begin(), parts_.uf.end(), Vec3{});
+  std::fill(parts_.fp.begin(), parts_.fp.end(), Vec3{});
   if (!fluidForces_ || s.id_size() == 0) return;
   uint64_t maxId = 0;
-  for (auto id : id_) maxId = std::max(maxId, id);
+  for (auto id : parts_.id) maxId = std::max(maxId, id);
   std::vector<int64_t> index(maxId + 1, -1);
-  for (size_t i = 0; i < id_.size(); ++i) index[id_[i]] = static_cast<int64_t>(i);
+  for (size_t i = 0; i < parts_.id.size(); ++i) index[parts_.id[i]] = static_cast<int64_t>(i);
   for (int k = 0; k < s.id_size(); ++k) {
     const uint64_t id = s.id(k);
     if (id > maxId || index[id] < 0) continue;  // left the domain meanwhile
@@ -248,21 +193,21 @@ void DemSystem::setFluidSamples(const pb::FluidSamples& s) {
                                             "fraction %s, finite velocity %d, finite pressure gradient %d)",
                                             static_cast<unsigned long long>(id), formatDouble(b).c_str(),
                                             formatDouble(eps).c_str(), isFinite(u), isFinite(g)));
-    beta_[i] = b;
-    uf_[i] = u;
-    fp_[i] = (-volume_) * g;  // pressure-gradient force -V_p grad p (physics.md 2, model A)
+    parts_.beta[i] = b;
+    parts_.uf[i] = u;
+    parts_.fp[i] = (-volume_) * g;  // pressure-gradient force -V_p grad p (physics.md 2, model A)
   }
 }
 
 void DemSystem::setUniformFluid(double beta, const Vec3& u, const Vec3& gradP) {
-  std::fill(beta_.begin(), beta_.end(), beta);
-  std::fill(uf_.begin(), uf_.end(), u);
-  std::fill(fp_.begin(), fp_.end(), (-volume_) * gradP);
+  std::fill(parts_.beta.begin(), parts_.beta.end(), beta);
+  std::fill(parts_.uf.begin(), parts_.uf.end(), u);
+  std::fill(parts_.fp.begin(), parts_.fp.end(), (-volume_) * gradP);
 }
 
 void DemSystem::resetDragAccumulators() {
-  std::fill(dragImpulse_.begin(), dragImpulse_.end(), Vec3{});
-  std::fill(displacement_.begin(), displacement_.end(), Vec3{});
+  std::fill(parts_.dragImpulse.begin(), parts_.dragImpulse.end(), Vec3{});
+  std::fill(parts_.displacement.begin(), parts_.displacement.end(), Vec3{});
 }
 
 // ------------------------------------------------------------------ time stepping
@@ -270,9 +215,9 @@ void DemSystem::resetDragAccumulators() {
 void DemSystem::halfKick(size_t begin, size_t end, double h) {
   const double m = mass_, invI = 1.0 / inertia_;
   for (size_t i = begin; i < end; ++i) {
-    const Vec3 F = f_[i];
-    Vec3 v = v_[i];
-    const double b = beta_[i];
+    const Vec3 F = parts_.f[i];
+    Vec3 v = parts_.v[i];
+    const double b = parts_.beta[i];
     Vec3 vn;
     if (b > 0) {
       if (dragMode_ == DragIntegration::Exponential) {
@@ -280,27 +225,27 @@ void DemSystem::halfKick(size_t begin, size_t end, double h) {
         const double z = b * h / m;
         const double e1 = -std::expm1(-z);
         const double phi = z > 1e-12 ? e1 / z : 1.0 - 0.5 * z;
-        vn = v + e1 * (uf_[i] - v) + (h / m * phi) * F;
+        vn = v + e1 * (parts_.uf[i] - v) + (h / m * phi) * F;
       } else {
         // Implicit Euler: v' = (v + h/m (F + beta u)) / (1 + h beta / m) (physics.md 2).
-        vn = (1.0 / (1.0 + h * b / m)) * (v + (h / m) * (F + b * uf_[i]));
+        vn = (1.0 / (1.0 + h * b / m)) * (v + (h / m) * (F + b * parts_.uf[i]));
       }
-      dragImpulse_[i] += m * (vn - v) - h * F;
+      parts_.dragImpulse[i] += m * (vn - v) - h * F;
     } else {
       vn = v + (h / m) * F;
     }
-    v_[i] = vn;
+    parts_.v[i] = vn;
     // Rotation: contact torques, then the per-body CDT rolling resistance as a friction
     // impulse that can stop the rotation but never reverse it (no chatter at rest).
-    Vec3 w = w_[i] + (h * invI) * t_[i];
-    const double r = roll_[i];
+    Vec3 w = parts_.w[i] + (h * invI) * parts_.t[i];
+    const double r = parts_.roll[i];
     if (r > 0) {
       const double wn = norm(w);
       const double dw = h * r * invI;
       if (wn <= dw || wn < law_.restThreshold) w = Vec3{};
       else w = (1.0 - dw / wn) * w;
     }
-    w_[i] = w;
+    parts_.w[i] = w;
   }
 }
 
@@ -308,9 +253,9 @@ void DemSystem::boundaries() {
   // Periodic wrap, reflection, outlet removal (serial: it may compact the arrays).
   bool removed = false;
   size_t w = 0;
-  for (size_t i = 0; i < x_.size(); ++i) {
-    Vec3& x = x_[i];
-    Vec3& v = v_[i];
+  for (size_t i = 0; i < parts_.x.size(); ++i) {
+    Vec3& x = parts_.x[i];
+    Vec3& v = parts_.v[i];
     bool gone = false;
     for (int a = 0; a < 3; ++a) {
       const double lo = box_.lo[a], hi = box_.hi[a];
@@ -339,87 +284,52 @@ void DemSystem::boundaries() {
       removed = true;
       continue;
     }
-    if (w != i) {
-      id_[w] = id_[i];
-      x_[w] = x_[i];
-      v_[w] = v_[i];
-      w_[w] = w_[i];
-      f_[w] = f_[i];
-      t_[w] = t_[i];
-      roll_[w] = roll_[i];
-      beta_[w] = beta_[i];
-      uf_[w] = uf_[i];
-      fp_[w] = fp_[i];
-      dragImpulse_[w] = dragImpulse_[i];
-      displacement_[w] = displacement_[i];
-    }
+    if (w != i) parts_.move(i, w);
     ++w;
   }
   if (removed) {
-    id_.resize(w);
-    x_.resize(w);
-    v_.resize(w);
-    w_.resize(w);
-    resizeParticleArrays();
-    f_.resize(w);
+    parts_.resize(w);
     nl_.invalidate();
   }
 }
 
 void DemSystem::ensureNeighbors() {
-  if (!nl_.needsRebuild(x_)) return;
+  if (!nl_.needsRebuild(parts_.x)) return;
   // Space-filling-curve order before each build, so that each thread's contiguous range of
   // particles is a compact region and few contacts cross between threads.
-  const std::vector<uint32_t> order = nl_.spatialOrder(x_, id_);
+  const std::vector<uint32_t> order = nl_.spatialOrder(parts_.x, parts_.id);
   bool identity = true;
   for (size_t i = 0; i < order.size() && identity; ++i) identity = order[i] == i;
-  if (!identity) {
-    auto permute = [&](auto& v) {
-      auto copy = v;
-      for (size_t i = 0; i < order.size(); ++i) v[i] = copy[order[i]];
-    };
-    permute(id_);
-    permute(x_);
-    permute(v_);
-    permute(w_);
-    permute(f_);
-    permute(t_);
-    permute(roll_);
-    permute(beta_);
-    permute(uf_);
-    permute(fp_);
-    permute(dragImpulse_);
-    permute(displacement_);
-  }
-  nl_.build(x_, id_, statics_);
+  if (!identity) parts_.permute(order);
+  nl_.build(parts_.x, parts_.id, statics_);
 }
 
 void DemSystem::computeForces(int tid) {
   // Thread tid owns the particles [b, e): it writes their forces directly and queues its
   // contributions to particles of other threads, which those apply after the barrier
   // (applyRemote), in thread order: deterministic for a given thread count.
-  const size_t b = nl_.chunk_[tid], e = nl_.chunk_[tid + 1];
+  const size_t b = nl_.ownerBegin(tid), e = nl_.ownerEnd(tid);
   auto& remote = remote_[static_cast<size_t>(tid)].items;
   remote.clear();
   const Vec3 mg = mass_ * gravity_;
   for (size_t i = b; i < e; ++i) {
-    f_[i] = mg + fp_[i];
-    t_[i] = Vec3{};
-    roll_[i] = 0.0;
+    parts_.f[i] = mg + parts_.fp[i];
+    parts_.t[i] = Vec3{};
+    parts_.roll[i] = 0.0;
   }
   const double touch2 = (2.0 * radius_) * (2.0 * radius_);
   const double reach2 = pp_.reach * pp_.reach;
   ContactResult out;
   const Vec3 zero{};
   for (size_t i = b; i < e; ++i) {
-    const Vec3 xi = x_[i], vi = v_[i], wi = w_[i];
-    // Contributions from earlier owners of this range are already in f_[i].
-    Vec3 fi = f_[i], ti = t_[i];
-    double ri = roll_[i];
-    for (uint32_t k = nl_.start_[i]; k < nl_.start_[i + 1]; ++k) {
-      const uint32_t j = nl_.partner_[k];
-      ContactHistory& h = nl_.history_[k];
-      const Vec3 r = box_.minimumImage(x_[j] - xi);
+    const Vec3 xi = parts_.x[i], vi = parts_.v[i], wi = parts_.w[i];
+    // Contributions from earlier owners of this range are already in parts_.f[i].
+    Vec3 fi = parts_.f[i], ti = parts_.t[i];
+    double ri = parts_.roll[i];
+    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
+      const uint32_t j = nl_.partner(k);
+      ContactHistory& h = nl_.history(k);
+      const Vec3 r = box_.minimumImage(parts_.x[j] - xi);
       const double r2 = norm2(r);
       // Cheap rejection before the square root: not touching and not held by adhesion.
       if (r2 >= (h.alive != 0.0 ? reach2 : touch2)) {
@@ -427,23 +337,23 @@ void DemSystem::computeForces(int tid) {
         continue;
       }
       const double dist = std::sqrt(r2);
-      if (!law_.evaluate(pp_, r, dist, vi - v_[j], wi, w_[j], dt_, h, out)) continue;
+      if (!law_.evaluate(pp_, r, dist, vi - parts_.v[j], wi, parts_.w[j], dt_, h, out)) continue;
       fi += out.force;
       ti += out.torqueI;
       ri += out.rollI;
       if (j >= b && j < e) {
-        f_[j] -= out.force;
-        t_[j] += out.torqueJ;
-        roll_[j] += out.rollJ;
+        parts_.f[j] -= out.force;
+        parts_.t[j] += out.torqueJ;
+        parts_.roll[j] += out.rollJ;
       } else {
         remote.push_back({j, -out.force, out.torqueJ, out.rollJ});
       }
     }
-    for (uint32_t k = nl_.sstart_[i]; k < nl_.sstart_[i + 1]; ++k) {
-      const uint32_t sidx = nl_.spartner_[k];
+    for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k) {
+      const uint32_t sidx = nl_.staticPartner(k);
       const StaticPartner& sp = statics_[sidx];
       const PairParams& p = ps_[sidx];
-      ContactHistory& h = nl_.shistory_[k];
+      ContactHistory& h = nl_.staticHistory(k);
       Vec3 r;
       if (sp.plane) r = Vec3{0.0, 0.0, sp.z0 - xi.z};
       else r = box_.minimumImage(sp.centre - xi);
@@ -459,21 +369,21 @@ void DemSystem::computeForces(int tid) {
       ti += out.torqueI;
       ri += out.rollI;
     }
-    f_[i] = fi;
-    t_[i] = ti;
-    roll_[i] = ri;
+    parts_.f[i] = fi;
+    parts_.t[i] = ti;
+    parts_.roll[i] = ri;
   }
 }
 
 void DemSystem::applyRemote(int tid, int nthreads) {
-  const size_t b = nl_.chunk_[tid], e = nl_.chunk_[tid + 1];
+  const size_t b = nl_.ownerBegin(tid), e = nl_.ownerEnd(tid);
   for (int u = 0; u < nthreads; ++u) {
     if (u == tid) continue;
     for (const RemoteContribution& c : remote_[static_cast<size_t>(u)].items) {
       if (c.j < b || c.j >= e) continue;
-      f_[c.j] += c.force;
-      t_[c.j] += c.torque;
-      roll_[c.j] += c.roll;
+      parts_.f[c.j] += c.force;
+      parts_.t[c.j] += c.torque;
+      parts_.roll[c.j] += c.roll;
     }
   }
 }
@@ -500,14 +410,14 @@ void DemSystem::run(uint64_t steps) {
     const int tid = omp_get_thread_num();
     int sense = 0;
     for (uint64_t s = 0; s < steps; ++s) {
-      const size_t b = nl_.chunk_[tid], e = nl_.chunk_[tid + 1];
+      const size_t b = nl_.ownerBegin(tid), e = nl_.ownerEnd(tid);
       if (s > 0) applyRemote(tid, nt);
       // Kick and drift in one pass; note whether the serial part must run.
       const auto [md, outside] = kickDrift(b, e, s == 0 ? 0.5 * dt_ : dt_);
       slots[static_cast<size_t>(tid)].maxDisp2 = md;
       slots[static_cast<size_t>(tid)].outside = outside;
       barrier.wait(sense);
-      bool serial = !nl_.valid() || static_cast<double>(generated_) < insertionTarget(first + s);
+      bool serial = !nl_.valid() || insertion_.due(first + s);
       double mdAll = 0;
       for (const auto& sl : slots) {
         if (sl.outside) serial = true;
@@ -518,7 +428,8 @@ void DemSystem::run(uint64_t steps) {
         // Every thread reached the same decision from the same slots.
         if (tid == 0) {
           boundaries();
-          insert(first + s);
+          insertion_.insert(first + s, parts_.x, statics_,
+                            [this](const Vec3& x, const Vec3& v) { addParticle(x, v); });
           ensureNeighbors();
         }
         barrier.wait(sense);
@@ -526,7 +437,7 @@ void DemSystem::run(uint64_t steps) {
       computeForces(tid);
       barrier.wait(sense);
     }
-    const size_t b = nl_.chunk_[tid], e = nl_.chunk_[tid + 1];
+    const size_t b = nl_.ownerBegin(tid), e = nl_.ownerEnd(tid);
     applyRemote(tid, nt);
     halfKick(b, e, 0.5 * dt_);
   }
@@ -537,15 +448,15 @@ std::pair<double, int> DemSystem::kickDrift(size_t b, size_t e, double h) {
   halfKick(b, e, h);
   double md = 0;
   int outside = 0;
-  const bool haveRef = nl_.xref_.size() == x_.size();
+  const bool haveRef = nl_.hasReference(parts_.x.size());
   for (size_t i = b; i < e; ++i) {
-    const Vec3 dx = dt_ * v_[i];
-    Vec3& x = x_[i];
+    const Vec3 dx = dt_ * parts_.v[i];
+    Vec3& x = parts_.x[i];
     x += dx;
-    displacement_[i] += dx;
+    parts_.displacement[i] += dx;
     for (int a = 0; a < 3; ++a)
       if (x[a] < lowLimit_[a] || x[a] > highLimit_[a]) outside = 1;
-    if (haveRef) md = std::max(md, norm2(box_.minimumImage(x - nl_.xref_[i])));
+    if (haveRef) md = std::max(md, norm2(box_.minimumImage(x - nl_.reference(i))));
   }
   return {md, outside};
 }
@@ -553,16 +464,16 @@ std::pair<double, int> DemSystem::kickDrift(size_t b, size_t e, double h) {
 // ------------------------------------------------------------------ checks and diagnostics
 
 void DemSystem::checkState() const {
-  for (size_t i = 0; i < x_.size(); ++i) {
-    const auto id = static_cast<unsigned long long>(id_[i]);
-    if (!isFinite(x_[i]) || !isFinite(v_[i]) || !isFinite(w_[i]))
+  for (size_t i = 0; i < parts_.x.size(); ++i) {
+    const auto id = static_cast<unsigned long long>(parts_.id[i]);
+    if (!isFinite(parts_.x[i]) || !isFinite(parts_.v[i]) || !isFinite(parts_.w[i]))
       throw PhysicsError(strformat("particle %llu has a non-finite state: x = (%g, %g, %g), v = (%g, %g, %g)", id,
-                                   x_[i].x, x_[i].y, x_[i].z, v_[i].x, v_[i].y, v_[i].z));
+                                   parts_.x[i].x, parts_.x[i].y, parts_.x[i].z, parts_.v[i].x, parts_.v[i].y, parts_.v[i].z));
     for (int a = 0; a < 3; ++a) {
       if (box_.periodic[a]) continue;
-      if (x_[i][a] < box_.lo[a] - radius_ || x_[i][a] > box_.hi[a] + radius_)
+      if (parts_.x[i][a] < box_.lo[a] - radius_ || parts_.x[i][a] > box_.hi[a] + radius_)
         throw PhysicsError(strformat("particle %llu is outside the domain: %c = %s m (domain %s .. %s)", id, "xyz"[a],
-                                     formatDouble(x_[i][a]).c_str(), formatDouble(box_.lo[a]).c_str(),
+                                     formatDouble(parts_.x[i][a]).c_str(), formatDouble(box_.lo[a]).c_str(),
                                      formatDouble(box_.hi[a]).c_str()));
     }
   }
@@ -570,20 +481,20 @@ void DemSystem::checkState() const {
 
 std::vector<ContactRecord> DemSystem::contacts() const {
   std::vector<ContactRecord> out;
-  for (size_t i = 0; i + 1 < nl_.start_.size() && i < x_.size(); ++i) {
-    for (uint32_t k = nl_.start_[i]; k < nl_.start_[i + 1]; ++k) {
-      const auto& h = nl_.history_[k];
+  for (size_t i = 0; i < nl_.particles() && i < parts_.x.size(); ++i) {
+    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
+      const auto& h = nl_.history(k);
       if (h.alive == 0.0) continue;
-      const uint32_t j = nl_.partner_[k];
-      const double dist = norm(box_.minimumImage(x_[j] - x_[i]));
-      out.push_back({id_[i], id_[j], -1, 2.0 * radius_ - dist, h.radius()});
+      const uint32_t j = nl_.partner(k);
+      const double dist = norm(box_.minimumImage(parts_.x[j] - parts_.x[i]));
+      out.push_back({parts_.id[i], parts_.id[j], -1, 2.0 * radius_ - dist, h.radius()});
     }
-    for (uint32_t k = nl_.sstart_[i]; k < nl_.sstart_[i + 1]; ++k) {
-      const auto& h = nl_.shistory_[k];
+    for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k) {
+      const auto& h = nl_.staticHistory(k);
       if (h.alive == 0.0) continue;
-      const auto& sp = statics_[nl_.spartner_[k]];
-      const double dist = sp.plane ? std::fabs(x_[i].z - sp.z0) : norm(box_.minimumImage(sp.centre - x_[i]));
-      out.push_back({id_[i], 0, static_cast<int32_t>(nl_.spartner_[k]), radius_ + (sp.plane ? 0.0 : sp.radius) - dist,
+      const auto& sp = statics_[nl_.staticPartner(k)];
+      const double dist = sp.plane ? std::fabs(parts_.x[i].z - sp.z0) : norm(box_.minimumImage(sp.centre - parts_.x[i]));
+      out.push_back({parts_.id[i], 0, static_cast<int32_t>(nl_.staticPartner(k)), radius_ + (sp.plane ? 0.0 : sp.radius) - dist,
                      h.radius()});
     }
   }
@@ -593,35 +504,35 @@ std::vector<ContactRecord> DemSystem::contacts() const {
 std::vector<char> DemSystem::depositedFlags() const {
   // The alive contacts as a graph: particle pairs, and the particles on a grain (planes
   // do not count, the definition of Deposited.hpp).
-  const size_t n = x_.size();
-  if (nl_.start_.size() != n + 1) return std::vector<char>(n, 0);
+  const size_t n = parts_.x.size();
+  if (nl_.particles() != n) return std::vector<char>(n, 0);
   std::vector<std::pair<uint32_t, uint32_t>> pp;
   std::vector<uint32_t> onGrain;
   for (size_t i = 0; i < n; ++i) {
-    for (uint32_t k = nl_.start_[i]; k < nl_.start_[i + 1]; ++k)
-      if (nl_.history_[k].alive != 0.0) pp.emplace_back(static_cast<uint32_t>(i), nl_.partner_[k]);
-    for (uint32_t k = nl_.sstart_[i]; k < nl_.sstart_[i + 1]; ++k)
-      if (nl_.shistory_[k].alive != 0.0 && !statics_[nl_.spartner_[k]].plane) onGrain.push_back(static_cast<uint32_t>(i));
+    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
+      if (nl_.history(k).alive != 0.0) pp.emplace_back(static_cast<uint32_t>(i), nl_.partner(k));
+    for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k)
+      if (nl_.staticHistory(k).alive != 0.0 && !statics_[nl_.staticPartner(k)].plane) onGrain.push_back(static_cast<uint32_t>(i));
   }
   return dem::depositedFlags(n, pp, onGrain);
 }
 
 DemDiagnostics DemSystem::diagnostics() const {
   DemDiagnostics d;
-  d.generated = generated_;
-  d.inDomain = x_.size();
+  d.generated = insertion_.generated();
+  d.inDomain = parts_.x.size();
   d.penetrated = penetrated_;
-  d.insertionDeferred = deferred_;
-  d.neighborBuilds = nl_.builds;
+  d.insertionDeferred = insertion_.deferred();
+  d.neighborBuilds = nl_.builds();
   for (const auto& c : contacts()) {
     if (c.partner < 0) ++d.contactsPP;
     else if (statics_[static_cast<size_t>(c.partner)].plane) ++d.contactsPW;
     else ++d.contactsPG;
     d.maxOverlapRatio = std::max(d.maxOverlapRatio, c.overlap / (2.0 * radius_));
   }
-  for (size_t i = 0; i < x_.size(); ++i) {
-    d.kineticEnergy += 0.5 * mass_ * norm2(v_[i]);
-    d.rotationalEnergy += 0.5 * inertia_ * norm2(w_[i]);
+  for (size_t i = 0; i < parts_.x.size(); ++i) {
+    d.kineticEnergy += 0.5 * mass_ * norm2(parts_.v[i]);
+    d.rotationalEnergy += 0.5 * inertia_ * norm2(parts_.w[i]);
   }
   for (char c : depositedFlags()) d.deposited += c ? 1 : 0;
   return d;
@@ -640,94 +551,44 @@ double DemSystem::elasticEnergy() const {
 
 // ------------------------------------------------------------------ state
 
-namespace {
-std::vector<double> flatten(const std::vector<Vec3>& v) {
-  std::vector<double> out;
-  out.reserve(3 * v.size());
-  for (const auto& a : v) out.insert(out.end(), {a.x, a.y, a.z});
-  return out;
-}
-std::vector<Vec3> unflatten(const std::vector<double>& v) {
-  std::vector<Vec3> out(v.size() / 3);
-  for (size_t i = 0; i < out.size(); ++i) out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
-  return out;
-}
-std::vector<double> flattenHistory(const std::vector<ContactHistory>& h) {
-  std::vector<double> out(8 * h.size());
-  if (!h.empty()) std::memcpy(out.data(), h.data(), out.size() * sizeof(double));
-  return out;
-}
-std::vector<ContactHistory> unflattenHistory(const std::vector<double>& v) {
-  std::vector<ContactHistory> out(v.size() / 8);
-  if (!out.empty()) std::memcpy(static_cast<void*>(out.data()), v.data(), v.size() * sizeof(double));
-  return out;
-}
-std::vector<uint64_t> widen(const std::vector<uint32_t>& v) { return std::vector<uint64_t>(v.begin(), v.end()); }
-std::vector<uint32_t> narrow(const std::vector<uint64_t>& v) {
-  std::vector<uint32_t> out(v.size());
-  for (size_t i = 0; i < v.size(); ++i) out[i] = static_cast<uint32_t>(v[i]);
-  return out;
-}
-}  // namespace
-
 void DemSystem::writeState(Hdf5File& f) const {
-  const size_t n = x_.size();
-  f.write<uint64_t>("/particles/id", id_);
-  f.write<double>("/particles/position", flatten(x_), {n, 3});
-  f.write<double>("/particles/velocity", flatten(v_), {n, 3});
-  f.write<double>("/particles/angular_velocity", flatten(w_), {n, 3});
-  f.write<double>("/particles/force", flatten(f_), {n, 3});
-  f.write<double>("/particles/torque", flatten(t_), {n, 3});
-  f.write<double>("/particles/rolling_resistance", roll_);
-  f.write<uint64_t>("/neighbors/start", widen(nl_.start_));
-  f.write<uint64_t>("/neighbors/partner", widen(nl_.partner_));
-  f.write<double>("/neighbors/history", flattenHistory(nl_.history_), {nl_.history_.size(), 8});
-  f.write<uint64_t>("/neighbors/static_start", widen(nl_.sstart_));
-  f.write<uint64_t>("/neighbors/static_partner", widen(nl_.spartner_));
-  f.write<double>("/neighbors/static_history", flattenHistory(nl_.shistory_), {nl_.shistory_.size(), 8});
-  f.write<uint64_t>("/neighbors/chunk", widen(nl_.chunk_));
-  f.write<double>("/neighbors/reference_position", flatten(nl_.xref_), {nl_.xref_.size(), 3});
-  f.write<uint64_t>("/neighbors/ids", nl_.ids_);
-  f.write<uint64_t>("/neighbors/valid_builds", {nl_.valid() ? 1ull : 0ull, nl_.builds});
-  const auto& s = rng_.state();
+  const size_t n = parts_.size();
+  parts_.forEachArray([&](const auto& a, const char* name) {
+    if (name == nullptr) return;
+    const std::string path = std::string("/particles/") + name;
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    if constexpr (std::is_same_v<T, Vec3>) f.write<double>(path, state::flatten(a), {n, 3});
+    else f.write<T>(path, a);
+  });
+  nl_.writeState(f);
+  const auto s = insertion_.rngState();
   f.write<uint64_t>("/rng", {s[0], s[1], s[2], s[3]});
-  f.write<uint64_t>("/counters", {step_, generated_, penetrated_, deferred_, nextId_, forcesValid_ ? 1ull : 0ull});
+  f.write<uint64_t>("/counters", {step_, insertion_.generated(), penetrated_, insertion_.deferred(), nextId_,
+                                  forcesValid_ ? 1ull : 0ull});
 }
 
 void DemSystem::readState(const Hdf5File& f) {
-  id_ = f.read<uint64_t>("/particles/id");
-  const size_t n = id_.size();
-  x_ = unflatten(f.readExact<double>("/particles/position", 3 * n));
-  v_ = unflatten(f.readExact<double>("/particles/velocity", 3 * n));
-  w_ = unflatten(f.readExact<double>("/particles/angular_velocity", 3 * n));
-  resizeParticleArrays();
-  f_ = unflatten(f.readExact<double>("/particles/force", 3 * n));
-  t_ = unflatten(f.readExact<double>("/particles/torque", 3 * n));
-  roll_ = f.readExact<double>("/particles/rolling_resistance", n);
-  nl_.start_ = narrow(f.read<uint64_t>("/neighbors/start"));
-  nl_.partner_ = narrow(f.read<uint64_t>("/neighbors/partner"));
-  nl_.history_ = unflattenHistory(f.readExact<double>("/neighbors/history", 8 * nl_.partner_.size()));
-  nl_.sstart_ = narrow(f.read<uint64_t>("/neighbors/static_start"));
-  nl_.spartner_ = narrow(f.read<uint64_t>("/neighbors/static_partner"));
-  nl_.shistory_ = unflattenHistory(f.readExact<double>("/neighbors/static_history", 8 * nl_.spartner_.size()));
-  nl_.chunk_ = narrow(f.read<uint64_t>("/neighbors/chunk"));
-  nl_.xref_ = unflatten(f.read<double>("/neighbors/reference_position"));
-  nl_.ids_ = f.read<uint64_t>("/neighbors/ids");
-  const auto vb = f.readExact<uint64_t>("/neighbors/valid_builds", 2);
-  nl_.builds = vb[1];
-  if (vb[0]) nl_.markValid();
-  else nl_.invalidate();
-  if (nl_.chunk_.size() != static_cast<size_t>(threads_) + 1 && nl_.valid())
+  const size_t n = f.read<uint64_t>("/particles/id").size();
+  parts_.forEachArray([&](auto& a, const char* name) {
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    if (name == nullptr) {
+      a.resize(n);
+      return;
+    }
+    const std::string path = std::string("/particles/") + name;
+    if constexpr (std::is_same_v<T, Vec3>) a = state::unflatten(f.readExact<double>(path, 3 * n));
+    else a = f.readExact<T>(path, n);
+  });
+  nl_.readState(f);
+  if (nl_.valid() && nl_.partitionThreads() != static_cast<size_t>(threads_))
     throw SetupError(strformat("state was written with %zu threads, this service runs %d; the partition of the pair "
                                "list (and so the last bits of the sums) would differ",
-                               nl_.chunk_.size() - 1, threads_));
+                               nl_.partitionThreads(), threads_));
   const auto r = f.readExact<uint64_t>("/rng", 4);
-  rng_.setState({r[0], r[1], r[2], r[3]});
   const auto c = f.readExact<uint64_t>("/counters", 6);
+  insertion_.restore(c[1], c[3], {r[0], r[1], r[2], r[3]});
   step_ = c[0];
-  generated_ = c[1];
   penetrated_ = c[2];
-  deferred_ = c[3];
   nextId_ = c[4];
   forcesValid_ = c[5] != 0;
 }

@@ -9,7 +9,8 @@
 
 #include "ContactLaw.hpp"
 #include "NeighborList.hpp"
-#include "Rng.hpp"
+#include "ParticleStore.hpp"
+#include "Insertion.hpp"
 #include "Vec3.hpp"
 #include "cfddem/v1/cfddem.pb.h"
 
@@ -64,14 +65,14 @@ class DemSystem {
 
   // ---- particles
   uint64_t addParticle(const Vec3& x, const Vec3& v, const Vec3& w = {});
-  size_t size() const { return x_.size(); }
-  const std::vector<uint64_t>& ids() const { return id_; }
-  const std::vector<Vec3>& positions() const { return x_; }
-  const std::vector<Vec3>& velocities() const { return v_; }
-  const std::vector<Vec3>& angularVelocities() const { return w_; }
-  std::vector<Vec3>& mutableVelocities() { return v_; }
-  std::vector<Vec3>& mutableAngularVelocities() { return w_; }
-  std::vector<Vec3>& mutablePositions() { return x_; }
+  size_t size() const { return parts_.x.size(); }
+  const std::vector<uint64_t>& ids() const { return parts_.id; }
+  const std::vector<Vec3>& positions() const { return parts_.x; }
+  const std::vector<Vec3>& velocities() const { return parts_.v; }
+  const std::vector<Vec3>& angularVelocities() const { return parts_.w; }
+  std::vector<Vec3>& mutableVelocities() { return parts_.v; }
+  std::vector<Vec3>& mutableAngularVelocities() { return parts_.w; }
+  std::vector<Vec3>& mutablePositions() { return parts_.x; }
   double radius() const { return radius_; }
   double mass() const { return mass_; }
   double inertia() const { return inertia_; }
@@ -92,8 +93,8 @@ class DemSystem {
   void run(uint64_t steps);
   void resetDragAccumulators();
   /// Drag on particle i averaged over `duration` since the last reset.
-  Vec3 meanDrag(size_t i, double duration) const { return (1.0 / duration) * dragImpulse_[i]; }
-  Vec3 meanVelocity(size_t i, double duration) const { return (1.0 / duration) * displacement_[i]; }
+  Vec3 meanDrag(size_t i, double duration) const { return (1.0 / duration) * parts_.dragImpulse[i]; }
+  Vec3 meanVelocity(size_t i, double duration) const { return (1.0 / duration) * parts_.displacement[i]; }
 
   /// Checks every particle: finite, inside the domain. Throws PhysicsError naming it.
   void checkState() const;
@@ -106,7 +107,7 @@ class DemSystem {
   /// contacts (Deposited.hpp; wall planes do not count).
   std::vector<char> depositedFlags() const;
   /// Current contact force on particle i from contacts, gravity and pressure gradient.
-  const Vec3& force(size_t i) const { return f_[i]; }
+  const Vec3& force(size_t i) const { return parts_.f[i]; }
 
   // ---- state
   void writeState(Hdf5File& f) const;
@@ -120,11 +121,7 @@ class DemSystem {
   void halfKick(size_t begin, size_t end, double h);
   std::pair<double, int> kickDrift(size_t begin, size_t end, double h);
   void boundaries();
-  void insert(uint64_t step);
-  bool tryInsertOne();
-  double insertionTarget(uint64_t step) const;
   void ensureNeighbors();
-  void resizeParticleArrays();
 
   pb::Configure cfg_;
   std::vector<std::string> warnings_;
@@ -142,14 +139,7 @@ class DemSystem {
   DragIntegration dragMode_ = DragIntegration::Exponential;
   bool fluidForces_ = true;
 
-  // particles (index order = id order)
-  std::vector<uint64_t> id_;
-  std::vector<Vec3> x_, v_, w_, f_, t_;
-  std::vector<double> roll_;          // CDT per-body rolling resistance magnitude
-  std::vector<double> beta_;          // drag coefficient for the window
-  std::vector<Vec3> uf_, fp_;         // fluid velocity, pressure-gradient force
-  std::vector<Vec3> dragImpulse_;     // integral of the drag over the window
-  std::vector<Vec3> displacement_;    // integral of the velocity over the window
+  ParticleStore parts_;  // index order = id order between neighbour builds
 
   // Contributions of a thread's contacts to particles another thread owns.
   struct RemoteContribution {
@@ -163,9 +153,9 @@ class DemSystem {
   std::vector<RemoteList> remote_;
 
   NeighborList nl_;
-  Rng rng_;
+  Insertion insertion_;
   uint64_t step_ = 0;
-  uint64_t generated_ = 0, penetrated_ = 0, deferred_ = 0;
+  uint64_t penetrated_ = 0;
   uint64_t nextId_ = 1;
   bool forcesValid_ = false;
 };

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include "StateArrays.hpp"
+#include "cfddem/common/Hdf5File.hpp"
 
 namespace cfddem::dem {
 
@@ -10,7 +14,8 @@ void NeighborList::configure(const Box& box, double reachPP, std::vector<double>
   reachPP_ = reachPP;
   reachPS_ = std::move(reachPS);
   skin_ = skin;
-  threads_ = std::max(1, threads);
+  if (threads < 1) throw std::invalid_argument("NeighborList: threads must be >= 1");
+  threads_ = threads;
   valid_ = false;
 }
 
@@ -203,7 +208,37 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<uint64_t>
   xref_ = x;
   ids_ = ids;
   valid_ = true;
-  ++builds;
+  ++builds_;
+}
+
+void NeighborList::writeState(Hdf5File& f) const {
+  using namespace state;
+  f.write<uint64_t>("/neighbors/start", widen(start_));
+  f.write<uint64_t>("/neighbors/partner", widen(partner_));
+  f.write<double>("/neighbors/history", flattenHistory(history_), {history_.size(), 8});
+  f.write<uint64_t>("/neighbors/static_start", widen(sstart_));
+  f.write<uint64_t>("/neighbors/static_partner", widen(spartner_));
+  f.write<double>("/neighbors/static_history", flattenHistory(shistory_), {shistory_.size(), 8});
+  f.write<uint64_t>("/neighbors/chunk", widen(chunk_));
+  f.write<double>("/neighbors/reference_position", flatten(xref_), {xref_.size(), 3});
+  f.write<uint64_t>("/neighbors/ids", ids_);
+  f.write<uint64_t>("/neighbors/valid_builds", {valid_ ? 1ull : 0ull, builds_});
+}
+
+void NeighborList::readState(const Hdf5File& f) {
+  using namespace state;
+  start_ = narrow(f.read<uint64_t>("/neighbors/start"));
+  partner_ = narrow(f.read<uint64_t>("/neighbors/partner"));
+  history_ = unflattenHistory(f.readExact<double>("/neighbors/history", 8 * partner_.size()));
+  sstart_ = narrow(f.read<uint64_t>("/neighbors/static_start"));
+  spartner_ = narrow(f.read<uint64_t>("/neighbors/static_partner"));
+  shistory_ = unflattenHistory(f.readExact<double>("/neighbors/static_history", 8 * spartner_.size()));
+  chunk_ = narrow(f.read<uint64_t>("/neighbors/chunk"));
+  xref_ = unflatten(f.read<double>("/neighbors/reference_position"));
+  ids_ = f.read<uint64_t>("/neighbors/ids");
+  const auto vb = f.readExact<uint64_t>("/neighbors/valid_builds", 2);
+  builds_ = vb[1];
+  valid_ = vb[0] != 0;
 }
 
 }  // namespace cfddem::dem

@@ -11,6 +11,10 @@
 #include "ContactLaw.hpp"
 #include "Vec3.hpp"
 
+namespace cfddem {
+class Hdf5File;
+}
+
 namespace cfddem::dem {
 
 struct Box {
@@ -56,22 +60,51 @@ class NeighborList {
   /// After a restore of the arrays from a checkpoint.
   void markValid() { valid_ = true; }
   double skin() const { return skin_; }
+  /// Threads the owner ranges were balanced for.
+  size_t partitionThreads() const { return chunk_.empty() ? 0 : chunk_.size() - 1; }
+
+  /// The lists with their histories, the reference positions and the build counter under
+  /// /neighbors/ of a state file; readState restores them into a list configured from the
+  /// same setup.
+  void writeState(Hdf5File& f) const;
+  void readState(const Hdf5File& f);
   bool valid() const { return valid_; }
 
+  /// Particles of the last build.
   size_t particles() const { return start_.empty() ? 0 : start_.size() - 1; }
+  uint64_t builds() const { return builds_; }
+
+  // ---- the lists (inline: the force loop runs over them)
+  /// Particles [ownerBegin(t), ownerEnd(t)) belong to thread t (ranges balanced by pair count).
+  uint32_t ownerBegin(int thread) const { return chunk_[static_cast<size_t>(thread)]; }
+  uint32_t ownerEnd(int thread) const { return chunk_[static_cast<size_t>(thread) + 1]; }
+  /// Particle-particle pairs owned by particle i: entries [pairBegin(i), pairEnd(i)).
+  uint32_t pairBegin(size_t i) const { return start_[i]; }
+  uint32_t pairEnd(size_t i) const { return start_[i + 1]; }
+  uint32_t partner(uint32_t k) const { return partner_[k]; }
+  ContactHistory& history(uint32_t k) { return history_[k]; }
+  const ContactHistory& history(uint32_t k) const { return history_[k]; }
+  /// Particle-static pairs of particle i: entries [staticBegin(i), staticEnd(i)).
+  uint32_t staticBegin(size_t i) const { return sstart_[i]; }
+  uint32_t staticEnd(size_t i) const { return sstart_[i + 1]; }
+  uint32_t staticPartner(uint32_t k) const { return spartner_[k]; }
+  ContactHistory& staticHistory(uint32_t k) { return shistory_[k]; }
+  const ContactHistory& staticHistory(uint32_t k) const { return shistory_[k]; }
+  /// Positions at the last build (for the displacement criterion), when built for n particles.
+  bool hasReference(size_t n) const { return xref_.size() == n; }
+  const Vec3& reference(size_t i) const { return xref_[i]; }
+
+ private:
   // particle-particle pairs, owner i: [start[i], start[i+1])
   std::vector<uint32_t> start_, partner_;
   std::vector<ContactHistory> history_;
   // particle-static pairs
   std::vector<uint32_t> sstart_, spartner_;
   std::vector<ContactHistory> shistory_;
-  /// Owner ranges per thread, balanced by pair count.
-  std::vector<uint32_t> chunk_;
+  std::vector<uint32_t> chunk_;  // owner ranges per thread
   std::vector<Vec3> xref_;
-  std::vector<uint64_t> ids_;   // particle ids at build time
-  uint64_t builds = 0;
-
- private:
+  std::vector<uint64_t> ids_;    // particle ids at build time
+  uint64_t builds_ = 0;
   Box box_;
   double reachPP_ = 0, skin_ = 0;
   std::vector<double> reachPS_;
