@@ -13,6 +13,9 @@ add_library(dem_core
   src/Insertion.cpp
   src/NeighborList.cpp
   src/DemSystem.cpp
+  src/DemSystemAnalysis.cpp
+  src/DemSystemFluid.cpp
+  src/DemSystemState.cpp
   src/DemService.cpp)
 target_include_directories(dem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dem_core PUBLIC dem_models protocol cfddem_common OpenMP::OpenMP_CXX PRIVATE cfddem_warnings)

@@ -4,14 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
-#include <type_traits>
 
-#include "Deposited.hpp"
 #include "SpinBarrier.hpp"
-#include "StateArrays.hpp"
-#include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::dem {
@@ -167,47 +162,6 @@ uint64_t DemSystem::addParticle(const Vec3& x, const Vec3& v, const Vec3& w) {
   nl_.invalidate();
   forcesValid_ = false;
   return id;
-}
-
-// ------------------------------------------------------------------ fluid data
-
-void DemSystem::setFluidSamples(const pb::FluidSamples& s) {
-  std::fill(parts_.beta.begin(), parts_.beta.end(), 0.0);
-  std::fill(parts_.uf.begin(), parts_.uf.end(), Vec3{});
-  std::fill(parts_.fp.begin(), parts_.fp.end(), Vec3{});
-  if (!fluidForces_ || s.id_size() == 0) return;
-  uint64_t maxId = 0;
-  for (auto id : parts_.id) maxId = std::max(maxId, id);
-  std::vector<int64_t> index(maxId + 1, -1);
-  for (size_t i = 0; i < parts_.id.size(); ++i) index[parts_.id[i]] = static_cast<int64_t>(i);
-  for (int k = 0; k < s.id_size(); ++k) {
-    const uint64_t id = s.id(k);
-    if (id > maxId || index[id] < 0) continue;  // left the domain meanwhile
-    const size_t i = static_cast<size_t>(index[id]);
-    const double b = s.drag_coefficient(k);
-    const double eps = s.void_fraction(k);
-    const Vec3 u{s.velocity(3 * k), s.velocity(3 * k + 1), s.velocity(3 * k + 2)};
-    const Vec3 g{s.pressure_gradient(3 * k), s.pressure_gradient(3 * k + 1), s.pressure_gradient(3 * k + 2)};
-    if (!(b >= 0) || !std::isfinite(b) || !isFinite(u) || !isFinite(g) || !(eps > 0 && eps <= 1.0 + 1e-12))
-      throw std::invalid_argument(strformat("fluid sample for particle %llu is not usable (drag coefficient %s, void "
-                                            "fraction %s, finite velocity %d, finite pressure gradient %d)",
-                                            static_cast<unsigned long long>(id), formatDouble(b).c_str(),
-                                            formatDouble(eps).c_str(), isFinite(u), isFinite(g)));
-    parts_.beta[i] = b;
-    parts_.uf[i] = u;
-    parts_.fp[i] = (-volume_) * g;  // pressure-gradient force -V_p grad p (physics.md 2, model A)
-  }
-}
-
-void DemSystem::setUniformFluid(double beta, const Vec3& u, const Vec3& gradP) {
-  std::fill(parts_.beta.begin(), parts_.beta.end(), beta);
-  std::fill(parts_.uf.begin(), parts_.uf.end(), u);
-  std::fill(parts_.fp.begin(), parts_.fp.end(), (-volume_) * gradP);
-}
-
-void DemSystem::resetDragAccumulators() {
-  std::fill(parts_.dragImpulse.begin(), parts_.dragImpulse.end(), Vec3{});
-  std::fill(parts_.displacement.begin(), parts_.displacement.end(), Vec3{});
 }
 
 // ------------------------------------------------------------------ time stepping
@@ -459,138 +413,6 @@ std::pair<double, int> DemSystem::kickDrift(size_t b, size_t e, double h) {
     if (haveRef) md = std::max(md, norm2(box_.minimumImage(x - nl_.reference(i))));
   }
   return {md, outside};
-}
-
-// ------------------------------------------------------------------ checks and diagnostics
-
-void DemSystem::checkState() const {
-  for (size_t i = 0; i < parts_.x.size(); ++i) {
-    const auto id = static_cast<unsigned long long>(parts_.id[i]);
-    if (!isFinite(parts_.x[i]) || !isFinite(parts_.v[i]) || !isFinite(parts_.w[i]))
-      throw PhysicsError(strformat("particle %llu has a non-finite state: x = (%g, %g, %g), v = (%g, %g, %g)", id,
-                                   parts_.x[i].x, parts_.x[i].y, parts_.x[i].z, parts_.v[i].x, parts_.v[i].y, parts_.v[i].z));
-    for (int a = 0; a < 3; ++a) {
-      if (box_.periodic[a]) continue;
-      if (parts_.x[i][a] < box_.lo[a] - radius_ || parts_.x[i][a] > box_.hi[a] + radius_)
-        throw PhysicsError(strformat("particle %llu is outside the domain: %c = %s m (domain %s .. %s)", id, "xyz"[a],
-                                     formatDouble(parts_.x[i][a]).c_str(), formatDouble(box_.lo[a]).c_str(),
-                                     formatDouble(box_.hi[a]).c_str()));
-    }
-  }
-}
-
-std::vector<ContactRecord> DemSystem::contacts() const {
-  std::vector<ContactRecord> out;
-  for (size_t i = 0; i < nl_.particles() && i < parts_.x.size(); ++i) {
-    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
-      const auto& h = nl_.history(k);
-      if (h.alive == 0.0) continue;
-      const uint32_t j = nl_.partner(k);
-      const double dist = norm(box_.minimumImage(parts_.x[j] - parts_.x[i]));
-      out.push_back({parts_.id[i], parts_.id[j], -1, 2.0 * radius_ - dist, h.radius()});
-    }
-    for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k) {
-      const auto& h = nl_.staticHistory(k);
-      if (h.alive == 0.0) continue;
-      const auto& sp = statics_[nl_.staticPartner(k)];
-      const double dist = sp.plane ? std::fabs(parts_.x[i].z - sp.z0) : norm(box_.minimumImage(sp.centre - parts_.x[i]));
-      out.push_back({parts_.id[i], 0, static_cast<int32_t>(nl_.staticPartner(k)), radius_ + (sp.plane ? 0.0 : sp.radius) - dist,
-                     h.radius()});
-    }
-  }
-  return out;
-}
-
-std::vector<char> DemSystem::depositedFlags() const {
-  // The alive contacts as a graph: particle pairs, and the particles on a grain (planes
-  // do not count, the definition of Deposited.hpp).
-  const size_t n = parts_.x.size();
-  if (nl_.particles() != n) return std::vector<char>(n, 0);
-  std::vector<std::pair<uint32_t, uint32_t>> pp;
-  std::vector<uint32_t> onGrain;
-  for (size_t i = 0; i < n; ++i) {
-    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
-      if (nl_.history(k).alive != 0.0) pp.emplace_back(static_cast<uint32_t>(i), nl_.partner(k));
-    for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k)
-      if (nl_.staticHistory(k).alive != 0.0 && !statics_[nl_.staticPartner(k)].plane) onGrain.push_back(static_cast<uint32_t>(i));
-  }
-  return dem::depositedFlags(n, pp, onGrain);
-}
-
-DemDiagnostics DemSystem::diagnostics() const {
-  DemDiagnostics d;
-  d.generated = insertion_.generated();
-  d.inDomain = parts_.x.size();
-  d.penetrated = penetrated_;
-  d.insertionDeferred = insertion_.deferred();
-  d.neighborBuilds = nl_.builds();
-  for (const auto& c : contacts()) {
-    if (c.partner < 0) ++d.contactsPP;
-    else if (statics_[static_cast<size_t>(c.partner)].plane) ++d.contactsPW;
-    else ++d.contactsPG;
-    d.maxOverlapRatio = std::max(d.maxOverlapRatio, c.overlap / (2.0 * radius_));
-  }
-  for (size_t i = 0; i < parts_.x.size(); ++i) {
-    d.kineticEnergy += 0.5 * mass_ * norm2(parts_.v[i]);
-    d.rotationalEnergy += 0.5 * inertia_ * norm2(parts_.w[i]);
-  }
-  for (char c : depositedFlags()) d.deposited += c ? 1 : 0;
-  return d;
-}
-
-double DemSystem::elasticEnergy() const {
-  if (law_.normal != NormalKind::Hertz) return 0.0;
-  // Hertz potential 8/15 E* sqrt(R*) delta^(5/2) per contact.
-  double e = 0;
-  for (const auto& c : contacts()) {
-    const PairParams& p = c.partner < 0 ? pp_ : ps_[static_cast<size_t>(c.partner)];
-    if (c.overlap > 0) e += 8.0 / 15.0 * p.Es * std::sqrt(p.Rs) * std::pow(c.overlap, 2.5);
-  }
-  return e;
-}
-
-// ------------------------------------------------------------------ state
-
-void DemSystem::writeState(Hdf5File& f) const {
-  const size_t n = parts_.size();
-  parts_.forEachArray([&](const auto& a, const char* name) {
-    if (name == nullptr) return;
-    const std::string path = std::string("/particles/") + name;
-    using T = typename std::decay_t<decltype(a)>::value_type;
-    if constexpr (std::is_same_v<T, Vec3>) f.write<double>(path, state::flatten(a), {n, 3});
-    else f.write<T>(path, a);
-  });
-  nl_.writeState(f);
-  const auto s = insertion_.rngState();
-  f.write<uint64_t>("/rng", {s[0], s[1], s[2], s[3]});
-  f.write<uint64_t>("/counters", {step_, insertion_.generated(), penetrated_, insertion_.deferred(), nextId_,
-                                  forcesValid_ ? 1ull : 0ull});
-}
-
-void DemSystem::readState(const Hdf5File& f) {
-  const size_t n = f.read<uint64_t>("/particles/id").size();
-  parts_.forEachArray([&](auto& a, const char* name) {
-    using T = typename std::decay_t<decltype(a)>::value_type;
-    if (name == nullptr) {
-      a.resize(n);
-      return;
-    }
-    const std::string path = std::string("/particles/") + name;
-    if constexpr (std::is_same_v<T, Vec3>) a = state::unflatten(f.readExact<double>(path, 3 * n));
-    else a = f.readExact<T>(path, n);
-  });
-  nl_.readState(f);
-  if (nl_.valid() && nl_.partitionThreads() != static_cast<size_t>(threads_))
-    throw SetupError(strformat("state was written with %zu threads, this service runs %d; the partition of the pair "
-                               "list (and so the last bits of the sums) would differ",
-                               nl_.partitionThreads(), threads_));
-  const auto r = f.readExact<uint64_t>("/rng", 4);
-  const auto c = f.readExact<uint64_t>("/counters", 6);
-  insertion_.restore(c[1], c[3], {r[0], r[1], r[2], r[3]});
-  step_ = c[0];
-  penetrated_ = c[2];
-  nextId_ = c[4];
-  forcesValid_ = c[5] != 0;
 }
 
 }  // namespace cfddem::dem

@@ -1,0 +1,100 @@
+// DemSystem: read-outs of the particle state, none of which changes it: the state check,
+// the contact network, the deposited flags (Deposited.hpp), diagnostics, elastic energy.
+#include <algorithm>
+#include <cmath>
+
+#include "DemSystem.hpp"
+#include "Deposited.hpp"
+#include "cfddem/common/Strings.hpp"
+
+namespace cfddem::dem {
+
+// ------------------------------------------------------------------ checks and diagnostics
+
+void DemSystem::checkState() const {
+  for (size_t i = 0; i < parts_.x.size(); ++i) {
+    const auto id = static_cast<unsigned long long>(parts_.id[i]);
+    if (!isFinite(parts_.x[i]) || !isFinite(parts_.v[i]) || !isFinite(parts_.w[i]))
+      throw PhysicsError(strformat("particle %llu has a non-finite state: x = (%g, %g, %g), v = (%g, %g, %g)", id,
+                                   parts_.x[i].x, parts_.x[i].y, parts_.x[i].z, parts_.v[i].x, parts_.v[i].y, parts_.v[i].z));
+    for (int a = 0; a < 3; ++a) {
+      if (box_.periodic[a]) continue;
+      if (parts_.x[i][a] < box_.lo[a] - radius_ || parts_.x[i][a] > box_.hi[a] + radius_)
+        throw PhysicsError(strformat("particle %llu is outside the domain: %c = %s m (domain %s .. %s)", id, "xyz"[a],
+                                     formatDouble(parts_.x[i][a]).c_str(), formatDouble(box_.lo[a]).c_str(),
+                                     formatDouble(box_.hi[a]).c_str()));
+    }
+  }
+}
+
+std::vector<ContactRecord> DemSystem::contacts() const {
+  std::vector<ContactRecord> out;
+  for (size_t i = 0; i < nl_.particles() && i < parts_.x.size(); ++i) {
+    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
+      const auto& h = nl_.history(k);
+      if (h.alive == 0.0) continue;
+      const uint32_t j = nl_.partner(k);
+      const double dist = norm(box_.minimumImage(parts_.x[j] - parts_.x[i]));
+      out.push_back({parts_.id[i], parts_.id[j], -1, 2.0 * radius_ - dist, h.radius()});
+    }
+    for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k) {
+      const auto& h = nl_.staticHistory(k);
+      if (h.alive == 0.0) continue;
+      const auto& sp = statics_[nl_.staticPartner(k)];
+      const double dist = sp.plane ? std::fabs(parts_.x[i].z - sp.z0) : norm(box_.minimumImage(sp.centre - parts_.x[i]));
+      out.push_back({parts_.id[i], 0, static_cast<int32_t>(nl_.staticPartner(k)), radius_ + (sp.plane ? 0.0 : sp.radius) - dist,
+                     h.radius()});
+    }
+  }
+  return out;
+}
+
+std::vector<char> DemSystem::depositedFlags() const {
+  // The alive contacts as a graph: particle pairs, and the particles on a grain (planes
+  // do not count, the definition of Deposited.hpp).
+  const size_t n = parts_.x.size();
+  if (nl_.particles() != n) return std::vector<char>(n, 0);
+  std::vector<std::pair<uint32_t, uint32_t>> pp;
+  std::vector<uint32_t> onGrain;
+  for (size_t i = 0; i < n; ++i) {
+    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
+      if (nl_.history(k).alive != 0.0) pp.emplace_back(static_cast<uint32_t>(i), nl_.partner(k));
+    for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k)
+      if (nl_.staticHistory(k).alive != 0.0 && !statics_[nl_.staticPartner(k)].plane) onGrain.push_back(static_cast<uint32_t>(i));
+  }
+  return dem::depositedFlags(n, pp, onGrain);
+}
+
+DemDiagnostics DemSystem::diagnostics() const {
+  DemDiagnostics d;
+  d.generated = insertion_.generated();
+  d.inDomain = parts_.x.size();
+  d.penetrated = penetrated_;
+  d.insertionDeferred = insertion_.deferred();
+  d.neighborBuilds = nl_.builds();
+  for (const auto& c : contacts()) {
+    if (c.partner < 0) ++d.contactsPP;
+    else if (statics_[static_cast<size_t>(c.partner)].plane) ++d.contactsPW;
+    else ++d.contactsPG;
+    d.maxOverlapRatio = std::max(d.maxOverlapRatio, c.overlap / (2.0 * radius_));
+  }
+  for (size_t i = 0; i < parts_.x.size(); ++i) {
+    d.kineticEnergy += 0.5 * mass_ * norm2(parts_.v[i]);
+    d.rotationalEnergy += 0.5 * inertia_ * norm2(parts_.w[i]);
+  }
+  for (char c : depositedFlags()) d.deposited += c ? 1 : 0;
+  return d;
+}
+
+double DemSystem::elasticEnergy() const {
+  if (law_.normal != NormalKind::Hertz) return 0.0;
+  // Hertz potential 8/15 E* sqrt(R*) delta^(5/2) per contact.
+  double e = 0;
+  for (const auto& c : contacts()) {
+    const PairParams& p = c.partner < 0 ? pp_ : ps_[static_cast<size_t>(c.partner)];
+    if (c.overlap > 0) e += 8.0 / 15.0 * p.Es * std::sqrt(p.Rs) * std::pow(c.overlap, 2.5);
+  }
+  return e;
+}
+
+}  // namespace cfddem::dem

@@ -1,0 +1,58 @@
+// DemSystem: the state file (particles through the ParticleStore visitor, the neighbour
+// list's own state, the insertion stream, the counters), restored into a system built from
+// the same setup.
+#include <string>
+#include <type_traits>
+
+#include "DemSystem.hpp"
+#include "StateArrays.hpp"
+#include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/Strings.hpp"
+
+namespace cfddem::dem {
+
+// ------------------------------------------------------------------ state
+
+void DemSystem::writeState(Hdf5File& f) const {
+  const size_t n = parts_.size();
+  parts_.forEachArray([&](const auto& a, const char* name) {
+    if (name == nullptr) return;
+    const std::string path = std::string("/particles/") + name;
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    if constexpr (std::is_same_v<T, Vec3>) f.write<double>(path, state::flatten(a), {n, 3});
+    else f.write<T>(path, a);
+  });
+  nl_.writeState(f);
+  const auto s = insertion_.rngState();
+  f.write<uint64_t>("/rng", {s[0], s[1], s[2], s[3]});
+  f.write<uint64_t>("/counters", {step_, insertion_.generated(), penetrated_, insertion_.deferred(), nextId_,
+                                  forcesValid_ ? 1ull : 0ull});
+}
+
+void DemSystem::readState(const Hdf5File& f) {
+  const size_t n = f.read<uint64_t>("/particles/id").size();
+  parts_.forEachArray([&](auto& a, const char* name) {
+    using T = typename std::decay_t<decltype(a)>::value_type;
+    if (name == nullptr) {
+      a.resize(n);
+      return;
+    }
+    const std::string path = std::string("/particles/") + name;
+    if constexpr (std::is_same_v<T, Vec3>) a = state::unflatten(f.readExact<double>(path, 3 * n));
+    else a = f.readExact<T>(path, n);
+  });
+  nl_.readState(f);
+  if (nl_.valid() && nl_.partitionThreads() != static_cast<size_t>(threads_))
+    throw SetupError(strformat("state was written with %zu threads, this service runs %d; the partition of the pair "
+                               "list (and so the last bits of the sums) would differ",
+                               nl_.partitionThreads(), threads_));
+  const auto r = f.readExact<uint64_t>("/rng", 4);
+  const auto c = f.readExact<uint64_t>("/counters", 6);
+  insertion_.restore(c[1], c[3], {r[0], r[1], r[2], r[3]});
+  step_ = c[0];
+  penetrated_ = c[2];
+  nextId_ = c[4];
+  forcesValid_ = c[5] != 0;
+}
+
+}  // namespace cfddem::dem
