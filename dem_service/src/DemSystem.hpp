@@ -3,6 +3,12 @@
 // sub-models, fixed grains and planes, insertion and removal, velocity-Verlet integration
 // with the fluid drag integrated exactly (or implicitly) over each half-step, OpenMP over
 // particles and pairs with a deterministic reduction for a given thread count.
+//
+// Its parts: the per-particle arrays (ParticleStore), the contact law (ContactLaw over the
+// registry of dem_models), the neighbour lists (NeighborList), insertion (Insertion). The
+// class itself is spread over files by job: DemSystem.cpp (setup, particles, time
+// stepping with the force loop), DemSystemFluid.cpp (the window's fluid data),
+// DemSystemAnalysis.cpp (read-outs), DemSystemState.cpp (state file).
 #include <cstdint>
 #include <string>
 #include <vector>
