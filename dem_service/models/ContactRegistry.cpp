@@ -14,7 +14,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Each parameter once; the rows that take it point here, so its default, range and unit
 // cannot differ between models.
-const ParamSpec kRestitution{"restitution", ParamScope::Interaction, true, 0.0, 0.0, 1.0, true, false, "-",
+const ParamSpec kRestitution{"restitution", ParamScope::Interaction, true, 1.0, 0.0, 1.0, true, false, "-",
                              "coefficient of restitution e, gives beta = ln e / sqrt(ln^2 e + pi^2) (physics.md 1)"};
 const ParamSpec kSlidingFriction{"sliding_friction", ParamScope::Interaction, true, 0.0, 0.0, kInf, false, false, "-",
                                  "sliding friction coefficient mu_s (physics.md 1)"};

@@ -31,12 +31,14 @@ int historyCapacity(const std::string& slot);
 /// dem.particle_wall) or once for the contact law (dem.contact).
 enum class ParamScope { Interaction, Contact };
 
-/// A parameter a sub-model takes. `required`: no default, the case must give it.
+/// A parameter a sub-model takes. `required`: no default, a case that chooses a model
+/// taking it must give it.
 struct ParamSpec {
   const char* key;
   ParamScope scope;
   bool required;
-  double defaultValue;  // when not required
+  double defaultValue;  // the default; for a required parameter, the (neutral) value the
+                        // factory writes when no chosen model takes it
   double lo, hi;        // the accepted range
   bool loOpen, hiOpen;
   const char* unit;

@@ -155,3 +155,19 @@ TEST(Config, ShippedConfigsAreValid) {
     EXPECT_NO_THROW(loadRunConfig(test::sourceDir() + "/configs/" + f)) << f;
   }
 }
+
+TEST(Config, ContactParametersComeFromTheRegistry) {
+  // epsd takes rolling_damping (default 0.3 in dem_service/models/ContactRegistry.cpp);
+  // the case does not give it, so the factory writes the registry's default.
+  test::TempDir dir("config-epsd");
+  const std::string file = dir / "case.yaml";
+  test::writeCase(baseCase(), {{"dem.contact", "{rolling: epsd}"}}, file);
+  const RunConfig rc = loadRunConfig(file);
+  EXPECT_EQ(rc.demConfigure.dem().contact().rolling(), "epsd");
+  EXPECT_DOUBLE_EQ(rc.demConfigure.dem().particle_particle().rolling_damping(), 0.3);
+  EXPECT_DOUBLE_EQ(rc.demConfigure.dem().contact().rolling_rest_threshold(), 0.0) << "not taken by epsd";
+  // Without damping, restitution is not taken: given in the case, it is refused.
+  const std::string msg = errorFor({{"dem.contact", "{damping: none}"}}, "no-damping");
+  EXPECT_NE(msg.find("dem.particle_particle.restitution: is not taken by the contact law"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("damping=hertz_mindlin take it"), std::string::npos) << msg;
+}

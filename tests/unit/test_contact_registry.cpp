@@ -22,7 +22,7 @@ TEST(ContactRegistry, EveryRowIsResolvableAndConsistent) {
     if (!needs.empty()) EXPECT_FALSE(subModelKeys(needs).empty()) << m.key << " needs an unknown slot";
     for (const ParamSpec* p : m.parameters) {
       EXPECT_TRUE(m.takes(p->key));
-      if (!p->required) EXPECT_TRUE(p->contains(p->defaultValue)) << p->key << ": default outside its range";
+      EXPECT_TRUE(p->contains(p->defaultValue)) << p->key << ": default outside its range";
     }
   }
   // Every slot has a real 'none', first, that takes nothing and needs nothing.
