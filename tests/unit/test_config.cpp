@@ -64,7 +64,11 @@ const std::vector<BadCase>& badCases() {
       {"zero_viscosity", {{"fluid.viscosity", "0"}}, {"fluid.viscosity: 0 is out of range; expected a number > 0"}},
       {"one_cell", {{"fluid.grid.nx", "1"}}, {"fluid.grid.nx: 1 is out of range"}},
       {"unknown_rolling_model", {{"dem.contact", "{rolling: cdtt}"}},
-       {"dem.contact.rolling: unknown 'cdtt'; expected cdt|cdt_relative|epsd|epsd2|none"}},
+       {"dem.contact.rolling: unknown 'cdtt'; expected none|cdt|cdt_relative|epsd|epsd2"}},
+      {"parameter_not_taken", {{"dem.particle_particle.rolling_damping", "0.5"}},
+       {"dem.particle_particle.rolling_damping: is not taken by the contact law normal=jkr", "rolling=epsd take it"}},
+      {"rolling_needs_tangential", {{"dem.contact", "{rolling: epsd2, tangential: none}"}},
+       {"dem.contact.rolling: 'epsd2' needs a tangential model, but contact.tangential is 'none'"}},
       {"zero_restitution", {{"dem.particle_particle.restitution", "0"}},
        {"dem.particle_particle.restitution: 0 is out of range", "(0, 1]"}},
       {"insertion_ends_early", {{"dem.insertion.start_time", "5.0e-6"}}, {"dem.insertion.end_time: ends before start_time"}},
@@ -91,10 +95,10 @@ TEST_P(BadConfig, IsRefusedNamingTheKey) {
   EXPECT_NE(msg.find("case.yaml:"), std::string::npos) << "message does not name the file:\n" << msg;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCases, BadConfig, ::testing::Range<size_t>(0, 31),
+INSTANTIATE_TEST_SUITE_P(AllCases, BadConfig, ::testing::Range<size_t>(0, 33),
                          [](const ::testing::TestParamInfo<size_t>& i) { return std::string(badCases()[i.param].name); });
 
-TEST(Config, CaseCountCoversTheList) { EXPECT_EQ(badCases().size(), 31u); }
+TEST(Config, CaseCountCoversTheList) { EXPECT_EQ(badCases().size(), 33u); }
 
 TEST(Config, AllProblemsAreReportedAtOnce) {
   const std::string msg = errorFor({{"coupling.scheme", "x"}, {"fluid.viscosity", "-1"}, {"checkpoint.keep", "0"}}, "multi");
@@ -150,4 +154,20 @@ TEST(Config, ShippedConfigsAreValid) {
   for (const char* f : {"mock_quick.yaml"}) {
     EXPECT_NO_THROW(loadRunConfig(test::sourceDir() + "/configs/" + f)) << f;
   }
+}
+
+TEST(Config, ContactParametersComeFromTheRegistry) {
+  // epsd takes rolling_damping (default 0.3 in dem_service/models/ContactRegistry.cpp);
+  // the case does not give it, so the factory writes the registry's default.
+  test::TempDir dir("config-epsd");
+  const std::string file = dir / "case.yaml";
+  test::writeCase(baseCase(), {{"dem.contact", "{rolling: epsd}"}}, file);
+  const RunConfig rc = loadRunConfig(file);
+  EXPECT_EQ(rc.demConfigure.dem().contact().rolling(), "epsd");
+  EXPECT_DOUBLE_EQ(rc.demConfigure.dem().particle_particle().rolling_damping(), 0.3);
+  EXPECT_DOUBLE_EQ(rc.demConfigure.dem().contact().rolling_rest_threshold(), 0.0) << "not taken by epsd";
+  // Without damping, restitution is not taken: given in the case, it is refused.
+  const std::string msg = errorFor({{"dem.contact", "{damping: none}"}}, "no-damping");
+  EXPECT_NE(msg.find("dem.particle_particle.restitution: is not taken by the contact law"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("damping=hertz_mindlin take it"), std::string::npos) << msg;
 }
