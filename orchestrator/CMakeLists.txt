@@ -3,9 +3,10 @@
 # tests that only need a case read link this alone.
 add_library(cfddem_config
   config/ConfigNode.cpp
-  config/RunConfig.cpp)
+  config/RunConfig.cpp
+  config/FluidSetupFactory.cpp)
 target_include_directories(cfddem_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config)
-target_link_libraries(cfddem_config PUBLIC protocol cfddem_common yaml-cpp PRIVATE cfddem_warnings)
+target_link_libraries(cfddem_config PUBLIC protocol cfddem_common yaml-cpp PRIVATE fluid_models cfddem_warnings)
 
 add_library(orchestrator_core
   src/ChildProcess.cpp

@@ -36,13 +36,15 @@ target_link_libraries(test_checkpoint_store PRIVATE orchestrator_core)
 cfddem_test(test_deposit_analysis unit 60 unit/test_deposit_analysis.cpp)
 target_link_libraries(test_deposit_analysis PRIVATE orchestrator_core)
 
+cfddem_test(test_drag_laws unit 60 unit/test_drag_laws.cpp)
+target_link_libraries(test_drag_laws PRIVATE fluid_models)
 cfddem_test(test_dem_kernels unit 60 unit/test_dem_kernels.cpp)
 target_link_libraries(test_dem_kernels PRIVATE dem_core)
 cfddem_test(test_dem_physics physics 300 physics/test_dem_physics.cpp)
 target_link_libraries(test_dem_physics PRIVATE dem_core cfddem_config)
 
 cfddem_test(test_fluid_physics physics 600 physics/test_fluid_physics.cpp)
-target_link_libraries(test_fluid_physics PRIVATE fluid_core)
+target_link_libraries(test_fluid_physics PRIVATE fluid_core cfddem_config)
 
 cfddem_test(test_fluid_service integration 300 integration/test_fluid_service.cpp)
 target_link_libraries(test_fluid_service PRIVATE fluid_core orchestrator_core nlohmann_json::nlohmann_json)

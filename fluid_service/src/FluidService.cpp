@@ -35,7 +35,64 @@ bool finite(const google::protobuf::RepeatedField<double>& v) {
     if (!std::isfinite(x)) return false;
   return true;
 }
+
+Stretch toStretch(pb::StretchKind k, const char* axis) {
+  switch (k) {
+    case pb::STRETCH_KIND_UNIFORM: return Stretch::Uniform;
+    case pb::STRETCH_KIND_GEOMETRIC: return Stretch::Geometric;
+    case pb::STRETCH_KIND_CENTRE: return Stretch::Centre;
+    default: break;
+  }
+  throw std::invalid_argument(strformat("fluid.%s.stretch_kind: unspecified", axis));
+}
 }  // namespace
+
+void readFluidParams(const pb::FluidSetup& f, FluidParams& prm) {
+  // Every value as sent (the config factory sets them all and checks their ranges); only
+  // what would crash or hang the solver is refused here.
+  require(f.density() > 0, "fluid.density: expected > 0");
+  require(f.viscosity() > 0, "fluid.viscosity: expected > 0");
+  prm.rho = f.density();
+  prm.mu = f.viscosity();
+  prm.inletVelocity = f.inlet_velocity();
+  prm.outletPressure = f.outlet_pressure();
+  prm.initialVelocity = f.initial_velocity();
+  prm.gravity = {f.gravity().x(), f.gravity().y(), f.gravity().z()};
+  prm.meanPressureGradient = {f.mean_pressure_gradient().x(), f.mean_pressure_gradient().y(),
+                              f.mean_pressure_gradient().z()};
+  require(f.algorithm() == "piso", "fluid.solver.algorithm: '" + f.algorithm() + "', expected piso");
+  prm.correctors = static_cast<int>(f.correctors());
+  prm.outerIterations = static_cast<int>(f.outer_iterations());
+  prm.pressureTolerance = f.pressure_tolerance();
+  prm.pressureRelTolerance = f.pressure_rel_tolerance();
+  prm.momentumTolerance = f.momentum_tolerance();
+  prm.maxIterations = static_cast<int>(f.max_linear_iterations());
+  prm.momentumFallbackIterations = static_cast<int>(f.momentum_fallback_iterations());
+  const auto& k = f.kernel();
+  require(k.bandwidth() > 0, "fluid.kernel.bandwidth: expected > 0");
+  require(k.void_floor() > 0 && k.void_floor() < 1, "fluid.kernel.void_floor: expected in (0, 1)");
+  prm.kernelSigma = k.bandwidth();
+  prm.kernelCutoff = k.cutoff_sigmas();
+  prm.voidFloor = k.void_floor();
+  // The law and its parameters by name, in the registry row's order (which fixes Params::k).
+  const drag::LawSpec& law = drag::lawByKey(f.drag().law());
+  prm.dragLaw = law.key;
+  const auto& given = f.drag().parameters();
+  bool sameNames = static_cast<size_t>(given.size()) == law.parameters.size();
+  for (size_t i = 0; sameNames && i < law.parameters.size(); ++i)
+    sameNames = given[static_cast<int>(i)].name() == law.parameters[i].name;
+  if (!sameNames) {
+    std::vector<std::string> names;
+    for (const auto& g : given) names.push_back(g.name());
+    throw std::invalid_argument(strformat("fluid.drag.parameters: got [%s] for law %s; expected [%s] in this order",
+                                          join(names, ", ").c_str(), law.key.c_str(),
+                                          drag::parameterNames(law).c_str()));
+  }
+  prm.drag.rho = prm.rho;
+  prm.drag.mu = prm.mu;
+  prm.drag.d = f.particle_diameter();
+  for (int i = 0; i < given.size(); ++i) prm.drag.k[static_cast<size_t>(i)] = given[i].value();
+}
 
 void buildFromSetup(const pb::Configure& c, Grid& grid, std::vector<Sphere>& grains, FluidParams& prm) {
   require(c.has_fluid(), "configure without a fluid setup");
@@ -49,49 +106,15 @@ void buildFromSetup(const pb::Configure& c, Grid& grid, std::vector<Sphere>& gra
   for (int a = 0; a < 3; ++a) {
     const char* name = a == 0 ? "grid_x" : (a == 1 ? "grid_y" : "grid_z");
     require(hi[a] > lo[a], strformat("fluid.domain: hi must exceed lo along %c", "xyz"[a]));
-    require(axes[a]->cells() >= 1 && axes[a]->cells() <= 4096, strformat("fluid.%s.cells: expected 1..4096", name));
+    require(axes[a]->cells() >= 1, strformat("fluid.%s.cells: expected >= 1", name));
     const bool pl = grid.face[2 * a] == Face::Periodic, ph = grid.face[2 * a + 1] == Face::Periodic;
     require(pl == ph, strformat("fluid.domain.fluid_boundary: periodic on one %c face only", "xyz"[a]));
-    const double ratio = axes[a]->stretch() > 0 ? axes[a]->stretch() : 1.0;
-    const std::string kind = axes[a]->stretch_kind().empty() ? "centre" : axes[a]->stretch_kind();
-    require(kind == "centre" || kind == "geometric" || kind == "uniform",
-            strformat("fluid.%s.stretch_kind: '%s', expected centre|geometric", name, kind.c_str()));
-    grid.ax[a] = makeAxis(lo[a], hi[a], static_cast<int>(axes[a]->cells()), kind == "uniform" ? 1.0 : ratio,
-                          kind == "uniform" ? "centre" : kind, pl);
+    grid.ax[a] = makeAxis(lo[a], hi[a], static_cast<int>(axes[a]->cells()), axes[a]->stretch(),
+                          toStretch(axes[a]->stretch_kind(), name), pl);
   }
-  require(f.density() > 0, "fluid.density: expected > 0");
-  require(f.viscosity() > 0, "fluid.viscosity: expected > 0");
   require(c.dt_fluid() > 0, "dt_fluid: expected > 0");
-  prm.rho = f.density();
-  prm.mu = f.viscosity();
-  prm.inletVelocity = f.inlet_velocity();
-  prm.outletPressure = f.outlet_pressure();
-  prm.initialVelocity = f.initial_velocity();
-  prm.gravity = {f.gravity().x(), f.gravity().y(), f.gravity().z()};
-  prm.meanPressureGradient = {f.mean_pressure_gradient().x(), f.mean_pressure_gradient().y(),
-                              f.mean_pressure_gradient().z()};
-  require(f.algorithm().empty() || f.algorithm() == "piso", "fluid.solver.algorithm: '" + f.algorithm() + "', expected piso");
-  prm.correctors = f.correctors() ? static_cast<int>(f.correctors()) : 2;
-  prm.outerIterations = f.outer_iterations() ? static_cast<int>(f.outer_iterations()) : 1;
-  prm.pressureTolerance = f.pressure_tolerance() > 0 ? f.pressure_tolerance() : 1e-6;
-  prm.pressureRelTolerance = f.pressure_rel_tolerance();
-  prm.momentumTolerance = f.momentum_tolerance() > 0 ? f.momentum_tolerance() : 1e-5;
-  prm.maxIterations = f.max_linear_iterations() ? static_cast<int>(f.max_linear_iterations()) : 200;
-  const auto& k = f.kernel();
-  require(k.bandwidth() > 0, "fluid.kernel.bandwidth: expected > 0");
-  require(k.void_floor() > 0 && k.void_floor() < 1, "fluid.kernel.void_floor: expected in (0, 1)");
-  prm.kernelSigma = k.bandwidth();
-  prm.kernelCutoff = k.cutoff_sigmas() > 0 ? k.cutoff_sigmas() : 3.0;
-  prm.voidFloor = k.void_floor();
-  prm.dragLaw = f.drag().law().empty() ? "gidaspow" : f.drag().law();
-  drag::byName(prm.dragLaw);  // throws on an unknown law
-  prm.drag.rho = prm.rho;
-  prm.drag.mu = prm.mu;
-  prm.drag.d = f.particle_diameter();
-  prm.drag.schillerCoefficient = f.drag().schiller_coefficient();
-  prm.drag.schillerExponent = f.drag().schiller_exponent() > 0 ? f.drag().schiller_exponent() : 0.687;
-  prm.drag.gidaspowSwitch = f.drag().gidaspow_switch() > 0 ? f.drag().gidaspow_switch() : 0.8;
-  require(f.void_fraction_time().empty() || f.void_fraction_time() == "euler",
+  readFluidParams(f, prm);
+  require(f.void_fraction_time() == "euler",
           "fluid.solver.void_fraction_time: '" + f.void_fraction_time() + "', expected euler");
   const auto& ob = f.obstacles();
   require(ob.centre_size() == 3 * ob.radius_size(), "fluid.obstacles: centre must hold 3 numbers per radius");

@@ -11,6 +11,9 @@ namespace pb = protocol::pb;
 /// Builds the solver's grid, grains and parameters from a FluidSetup; throws
 /// std::invalid_argument naming the field on bad input.
 void buildFromSetup(const pb::Configure& c, Grid& grid, std::vector<Sphere>& grains, FluidParams& params);
+/// The solver parameters alone (physics, solver, kernel, drag) from a FluidSetup; throws
+/// std::invalid_argument naming the field on bad input.
+void readFluidParams(const pb::FluidSetup& f, FluidParams& params);
 
 class FluidService final : public protocol::ServiceHandler {
  public:

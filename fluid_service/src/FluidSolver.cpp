@@ -49,7 +49,7 @@ void FluidSolver::setup(const Grid& grid, const std::vector<Sphere>& grains, con
   grid_ = grid;
   grains_ = grains;
   prm_ = params;
-  law_ = drag::byName(prm_.dragLaw);
+  law_ = drag::lawByKey(prm_.dragLaw).function;
   const size_t nc = grid_.cells();
   p_.assign(nc, 0.0);
   eps_.assign(nc, 1.0);
@@ -493,7 +493,7 @@ StepStats FluidSolver::step(double dt) {
     for (int d = 0; d < 3; ++d) {
       addPressureToB(d);
       const LinearStats ms =
-          comp_[d].m.solve(comp_[d].u, prm_.momentumTolerance, 0.0, std::max(prm_.maxIterations, 1000));
+          comp_[d].m.solve(comp_[d].u, prm_.momentumTolerance, 0.0, std::max(prm_.maxIterations, prm_.momentumFallbackIterations));
       st.momentumIterations += ms.iterations;
     }
     st.tMomentum += seconds() - t0;

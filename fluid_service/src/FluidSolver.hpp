@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "DragLaws.hpp"
+#include "DragRegistry.hpp"
 #include "Grid.hpp"
 #include "Kernel.hpp"
 #include "PressureSolver.hpp"
@@ -40,6 +40,8 @@ struct Sphere {
   double r = 0;
 };
 
+// Every value comes from the Configure message (FluidService.cpp); the defaults live in the
+// orchestrator's config factory (orchestrator/config/FluidSetupFactory.cpp), none here.
 struct FluidParams {
   double rho = 0, mu = 0;
   double inletVelocity = 0;       // uniform w at the inlet face (m/s)
@@ -47,12 +49,13 @@ struct FluidParams {
   double initialVelocity = 0;     // initial uniform w
   std::array<double, 3> gravity{};
   std::array<double, 3> meanPressureGradient{};  // imposed dP/dx for periodic axes (Pa/m)
-  int correctors = 2, outerIterations = 1;
-  double pressureTolerance = 1e-6, pressureRelTolerance = 0.05, momentumTolerance = 1e-5;
-  int maxIterations = 200;
-  double kernelSigma = 1e-6, kernelCutoff = 3, voidFloor = 0.2;
-  std::string dragLaw = "gidaspow";
-  drag::Params drag;
+  int correctors = 0, outerIterations = 0;
+  double pressureTolerance = 0, pressureRelTolerance = 0, momentumTolerance = 0;
+  int maxIterations = 0;                // linear solver iteration limit
+  int momentumFallbackIterations = 0;   // momentum solves run up to max(maxIterations, this)
+  double kernelSigma = 0, kernelCutoff = 0, voidFloor = 0;
+  std::string dragLaw;                  // a key of the drag registry (drag/DragRegistry.hpp)
+  drag::Params drag;                    // rho, mu, d and the law's parameters in registry order
   double minCutFraction = 1e-3;   // smallest Shortley-Weller wall distance, in arm lengths
 };
 

@@ -12,24 +12,22 @@ double Axis::centreDistance(int i) const {
   return i == 0 ? 0.5 * width[0] : 0.5 * width[m - 1];
 }
 
-Axis makeAxis(double lo, double hi, int cells, double ratio, const std::string& kind, bool periodic) {
+Axis makeAxis(double lo, double hi, int cells, double ratio, Stretch kind, bool periodic) {
   if (cells < 1 || !(hi > lo)) throw std::invalid_argument("grid axis: need cells >= 1 and hi > lo");
   Axis a;
   a.periodic = periodic;
   std::vector<double> w(static_cast<size_t>(cells), 1.0);
-  if (ratio > 1.0 && cells > 1) {
-    if (kind == "geometric") {
+  if (ratio > 1.0 && cells > 1 && kind != Stretch::Uniform) {
+    if (kind == Stretch::Geometric) {
       const double g = std::pow(ratio, 1.0 / (cells - 1));
       for (int i = 1; i < cells; ++i) w[i] = w[i - 1] * g;
-    } else if (kind == "centre") {
+    } else {
       const int half = cells / 2;
       const double g = half > 0 ? std::pow(ratio, 1.0 / std::max(1, half)) : 1.0;
       for (int i = 0; i < cells; ++i) {
         const double d = std::fabs(i + 0.5 - 0.5 * cells);  // distance from the middle, in cells
         w[i] = std::pow(g, d);
       }
-    } else {
-      throw std::invalid_argument("grid axis: unknown stretch kind '" + kind + "'");
     }
   }
   double sum = 0;

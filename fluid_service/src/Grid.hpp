@@ -22,10 +22,13 @@ struct Axis {
   double centreDistance(int i) const;
 };
 
-/// Node positions for `cells` cells over [lo, hi]: uniform when ratio == 1; "geometric":
-/// sizes grow by a constant factor from lo to hi with largest/smallest = ratio; "centre":
-/// smallest at the middle, growing geometrically towards both ends.
-Axis makeAxis(double lo, double hi, int cells, double ratio, const std::string& kind, bool periodic);
+/// How cell sizes vary along an axis (the proto's StretchKind).
+enum class Stretch { Uniform, Geometric, Centre };
+
+/// Node positions for `cells` cells over [lo, hi]: uniform when ratio == 1 or kind is
+/// Uniform; Geometric: sizes grow by a constant factor from lo to hi with largest/smallest =
+/// ratio; Centre: smallest at the middle, growing geometrically towards both ends.
+Axis makeAxis(double lo, double hi, int cells, double ratio, Stretch kind, bool periodic);
 
 struct Grid {
   Axis ax[3];

@@ -90,6 +90,13 @@ void ConfigNode::problem(const std::string& key, const std::string& message) con
 
 bool ConfigNode::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
 
+std::vector<std::string> ConfigNode::keys() const {
+  std::vector<std::string> out;
+  if (!node_.IsMap()) return out;
+  for (const auto& kv : node_) out.push_back(kv.first.IsScalar() ? kv.first.Scalar() : std::string());
+  return out;
+}
+
 YAML::Node ConfigNode::lookup(const std::string& key, bool required) {
   used_.insert(key);
   if (!node_.IsMap()) {

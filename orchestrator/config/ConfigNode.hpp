@@ -56,6 +56,8 @@ class ConfigNode {
 
   const std::string& path() const { return path_; }
   bool has(const std::string& key) const;
+  /// The keys of this mapping as written (empty when it is not a mapping).
+  std::vector<std::string> keys() const;
   /// Accepts `key` as known without reading it (free-form sub-trees, e.g. sweep overrides).
   void markUsed(const std::string& key) { used_.insert(key); }
 

@@ -4,13 +4,13 @@
 #include <filesystem>
 
 #include "ConfigNode.hpp"
+#include "FluidSetupFactory.hpp"
 #include "cfddem/common/Sha256.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::orch {
 namespace {
 
-constexpr int64_t kMaxCells = 4096;
 constexpr int64_t kMaxThreads = 256;
 constexpr int64_t kMaxInt = int64_t{1} << 53;
 
@@ -118,13 +118,6 @@ void fillObstacles(pb::Obstacles& o, const Geometry& g, const std::string& mater
     for (int a = 0; a < 3; ++a) o.add_centre(g.centres[i][a]);
     o.add_radius(g.radii[i]);
   }
-}
-
-void readAxis(ConfigNode& grid, const char* cellsKey, const char* stretchKey, const std::string& kind,
-              pb::GridAxis& axis) {
-  axis.set_cells(static_cast<uint32_t>(grid.integer(cellsKey, 2, kMaxCells)));
-  axis.set_stretch(grid.number(stretchKey, 1.0, Range::closed(1.0, 100.0)));
-  axis.set_stretch_kind(axis.stretch() == 1.0 ? "uniform" : kind);
 }
 
 std::string hashInputs(const RunConfig& rc) {
@@ -323,41 +316,10 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
       checkGrains(grains, geo, dem.particle_diameter());
     }
 
-    // ---- fluid section
+    // ---- fluid section (FluidSetupFactory.cpp)
     {
       ConfigNode f = root.child("fluid");
-      fl.set_density(f.number("density", Range::positive()));
-      fl.set_viscosity(f.number("viscosity", Range::positive()));
-      fl.set_inlet_velocity(f.number("inlet_velocity", Range{}));
-      fl.set_outlet_pressure(f.number("outlet_pressure", 0.0, Range{}));
-      fl.set_initial_velocity(f.number("initial_velocity", fl.inlet_velocity(), Range{}));
-      *fl.mutable_mean_pressure_gradient() = toVec3(f.vec3("mean_pressure_gradient", {0, 0, 0}, Range{}));
-      ConfigNode grid = f.child("grid");
-      const std::string kind = grid.choice("stretch_kind", "centre", {"centre", "geometric"});
-      readAxis(grid, "nx", "stretch_x", kind, *fl.mutable_grid_x());
-      readAxis(grid, "ny", "stretch_y", kind, *fl.mutable_grid_y());
-      readAxis(grid, "nz", "stretch_z", kind, *fl.mutable_grid_z());
-      ConfigNode solver = f.childOrEmpty("solver");
-      fl.set_algorithm(solver.choice("algorithm", "piso", {"piso"}));
-      fl.set_correctors(static_cast<uint32_t>(solver.integer("correctors", 2, 1, 20)));
-      fl.set_outer_iterations(static_cast<uint32_t>(solver.integer("outer_iterations", 1, 1, 1000)));
-      fl.set_pressure_tolerance(solver.number("pressure_tolerance", 1e-6, Range::open(0.0, 1.0)));
-      fl.set_pressure_rel_tolerance(solver.number("pressure_rel_tolerance", 0.05, Range::closed(0.0, 0.99)));
-      fl.set_momentum_tolerance(solver.number("momentum_tolerance", 1e-5, Range::open(0.0, 1.0)));
-      fl.set_max_linear_iterations(static_cast<uint32_t>(solver.integer("max_iterations", 200, 1, 100000)));
-      fl.set_threads(static_cast<uint32_t>(solver.integer("threads", 1, 1, kMaxThreads)));
-      fl.set_void_fraction_time(solver.choice("void_fraction_time", "euler", {"euler"}));
-      ConfigNode kernel = f.childOrEmpty("kernel");
-      auto* k = fl.mutable_kernel();
-      k->set_bandwidth(kernel.number("bandwidth", dem.particle_diameter(), Range::positive()));
-      k->set_cutoff_sigmas(kernel.number("cutoff", 3.0, Range::closed(1.0, 10.0)));
-      k->set_void_floor(kernel.number("void_floor", 0.2, Range::open(0.0, 1.0)));
-      ConfigNode drag = f.childOrEmpty("drag");
-      auto* dr = fl.mutable_drag();
-      dr->set_law(drag.choice("law", "gidaspow", {"gidaspow", "schiller_naumann", "di_felice", "stokes"}));
-      dr->set_schiller_coefficient(drag.number("schiller_coefficient", 0.15, Range::nonNegative()));
-      dr->set_schiller_exponent(drag.number("schiller_exponent", 0.687, Range::positive()));
-      dr->set_gidaspow_switch(drag.number("gidaspow_switch", 0.8, Range::open(0.0, 1.0)));
+      readFluidSetup(f, dem.particle_diameter(), fl);
     }
 
     // ---- fill the shared parts

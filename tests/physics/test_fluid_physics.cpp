@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "FluidService.hpp"
+#include "FluidSetupFactory.hpp"
 #include "FluidSolver.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 
@@ -13,11 +15,30 @@ using namespace cfddem::fluid;
 
 namespace {
 
+/// The config factory's defaults (orchestrator/config/FluidSetupFactory.cpp) for every value
+/// a test does not set, with the given drag law and its registry defaults; the fluid
+/// service keeps none of its own.
+FluidParams factoryDefaults(const std::string& law = "gidaspow") {
+  auto ctx = std::make_shared<orch::ConfigContext>();
+  protocol::pb::FluidSetup fl;
+  {
+    orch::ConfigNode f(YAML::Load("{density: 1, viscosity: 1, inlet_velocity: 0, grid: {nx: 2, ny: 2, nz: 2}, "
+                                  "drag: {law: " + law + "}}"),
+                       "fluid", ctx);
+    orch::readFluidSetup(f, 1e-6, fl);
+  }
+  EXPECT_TRUE(ctx->problems.empty()) << ctx->problems.front();
+  fl.set_particle_diameter(1e-6);
+  FluidParams p;
+  readFluidParams(fl, p);
+  return p;
+}
+
 Grid makeGrid(const std::array<double, 3>& L, const std::array<int, 3>& n, const std::array<Face, 6>& faces,
               const std::array<double, 3>& stretch = {1, 1, 1}) {
   Grid g;
   for (int f = 0; f < 6; ++f) g.face[f] = faces[f];
-  for (int a = 0; a < 3; ++a) g.ax[a] = makeAxis(0.0, L[a], n[a], stretch[a], "centre", faces[2 * a] == Face::Periodic);
+  for (int a = 0; a < 3; ++a) g.ax[a] = makeAxis(0.0, L[a], n[a], stretch[a], Stretch::Centre, faces[2 * a] == Face::Periodic);
   return g;
 }
 
@@ -42,7 +63,7 @@ double poiseuilleError(int ny, double stretch) {
   Grid g = makeGrid({0.25, H, 0.25}, {2, ny, 2},
                     {Face::Periodic, Face::Periodic, Face::Wall, Face::Wall, Face::Periodic, Face::Periodic},
                     {1, stretch, 1});
-  FluidParams p;
+  FluidParams p = factoryDefaults();
   p.rho = 1.0;
   p.mu = mu;
   p.meanPressureGradient = {0, 0, -G};
@@ -91,7 +112,7 @@ double cubicArrayK(double solidFraction, int n) {
   const double a = std::cbrt(3.0 * solidFraction / (4.0 * M_PI)) * L;
   Grid g = makeGrid({L, L, L}, {n, n, n},
                     {Face::Periodic, Face::Periodic, Face::Periodic, Face::Periodic, Face::Periodic, Face::Periodic});
-  FluidParams p;
+  FluidParams p = factoryDefaults();
   p.rho = 1.0;  // U ~ 0.02: Re = rho U a / mu < 0.01, inertia changes K by < 1e-4
   p.mu = mu;
   p.meanPressureGradient = {0, 0, -G};
@@ -132,7 +153,7 @@ namespace {
 // Black liquor at the likelier viscosity (spec/case.md) with the given inlet speed, kernel
 // bandwidth and drag law, for 1-um particles.
 FluidParams liquor(double inlet, double sigma, const std::string& law) {
-  FluidParams p;
+  FluidParams p = factoryDefaults(law);
   p.rho = 1004;
   p.mu = 1.467e-3;
   p.inletVelocity = inlet;

@@ -1,0 +1,100 @@
+#include "FluidSetupFactory.hpp"
+
+#include "DragRegistry.hpp"
+#include "cfddem/common/Strings.hpp"
+
+namespace cfddem::orch {
+namespace pb = ::cfddem::v1;
+namespace {
+
+constexpr int64_t kMaxCells = 4096;
+constexpr int64_t kMaxThreads = 256;
+
+pb::Vec3 toVec3(const std::array<double, 3>& a) {
+  pb::Vec3 v;
+  v.set_x(a[0]);
+  v.set_y(a[1]);
+  v.set_z(a[2]);
+  return v;
+}
+
+/// The stretch kinds as spelled in a case, in the proto's StretchKind order.
+const std::vector<std::pair<std::string, pb::StretchKind>> kStretchKinds = {
+    {"uniform", pb::STRETCH_KIND_UNIFORM}, {"geometric", pb::STRETCH_KIND_GEOMETRIC}, {"centre", pb::STRETCH_KIND_CENTRE}};
+
+void readAxis(ConfigNode& grid, const char* cellsKey, const char* stretchKey, pb::StretchKind kind, pb::GridAxis& axis) {
+  axis.set_cells(static_cast<uint32_t>(grid.integer(cellsKey, 2, kMaxCells)));
+  axis.set_stretch(grid.number(stretchKey, 1.0, Range::closed(1.0, 100.0)));
+  if (kind == pb::STRETCH_KIND_UNIFORM && axis.stretch() != 1.0)
+    grid.problem(stretchKey, strformat("%s with stretch_kind uniform; expected 1 or stretch_kind geometric|centre",
+                                       formatDouble(axis.stretch()).c_str()));
+  axis.set_stretch_kind(axis.stretch() == 1.0 ? pb::STRETCH_KIND_UNIFORM : kind);
+}
+
+/// fluid.drag: the law by registry key, then each of its parameters (default from the
+/// registry row, range checked against it), sent by name in the row's order.
+void readDrag(ConfigNode& drag, pb::DragSetup& out) {
+  std::vector<std::string> keys;
+  for (const auto& law : fluid::drag::registry()) keys.push_back(law.key);
+  out.set_law(drag.choice("law", "gidaspow", keys));
+  const fluid::drag::LawSpec* law = fluid::drag::findLaw(out.law());
+  if (law == nullptr) return;  // reported by choice()
+  for (const auto& p : law->parameters) {
+    const Range r{p.range.lo, p.range.hi, p.range.loOpen, p.range.hiOpen};
+    auto* np = out.add_parameters();
+    np->set_name(p.name);
+    np->set_value(drag.number(p.name, p.defaultValue, r));
+  }
+  for (const auto& key : drag.keys()) {
+    if (key == "law") continue;
+    bool known = false;
+    for (const auto& p : law->parameters) known = known || p.name == key;
+    if (known) continue;
+    drag.problem(key, strformat("not a parameter of drag law %s; it takes %s", law->key.c_str(),
+                                fluid::drag::parameterNames(*law).c_str()));
+    drag.markUsed(key);  // reported here, not again as an unknown key
+  }
+}
+
+}  // namespace
+
+void readFluidSetup(ConfigNode& f, double particleDiameter, pb::FluidSetup& fl) {
+  fl.set_density(f.number("density", Range::positive()));
+  fl.set_viscosity(f.number("viscosity", Range::positive()));
+  fl.set_inlet_velocity(f.number("inlet_velocity", Range{}));
+  fl.set_outlet_pressure(f.number("outlet_pressure", 0.0, Range{}));
+  fl.set_initial_velocity(f.number("initial_velocity", fl.inlet_velocity(), Range{}));
+  *fl.mutable_mean_pressure_gradient() = toVec3(f.vec3("mean_pressure_gradient", {0, 0, 0}, Range{}));
+  ConfigNode grid = f.child("grid");
+  std::vector<std::string> kindNames;
+  for (const auto& k : kStretchKinds) kindNames.push_back(k.first);
+  const std::string kindName = grid.choice("stretch_kind", "centre", kindNames);
+  pb::StretchKind kind = pb::STRETCH_KIND_CENTRE;
+  for (const auto& k : kStretchKinds)
+    if (k.first == kindName) kind = k.second;
+  readAxis(grid, "nx", "stretch_x", kind, *fl.mutable_grid_x());
+  readAxis(grid, "ny", "stretch_y", kind, *fl.mutable_grid_y());
+  readAxis(grid, "nz", "stretch_z", kind, *fl.mutable_grid_z());
+  ConfigNode solver = f.childOrEmpty("solver");
+  fl.set_algorithm(solver.choice("algorithm", "piso", {"piso"}));
+  fl.set_correctors(static_cast<uint32_t>(solver.integer("correctors", 2, 1, 20)));
+  fl.set_outer_iterations(static_cast<uint32_t>(solver.integer("outer_iterations", 1, 1, 1000)));
+  fl.set_pressure_tolerance(solver.number("pressure_tolerance", 1e-6, Range::open(0.0, 1.0)));
+  fl.set_pressure_rel_tolerance(solver.number("pressure_rel_tolerance", 0.05, Range::closed(0.0, 0.99)));
+  fl.set_momentum_tolerance(solver.number("momentum_tolerance", 1e-5, Range::open(0.0, 1.0)));
+  fl.set_max_linear_iterations(static_cast<uint32_t>(solver.integer("max_iterations", 200, 1, 100000)));
+  // Iteration limit of the momentum solves: max(max_iterations, this).
+  fl.set_momentum_fallback_iterations(
+      static_cast<uint32_t>(solver.integer("momentum_fallback_iterations", 1000, 1, 100000)));
+  fl.set_threads(static_cast<uint32_t>(solver.integer("threads", 1, 1, kMaxThreads)));
+  fl.set_void_fraction_time(solver.choice("void_fraction_time", "euler", {"euler"}));
+  ConfigNode kernel = f.childOrEmpty("kernel");
+  auto* k = fl.mutable_kernel();
+  k->set_bandwidth(kernel.number("bandwidth", particleDiameter, Range::positive()));
+  k->set_cutoff_sigmas(kernel.number("cutoff", 3.0, Range::closed(1.0, 10.0)));
+  k->set_void_floor(kernel.number("void_floor", 0.2, Range::open(0.0, 1.0)));
+  ConfigNode drag = f.childOrEmpty("drag");
+  readDrag(drag, *fl.mutable_drag());
+}
+
+}  // namespace cfddem::orch
