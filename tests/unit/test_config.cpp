@@ -98,10 +98,10 @@ TEST_P(BadConfig, IsRefusedNamingTheKey) {
   EXPECT_NE(msg.find("case.yaml:"), std::string::npos) << "message does not name the file:\n" << msg;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCases, BadConfig, ::testing::Range<size_t>(0, 31),
+INSTANTIATE_TEST_SUITE_P(AllCases, BadConfig, ::testing::Range<size_t>(0, 34),
                          [](const ::testing::TestParamInfo<size_t>& i) { return std::string(badCases()[i.param].name); });
 
-TEST(Config, CaseCountCoversTheList) { EXPECT_EQ(badCases().size(), 31u); }
+TEST(Config, CaseCountCoversTheList) { EXPECT_EQ(badCases().size(), 34u); }
 
 TEST(Config, AllProblemsAreReportedAtOnce) {
   const std::string msg = errorFor({{"coupling.scheme", "x"}, {"fluid.viscosity", "-1"}, {"checkpoint.keep", "0"}}, "multi");
@@ -157,4 +157,24 @@ TEST(Config, ShippedConfigsAreValid) {
   for (const char* f : {"mock_quick.yaml"}) {
     EXPECT_NO_THROW(loadRunConfig(test::sourceDir() + "/configs/" + f)) << f;
   }
+}
+
+// The drag law's parameters travel by name, every one of them (defaults from the drag
+// registry included) and in the registry's order, so the config hash is deterministic.
+TEST(Config, DragParametersAreSentByNameInRegistryOrder) {
+  test::TempDir dir("config-drag");
+  const std::string file = dir / "case.yaml";
+  test::writeCase(baseCase(), {{"fluid.drag", "{wen_yu_exponent: 0.7, law: gidaspow}"}}, file);
+  const RunConfig rc = loadRunConfig(file);
+  const auto& drag = rc.fluidConfigure.fluid().drag();
+  EXPECT_EQ(drag.law(), "gidaspow");
+  ASSERT_EQ(drag.parameters_size(), 3);
+  EXPECT_EQ(drag.parameters(0).name(), "switch");
+  EXPECT_EQ(drag.parameters(0).value(), 0.8);
+  EXPECT_EQ(drag.parameters(1).name(), "wen_yu_coefficient");
+  EXPECT_EQ(drag.parameters(1).value(), 0.15);
+  EXPECT_EQ(drag.parameters(2).name(), "wen_yu_exponent");
+  EXPECT_EQ(drag.parameters(2).value(), 0.7);
+  test::writeCase(baseCase(), {{"fluid.drag", "{law: beetstra}"}}, file);
+  EXPECT_EQ(loadRunConfig(file).fluidConfigure.fluid().drag().parameters_size(), 0);
 }
