@@ -16,6 +16,11 @@ add_library(fluid_core
   src/Stencil7.cpp
   src/Kernel.cpp
   src/FluidSolver.cpp
+  src/ImmersedGrains.cpp
+  src/MomentumAssembly.cpp
+  src/Piso.cpp
+  src/ParticleCoupling.cpp
+  src/FluidDiagnostics.cpp
   src/FluidService.cpp)
 target_include_directories(fluid_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fluid_core PUBLIC fluid_models protocol cfddem_common PRIVATE cfddem_warnings)

@@ -18,6 +18,13 @@
 // zero; a fluid unknown whose stencil arm crosses a sphere surface gets the wall distance
 // theta*h on that arm (Shortley-Weller), so the velocity converges at second order and
 // the drag with refinement (checked against Zick & Homsy 1982 in tests/physics).
+//
+// The class is defined by job across files: FluidSolver.cpp (set-up, state files),
+// ImmersedGrains.cpp (staggered unknowns, grains, Shortley-Weller arms, stencil data),
+// MomentumAssembly.cpp (face eps, fluxes, momentum equation), Piso.cpp (the time step:
+// predictor and pressure correctors), ParticleCoupling.cpp (kernel spreading of particle
+// volume and drag, sampling at the particles) and FluidDiagnostics.cpp (cell fields and
+// the diagnostics below).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -152,15 +159,18 @@ class FluidSolver {
     size_t size() const { return kind.size(); }
   };
 
+  // ImmersedGrains.cpp
   void buildComponent(int d);
   void buildStencils(int d);
+  double faceArea(int d, int i, int j, int k) const;
+  bool insideGrain(const std::array<double, 3>& x) const;
+  // MomentumAssembly.cpp
   void computeFaceEps(const std::vector<double>& eps, int d, std::vector<double>& out) const;
   void computeFluxes();
   void assembleMomentum(int d, double dt);
   void addPressureToB(int d);
+  // Piso.cpp
   void correctorStage(bool final, StepStats& st);
-  double faceArea(int d, int i, int j, int k) const;
-  bool insideGrain(const std::array<double, 3>& x) const;
 
   Grid grid_;
   std::vector<Sphere> grains_;
@@ -182,6 +192,7 @@ class FluidSolver {
   Kernel scratchKernel_;
   std::array<double, 3> sourceTotal_{}, sourceLost_{};
   size_t unmapped_ = 0;
+  // FluidDiagnostics.cpp
   void updateCellFields() const;
   mutable std::vector<double> cellU_, cellG_;
   mutable std::vector<int> cellN_;

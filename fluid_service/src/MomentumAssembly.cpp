@@ -1,0 +1,162 @@
+// FluidSolver, momentum: face void fractions, face fluxes and the implicit momentum
+// equation per component (FluidSolver.hpp; physics.md 3).
+#include <algorithm>
+#include <cmath>
+
+#include "FluidSolver.hpp"
+
+namespace cfddem::fluid {
+
+void FluidSolver::computeFaceEps(const std::vector<double>& eps, int d, std::vector<double>& out) const {
+  const Comp& C = comp_[d];
+  for (size_t c = 0; c < C.size(); ++c) {
+    const int32_t lo = C.cellLo[c], hi = C.cellHi[c];
+    out[c] = lo >= 0 && hi >= 0 ? 0.5 * (eps[lo] + eps[hi]) : eps[lo >= 0 ? lo : hi];
+  }
+}
+
+void FluidSolver::computeFluxes() {
+  for (int d = 0; d < 3; ++d) {
+    Comp& C = comp_[d];
+    for (size_t c = 0; c < C.size(); ++c) C.flux[c] = C.epsF[c] * C.area[c] * C.u[c];
+  }
+}
+
+// Momentum coefficients and explicit terms in one pass over the unknowns, with the
+// geometry and the stencil recomputed from the per-axis arrays (the same expressions, in
+// the same order, as buildStencils() stores for the other phases), so that the pass
+// streams only the fields.
+void FluidSolver::assembleMomentum(int d, double dt) {
+  Comp& C = comp_[d];
+  Stencil7& M = C.m;
+  const double body = prm_.rho * prm_.gravity[d] - prm_.meanPressureGradient[d];
+  const double mu = prm_.mu, rdt = prm_.rho / dt, rho = prm_.rho;
+  double* nbc[6] = {M.aW.data(), M.aE.data(), M.aS.data(), M.aN.data(), M.aB.data(), M.aT.data()};
+  const int n0 = C.n[0], n1 = C.n[1], n2 = C.n[2];
+  const int64_t st[3] = {1, n0, static_cast<int64_t>(n0) * n1};
+  const int cells[3] = {grid_.ax[0].n(), grid_.ax[1].n(), grid_.ax[2].n()};
+  const int md = cells[d];
+  const double* u = C.u.data();
+  for (int k = 0; k < n2; ++k)
+    for (int j = 0; j < n1; ++j)
+      for (int i = 0; i < n0; ++i) {
+        const size_t c = C.index(i, j, k);
+        if (C.kind[c] == Fixed) {
+          for (double* q : nbc) q[c] = 0.0;
+          M.aP[c] = 1.0;
+          C.bNoP[c] = C.fixed[c];
+          continue;
+        }
+        const int idx[3] = {i, j, k};
+        const double V = C.cvw[0][i] * C.cvw[1][j] * C.cvw[2][k];
+        const double e = C.epsF[c];
+        double tan = 0, conv = 0;
+        double coef[6];
+        for (int a = 0; a < 3; ++a) {
+          const double areaA = C.cvw[(a + 1) % 3][idx[(a + 1) % 3]] * C.cvw[(a + 2) % 3][idx[(a + 2) % 3]];
+          for (int s = 0; s < 2; ++s) {
+            const int arm = 2 * a + s;
+            const double len = s ? C.dPlus[a][idx[a]] : C.dMinus[a][idx[a]];
+            const double invLen = s ? C.invPlus[a][idx[a]] : C.invMinus[a][idx[a]];
+            size_t nb = c;
+            if (len > 0) {
+              int q = idx[a] + (s ? 1 : -1);
+              if (q < 0) q += C.n[a];
+              else if (q >= C.n[a]) q -= C.n[a];
+              nb = static_cast<size_t>(static_cast<int64_t>(c) + (q - idx[a]) * st[a]);
+            }
+            // Viscous coefficient.
+            coef[arm] = 0;
+            if (len > 0) {
+              const double g = areaA * invLen;
+              double ev;
+              if (a == d) {
+                int cd = s ? idx[d] : idx[d] - 1;
+                if (cd < 0) cd += md;
+                if (cd >= md) cd -= md;
+                int r[3] = {i, j, k};
+                r[d] = cd;
+                ev = eps_[grid_.cell(r[0], r[1], r[2])];
+              } else {
+                ev = 0.5 * (e + C.epsF[nb]);
+              }
+              coef[arm] = mu * ev * g;
+            } else if (a != d) {
+              const Face fc = grid_.face[arm];
+              if (fc == Face::Wall || fc == Face::Inlet) tan += areaA * 2.0 / grid_.ax[a].width[idx[a]];
+            }
+            // Convective flux through this face of the control volume, and its value.
+            if (rho == 0.0) continue;
+            double F, val;
+            if (a == d) {
+              if (len > 0) {
+                F = 0.5 * (C.flux[c] + C.flux[nb]);
+                val = 0.5 * (u[c] + u[nb]);
+              } else if (C.kind[c] == Outlet) {
+                F = 1.0 * (C.flux[c] + 0.0);
+                val = u[c];
+              } else {
+                continue;
+              }
+            } else {
+              uint8_t mode = 0;
+              if (!(len > 0)) {
+                const Face fc = grid_.face[arm];
+                mode = fc == Face::Outlet ? 1 : (fc == Face::Inlet ? 2 : 3);
+              }
+              if (mode == 3) continue;
+              const Comp& A = comp_[a];
+              const int b = 3 - a - d;
+              const int m = cells[a];
+              int fa = s ? idx[a] + 1 : idx[a];
+              if (A.per[a]) fa %= m;
+              int cs[2] = {idx[d] - 1, idx[d]};
+              if (C.per[d]) cs[0] = (cs[0] + md) % md;
+              double f[2] = {0.0, 0.0};
+              int ng = 0;
+              for (int cd : cs) {
+                if (cd < 0 || cd >= md) continue;
+                int r[3];
+                r[a] = fa;
+                r[d] = cd;
+                r[b] = idx[b];
+                f[ng++] = A.flux[A.index(r[0], r[1], r[2])];
+              }
+              F = 0.5 * (f[0] + f[1]);
+              val = mode == 0 ? 0.5 * (u[c] + u[nb]) : (mode == 1 ? u[c] : 0.0);
+            }
+            conv += (s ? F : -F) * val;
+          }
+        }
+        double aP = rdt * e * V + C.kimp[c] + mu * e * tan;
+        const double bb = rdt * C.epsFOld[c] * C.uOld[c] * V + C.kimp[c] * C.uOld[c] + C.src[c] + e * V * body -
+                          rho * conv;
+        for (int arm = 0; arm < 6; ++arm) {
+          nbc[arm][c] = coef[arm];
+          aP += coef[arm];
+        }
+        M.aP[c] = aP;
+        C.bNoP[c] = bb;
+      }
+  for (const Cut& cut : C.cuts) {
+    const double cf = nbc[cut.arm][cut.index];
+    M.aP[cut.index] += cf * (1.0 / cut.theta - 1.0);
+    nbc[cut.arm][cut.index] = 0.0;
+  }
+}
+
+void FluidSolver::addPressureToB(int d) {
+  Comp& C = comp_[d];
+  Stencil7& M = C.m;
+  const double po = prm_.outletPressure;
+  for (size_t c = 0; c < C.size(); ++c) {
+    M.b[c] = C.bNoP[c];
+    if (C.kind[c] == Fixed) continue;
+    const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po;
+    const double pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
+    // Model A: -eps grad p integrated over the control volume = -eps A (p_R - p_L).
+    M.b[c] -= C.epsF[c] * C.area[c] * (pr - pl);
+  }
+}
+
+}  // namespace cfddem::fluid

@@ -1,0 +1,157 @@
+// FluidSolver, particle coupling: the particles' volume and drag spread onto the grid by the
+// kernel, and the fluid sampled back at the particles with the drag law (physics.md 2, 4).
+#include <algorithm>
+#include <cmath>
+
+#include "FluidSolver.hpp"
+
+namespace cfddem::fluid {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r,
+                               const double* meanDrag) {
+  pid_.resize(n);
+  for (size_t p = 0; p < n; ++p) pid_[p] = ids ? ids[p] : static_cast<uint64_t>(p);
+  px_.assign(x, x + 3 * n);
+  pv_.assign(v, v + 3 * n);
+  pr_.assign(r, r + n);
+  kernel_.map(n, x);
+  unmapped_ = 0;
+  // eps = 1 - sum_p V_p w_pc / V_c, floored (physics.md 4).
+  std::vector<double> solidVol(grid_.cells(), 0.0);
+  for (size_t p = 0; p < n; ++p) {
+    if (!kernel_.mapped(p)) {
+      ++unmapped_;
+      continue;
+    }
+    const double vp = 4.0 / 3.0 * kPi * r[p] * r[p] * r[p];
+    kernel_.forEach(p, [&](size_t cell, double w) { solidVol[cell] += vp * w; });
+  }
+  for (int k = 0; k < grid_.nz(); ++k)
+    for (int j = 0; j < grid_.ny(); ++j)
+      for (int i = 0; i < grid_.nx(); ++i) {
+        const size_t c = grid_.cell(i, j, k);
+        eps_[c] = solidCell_[c] ? 1.0 : std::max(prm_.voidFloor, 1.0 - solidVol[c] / grid_.cellVolume(i, j, k));
+      }
+  // Appearing and vanishing particles: their volume counts as present in eps^n as well
+  // (ids compared with the previous call; both lists are in the DEM's order).
+  {
+    std::vector<uint64_t> prevSorted = prevIds_, curSorted = pid_;
+    std::sort(prevSorted.begin(), prevSorted.end());
+    std::sort(curSorted.begin(), curSorted.end());
+    auto present = [](const std::vector<uint64_t>& list, uint64_t id) { return std::binary_search(list.begin(), list.end(), id); };
+    for (size_t p = 0; p < n; ++p) {
+      if (!kernel_.mapped(p) || present(prevSorted, pid_[p])) continue;
+      const double vp = 4.0 / 3.0 * kPi * r[p] * r[p] * r[p];
+      kernel_.forEach(p, [&](size_t cell, double w) { epsOld_[cell] -= vp * w / grid_.cellVolume(cell); });
+    }
+    std::vector<double> gone;
+    std::vector<double> goneR;
+    for (size_t q = 0; q < prevIds_.size(); ++q)
+      if (!present(curSorted, prevIds_[q])) {
+        gone.insert(gone.end(), {prevX_[3 * q], prevX_[3 * q + 1], prevX_[3 * q + 2]});
+        goneR.push_back(prevR_[q]);
+      }
+    if (!goneR.empty()) {
+      scratchKernel_.map(goneR.size(), gone.data());
+      for (size_t q = 0; q < goneR.size(); ++q) {
+        const double vp = 4.0 / 3.0 * kPi * goneR[q] * goneR[q] * goneR[q];
+        scratchKernel_.forEach(q, [&](size_t cell, double w) { epsOld_[cell] += vp * w / grid_.cellVolume(cell); });
+      }
+    }
+    prevIds_ = pid_;
+    prevX_ = px_;
+    prevR_ = pr_;
+  }
+  // Drag coefficients at the current fluid state, and the cell force / coefficient fields.
+  std::vector<double> us, gs, es, beta;
+  sample(us, gs, es, beta);
+  std::vector<double> cellF(3 * grid_.cells(), 0.0), cellK(grid_.cells(), 0.0);
+  for (size_t p = 0; p < n; ++p) {
+    if (!kernel_.mapped(p)) continue;
+    const double F[3] = {meanDrag ? meanDrag[3 * p] : 0.0, meanDrag ? meanDrag[3 * p + 1] : 0.0,
+                         meanDrag ? meanDrag[3 * p + 2] : 0.0};
+    kernel_.forEach(p, [&](size_t cell, double w) {
+      for (int q = 0; q < 3; ++q) cellF[3 * cell + q] -= w * F[q];  // reaction on the fluid
+      cellK[cell] += w * beta[p];
+    });
+  }
+  // Cell quantities to the two faces of each cell along each component: half each, or all
+  // to the free one when the other is fixed (symmetry plane, grain, inlet).
+  sourceTotal_ = {0, 0, 0};
+  sourceLost_ = {0, 0, 0};
+  for (int d = 0; d < 3; ++d) {
+    Comp& C = comp_[d];
+    std::fill(C.src.begin(), C.src.end(), 0.0);
+    std::fill(C.kimp.begin(), C.kimp.end(), 0.0);
+    const int md = grid_.ax[d].n();
+    for (int k = 0; k < grid_.nz(); ++k)
+      for (int j = 0; j < grid_.ny(); ++j)
+        for (int i = 0; i < grid_.nx(); ++i) {
+          const size_t cell = grid_.cell(i, j, k);
+          const double F = cellF[3 * cell + d], K = cellK[cell];
+          if (F == 0.0 && K == 0.0) continue;
+          int q[3] = {i, j, k};
+          const int ci = q[d];
+          q[d] = ci;
+          const size_t f0 = C.index(q[0], q[1], q[2]);
+          q[d] = C.per[d] ? (ci + 1) % md : ci + 1;
+          const size_t f1 = C.index(q[0], q[1], q[2]);
+          const bool free0 = C.kind[f0] != Fixed, free1 = C.kind[f1] != Fixed;
+          if (free0 && free1) {
+            C.src[f0] += 0.5 * F;
+            C.src[f1] += 0.5 * F;
+            C.kimp[f0] += 0.5 * K;
+            C.kimp[f1] += 0.5 * K;
+          } else if (free0 || free1) {
+            const size_t f = free0 ? f0 : f1;
+            C.src[f] += F;
+            C.kimp[f] += K;
+          } else {
+            sourceLost_[d] += F;
+          }
+        }
+    double s = 0;
+    for (double q : C.src) s += q;
+    sourceTotal_[d] = s;
+  }
+}
+
+void FluidSolver::sample(std::vector<double>& u, std::vector<double>& gradp, std::vector<double>& eps,
+                         std::vector<double>& beta) const {
+  const size_t n = kernel_.particles();
+  u.assign(3 * n, 0.0);
+  gradp.assign(3 * n, 0.0);
+  eps.assign(n, 1.0);
+  beta.assign(n, 0.0);
+  // Cell-centre fields once per field state (setParticles and the sample after the step
+  // of the previous window see the same fields), then the kernel sums per particle.
+  if (n > 0) updateCellFields();
+  for (size_t p = 0; p < n; ++p) {
+    if (!kernel_.mapped(p)) continue;
+    double su[3] = {0, 0, 0}, sg[3] = {0, 0, 0}, se = 0;
+    kernel_.forEach(p, [&](size_t cell, double w) {
+      for (int q = 0; q < 3; ++q) {
+        su[q] += w * cellU_[3 * cell + q];
+        sg[q] += w * cellG_[3 * cell + q];
+      }
+      se += w * eps_[cell];
+    });
+    double slip2 = 0;
+    for (int q = 0; q < 3; ++q) {
+      u[3 * p + q] = su[q];
+      gradp[3 * p + q] = sg[q];
+      const double s = su[q] - pv_[3 * p + q];
+      slip2 += s * s;
+    }
+    eps[p] = se;
+    drag::Params dp = prm_.drag;
+    dp.d = 2.0 * pr_[p];
+    beta[p] = law_(dp, se, std::sqrt(slip2));
+  }
+}
+
+}  // namespace cfddem::fluid

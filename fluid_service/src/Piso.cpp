@@ -1,0 +1,147 @@
+// FluidSolver, the time step: momentum predictor and PISO pressure correctors (Issa 1986;
+// FluidSolver.hpp, physics.md 3).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "FluidSolver.hpp"
+
+namespace cfddem::fluid {
+
+namespace {
+double seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+}  // namespace
+
+void FluidSolver::correctorStage(bool final, StepStats& st) {
+  const double t0 = seconds();
+  auto& cx = psolver_.cx();
+  auto& cy = psolver_.cy();
+  auto& cz = psolver_.cz();
+  auto& dext = psolver_.dirichlet();
+  std::fill(cx.begin(), cx.end(), 0.0);
+  std::fill(cy.begin(), cy.end(), 0.0);
+  std::fill(cz.begin(), cz.end(), 0.0);
+  std::fill(dext.begin(), dext.end(), 0.0);
+  std::fill(pb_.begin(), pb_.end(), 0.0);
+  const double po = prm_.outletPressure;
+  // H/a_P, conductances (eps A)^2 / a_P, and the divergence of eps A H/a_P.
+  for (int d = 0; d < 3; ++d) {
+    Comp& C = comp_[d];
+    auto& cf = d == 0 ? cx : (d == 1 ? cy : cz);
+    const Stencil7& M = C.m;
+    const double* nbc[6] = {M.aW.data(), M.aE.data(), M.aS.data(), M.aN.data(), M.aB.data(), M.aT.data()};
+    for (size_t c = 0; c < C.size(); ++c) {
+      double flux, cond = 0;
+      if (C.kind[c] == Fixed) {
+        C.hbya[c] = C.fixed[c];
+        C.rAU[c] = 0;
+        flux = C.epsF[c] * C.area[c] * C.fixed[c];
+      } else {
+        double H = C.bNoP[c];
+        for (int arm = 0; arm < 6; ++arm) H += nbc[arm][c] * C.u[C.nb[arm][c]];
+        C.rAU[c] = 1.0 / M.aP[c];
+        C.hbya[c] = H * C.rAU[c];
+        const double eA = C.epsF[c] * C.area[c];
+        cond = eA * eA * C.rAU[c];
+        flux = eA * C.hbya[c];
+      }
+      // Flux leaves the cell below the face and enters the cell above.
+      if (C.cellLo[c] >= 0) pb_[C.cellLo[c]] -= flux;
+      if (C.cellHi[c] >= 0) pb_[C.cellHi[c]] += flux;
+      if (C.kind[c] == Outlet) {
+        const int32_t cell = C.cellLo[c] >= 0 ? C.cellLo[c] : C.cellHi[c];
+        dext[cell] += cond;
+        pb_[cell] += cond * po;
+      } else if (C.pface[c] >= 0) {
+        cf[C.pface[c]] = cond;
+      }
+    }
+  }
+  // Void-fraction rate: sum_f eps_f A_f u_f = -(eps^{n+1} - eps^n) V / dt.
+  for (int k = 0; k < grid_.nz(); ++k)
+    for (int j = 0; j < grid_.ny(); ++j)
+      for (int i = 0; i < grid_.nx(); ++i) {
+        const size_t c = grid_.cell(i, j, k);
+        pb_[c] -= (eps_[c] - epsOld_[c]) * grid_.cellVolume(i, j, k) / dt_;
+      }
+  const double t1 = seconds();
+  st.tPressureBuild += t1 - t0;
+  psolver_.rebuild();
+  const LinearStats ps = psolver_.solve(p_, pb_, prm_.pressureTolerance, final ? 0.0 : prm_.pressureRelTolerance,
+                                        prm_.maxIterations);
+  st.pressureIterations += ps.iterations;
+  st.tPressureSolve += seconds() - t1;
+  // Velocity correction u = H/a_P - eps A / a_P (p_R - p_L).
+  for (int d = 0; d < 3; ++d) {
+    Comp& C = comp_[d];
+    for (size_t c = 0; c < C.size(); ++c) {
+      if (C.kind[c] == Fixed) {
+        C.u[c] = C.fixed[c];
+        continue;
+      }
+      const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po;
+      const double pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
+      C.u[c] = C.hbya[c] - C.epsF[c] * C.area[c] * C.rAU[c] * (pr - pl);
+    }
+  }
+  computeFluxes();
+}
+
+StepStats FluidSolver::step(double dt) {
+  StepStats st;
+  dt_ = dt;
+  for (int d = 0; d < 3; ++d) {
+    Comp& C = comp_[d];
+    C.uOld = C.u;
+    computeFaceEps(epsOld_, d, C.epsFOld);
+    computeFaceEps(eps_, d, C.epsF);
+  }
+  // Previous-step fluxes eps^n A u^n for the explicit convection.
+  for (int d = 0; d < 3; ++d) {
+    Comp& C = comp_[d];
+    for (size_t c = 0; c < C.size(); ++c) C.flux[c] = C.epsFOld[c] * C.area[c] * C.uOld[c];
+  }
+  double t0 = seconds();
+  for (int d = 0; d < 3; ++d) assembleMomentum(d, dt);
+  st.tAssemble += seconds() - t0;
+  for (int outer = 0; outer < prm_.outerIterations; ++outer) {
+    // Momentum predictor with the latest pressure.
+    t0 = seconds();
+    for (int d = 0; d < 3; ++d) {
+      addPressureToB(d);
+      const LinearStats ms =
+          comp_[d].m.solve(comp_[d].u, prm_.momentumTolerance, 0.0, std::max(prm_.maxIterations, prm_.momentumFallbackIterations));
+      st.momentumIterations += ms.iterations;
+    }
+    st.tMomentum += seconds() - t0;
+    for (int corr = 0; corr < prm_.correctors; ++corr)
+      correctorStage(outer + 1 == prm_.outerIterations && corr + 1 == prm_.correctors, st);
+  }
+  // Continuity residual of the final fluxes.
+  {
+    std::vector<double>& div = pb_;
+    std::fill(div.begin(), div.end(), 0.0);
+    for (int d = 0; d < 3; ++d) {
+      const Comp& C = comp_[d];
+      for (size_t c = 0; c < C.size(); ++c) {
+        if (C.cellLo[c] >= 0) div[C.cellLo[c]] += C.flux[c];
+        if (C.cellHi[c] >= 0) div[C.cellHi[c]] -= C.flux[c];
+      }
+    }
+    double worst = 0;
+    for (int k = 0; k < grid_.nz(); ++k)
+      for (int j = 0; j < grid_.ny(); ++j)
+        for (int i = 0; i < grid_.nx(); ++i) {
+          const size_t c = grid_.cell(i, j, k);
+          const double V = grid_.cellVolume(i, j, k);
+          const double r = (div[c] + (eps_[c] - epsOld_[c]) * V / dt) * dt / V;
+          worst = std::max(worst, std::fabs(r));
+        }
+    st.continuityResidual = worst;
+  }
+  epsOld_ = eps_;
+  cellFieldsValid_ = false;
+  return st;
+}
+
+}  // namespace cfddem::fluid
