@@ -69,7 +69,7 @@ const std::vector<BadCase>& badCases() {
        {"dem.particle_particle.restitution: 0 is out of range", "(0, 1]"}},
       {"insertion_ends_early", {{"dem.insertion.start_time", "5.0e-6"}}, {"dem.insertion.end_time: ends before start_time"}},
       {"unknown_drag_law", {{"fluid.drag", "{law: ergun}"}},
-       {"fluid.drag.law: unknown 'ergun'", "stokes|schiller_naumann|gidaspow|di_felice|beetstra"}},
+       {"fluid.drag.law: unknown 'ergun'; expected stokes|schiller_naumann|gidaspow|di_felice"}},
       {"drag_parameter_of_another_law", {{"fluid.drag", "{law: schiller_naumann, switch: 0.7}"}},
        {"fluid.drag.switch: not a parameter of drag law schiller_naumann; it takes coefficient, exponent"}},
       {"drag_parameter_out_of_range", {{"fluid.drag", "{law: gidaspow, switch: 1.5}"}},
@@ -175,6 +175,6 @@ TEST(Config, DragParametersAreSentByNameInRegistryOrder) {
   EXPECT_EQ(drag.parameters(1).value(), 0.15);
   EXPECT_EQ(drag.parameters(2).name(), "wen_yu_exponent");
   EXPECT_EQ(drag.parameters(2).value(), 0.7);
-  test::writeCase(baseCase(), {{"fluid.drag", "{law: beetstra}"}}, file);
+  test::writeCase(baseCase(), {{"fluid.drag", "{law: stokes}"}}, file);
   EXPECT_EQ(loadRunConfig(file).fluidConfigure.fluid().drag().parameters_size(), 0);
 }
