@@ -54,7 +54,7 @@ class Kernel {
 
   const Grid* grid_ = nullptr;
   std::vector<uint8_t> solid_;
-  double sigma_ = 0, cutoff_ = 3;
+  double sigma_ = 0, cutoff_ = 0;  // set by setup()
   int nx_ = 0, ny_ = 0;
   std::vector<Span> span_;
   std::vector<int> idx_;

@@ -15,6 +15,7 @@
 #include "cfddem/protocol/Channel.hpp"
 #include "cfddem/protocol/Codec.hpp"
 #include "cfddem/protocol/Messages.hpp"
+#include "cfddem/protocol/Version.hpp"
 
 using namespace cfddem;
 using namespace std::chrono_literals;
@@ -191,7 +192,10 @@ TEST(Backbone, WrongProtocolVersionIsRefusedNamingBothVersions) {
   RunOutcome r = runOrchestrator(file, dir / "out");
   EXPECT_FALSE(r.result.timedOut);
   EXPECT_EQ(r.result.exitCode, 1);
-  EXPECT_TRUE(test::contains(r.result.output, "this side speaks 1.0, the peer 99.0")) << r.result.output;
+  // The mock announces major 99 with our minor version.
+  const std::string versions = "this side speaks " + std::to_string(protocol::kMajor) + "." +
+                               std::to_string(protocol::kMinor) + ", the peer 99." + std::to_string(protocol::kMinor);
+  EXPECT_TRUE(test::contains(r.result.output, versions)) << r.result.output;
   EXPECT_TRUE(test::contains(r.result.output, "cannot be cured by a relaunch")) << r.result.output;
   const std::string err = test::slurp(r.out + "/logs/fluid.stderr.log");
   EXPECT_TRUE(test::contains(err, "refused the handshake (version-mismatch)")) << err;
