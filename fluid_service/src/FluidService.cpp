@@ -84,9 +84,10 @@ void readFluidParams(const pb::FluidSetup& f, FluidParams& prm) {
   if (!sameNames) {
     std::vector<std::string> names;
     for (const auto& g : given) names.push_back(g.name());
-    throw std::invalid_argument(strformat("fluid.drag.parameters: got [%s] for law %s; expected [%s] in this order",
-                                          join(names, ", ").c_str(), law.key.c_str(),
-                                          drag::parameterNames(law).c_str()));
+    const std::string expected =
+        law.parameters.empty() ? "no parameters" : "[" + drag::parameterNames(law) + "] in this order";
+    throw std::invalid_argument(strformat("fluid.drag.parameters: got [%s] for law %s; expected %s",
+                                          join(names, ", ").c_str(), law.key.c_str(), expected.c_str()));
   }
   prm.drag.rho = prm.rho;
   prm.drag.mu = prm.mu;

@@ -90,3 +90,38 @@ TEST(FluidService, MalformedParticleArraysAreAnsweredWithAnError) {
   a.set_window(5);
   EXPECT_THROW(svc.advance(a, out), protocol::ServiceError);  // out of order
 }
+
+// The drag parameters arrive by name in the registry's order; a Configure whose list does
+// not match the law's row (or names an unknown law) is refused naming what was expected,
+// and one that lacks the momentum iteration limit is incomplete (the service keeps no
+// defaults).
+TEST(FluidService, DragParametersMustMatchTheRegistryRow) {
+  const auto good = orch::loadRunConfig(caseFile()).fluidConfigure;
+  ASSERT_EQ(good.fluid().drag().law(), "gidaspow");
+  auto expectRefused = [](const protocol::pb::Configure& c, const std::string& what) {
+    fluid::FluidService svc;
+    protocol::pb::ConfigureDone done;
+    try {
+      svc.configure(c, done);
+      FAIL() << "accepted: " << what;
+    } catch (const protocol::ServiceError& e) {
+      EXPECT_EQ(e.code(), protocol::pb::ERROR_CODE_INVALID_ARGUMENT);
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  auto swapped = good;
+  swapped.mutable_fluid()->mutable_drag()->mutable_parameters()->SwapElements(0, 2);
+  expectRefused(swapped, "expected [switch, wen_yu_coefficient, wen_yu_exponent] in this order");
+  auto otherLaw = good;
+  otherLaw.mutable_fluid()->mutable_drag()->set_law("stokes");
+  expectRefused(otherLaw, "for law stokes; expected no parameters");
+  auto unknown = good;
+  unknown.mutable_fluid()->mutable_drag()->set_law("ergun");
+  expectRefused(unknown, "fluid.drag.law: unknown 'ergun'");
+  auto incomplete = good;
+  incomplete.mutable_fluid()->clear_momentum_fallback_iterations();
+  expectRefused(incomplete, "fluid.momentum_fallback_iterations");
+  fluid::FluidService svc;
+  protocol::pb::ConfigureDone done;
+  EXPECT_NO_THROW(svc.configure(good, done));
+}
