@@ -17,6 +17,7 @@ add_library(fluid_core
   src/Kernel.cpp
   src/FluidSolver.cpp
   src/ImmersedGrains.cpp
+  src/StaggeredUnknowns.cpp
   src/MomentumAssembly.cpp
   src/Piso.cpp
   src/ParticleCoupling.cpp

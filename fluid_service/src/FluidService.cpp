@@ -68,6 +68,8 @@ void readFluidParams(const pb::FluidSetup& f, FluidParams& prm) {
   prm.momentumTolerance = f.momentum_tolerance();
   prm.maxIterations = static_cast<int>(f.max_linear_iterations());
   prm.momentumFallbackIterations = static_cast<int>(f.momentum_fallback_iterations());
+  require(f.min_cut_fraction() > 0 && f.min_cut_fraction() <= 1, "fluid.solver.min_cut_fraction: expected in (0, 1]");
+  prm.minCutFraction = f.min_cut_fraction();
   const auto& k = f.kernel();
   require(k.bandwidth() > 0, "fluid.kernel.bandwidth: expected > 0");
   require(k.void_floor() > 0 && k.void_floor() < 1, "fluid.kernel.void_floor: expected in (0, 1)");

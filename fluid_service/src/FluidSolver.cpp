@@ -1,5 +1,5 @@
 // FluidSolver: set-up and state files. The other parts of the class live by job in
-// ImmersedGrains.cpp (staggered unknowns, grains, Shortley-Weller arms), MomentumAssembly.cpp,
+// StaggeredUnknowns.cpp (unknowns, boundary kinds, Shortley-Weller arms), MomentumAssembly.cpp,
 // Piso.cpp (the time step), ParticleCoupling.cpp and FluidDiagnostics.cpp.
 #include "FluidSolver.hpp"
 
@@ -9,7 +9,7 @@ namespace cfddem::fluid {
 
 void FluidSolver::setup(const Grid& grid, const std::vector<Sphere>& grains, const FluidParams& params) {
   grid_ = grid;
-  grains_ = grains;
+  grains_ = ImmersedGrains(grains);
   prm_ = params;
   law_ = drag::lawByKey(prm_.dragLaw).function;
   const size_t nc = grid_.cells();
@@ -19,7 +19,7 @@ void FluidSolver::setup(const Grid& grid, const std::vector<Sphere>& grains, con
   solidCell_.assign(nc, 0);
   for (int k = 0; k < grid_.nz(); ++k)
     for (int j = 0; j < grid_.ny(); ++j)
-      for (int i = 0; i < grid_.nx(); ++i) solidCell_[grid_.cell(i, j, k)] = insideGrain(grid_.centre(i, j, k)) ? 1 : 0;
+      for (int i = 0; i < grid_.nx(); ++i) solidCell_[grid_.cell(i, j, k)] = grains_.inside(grid_.centre(i, j, k)) ? 1 : 0;
   for (int d = 0; d < 3; ++d) buildComponent(d);
   for (int d = 0; d < 3; ++d) buildStencils(d);
   // Initial field: uniform axial velocity in the fluid (zero in grains and on fixed faces

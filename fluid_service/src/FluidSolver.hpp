@@ -20,7 +20,8 @@
 // the drag with refinement (checked against Zick & Homsy 1982 in tests/physics).
 //
 // The class is defined by job across files: FluidSolver.cpp (set-up, state files),
-// ImmersedGrains.cpp (staggered unknowns, grains, Shortley-Weller arms, stencil data),
+// StaggeredUnknowns.cpp (unknowns per component, boundary kinds, Shortley-Weller arms
+// through the ImmersedGrains, stencil data),
 // MomentumAssembly.cpp (face eps, fluxes, momentum equation), Piso.cpp (the time step:
 // predictor and pressure correctors), ParticleCoupling.cpp (kernel spreading of particle
 // volume and drag, sampling at the particles) and FluidDiagnostics.cpp (cell fields and
@@ -32,6 +33,7 @@
 
 #include "DragRegistry.hpp"
 #include "Grid.hpp"
+#include "ImmersedGrains.hpp"
 #include "Kernel.hpp"
 #include "PressureSolver.hpp"
 #include "Stencil7.hpp"
@@ -41,11 +43,6 @@ class Hdf5File;
 }
 
 namespace cfddem::fluid {
-
-struct Sphere {
-  std::array<double, 3> c{};
-  double r = 0;
-};
 
 // Every value comes from the Configure message (FluidService.cpp); the defaults live in the
 // orchestrator's config factory (orchestrator/config/FluidSetupFactory.cpp), none here.
@@ -63,7 +60,7 @@ struct FluidParams {
   double kernelSigma = 0, kernelCutoff = 0, voidFloor = 0;
   std::string dragLaw;                  // a key of the drag registry (drag/DragRegistry.hpp)
   drag::Params drag;                    // rho, mu, d and the law's parameters in registry order
-  double minCutFraction = 1e-3;   // smallest Shortley-Weller wall distance, in arm lengths
+  double minCutFraction = 0;      // smallest Shortley-Weller wall distance, in arm lengths
 };
 
 struct StepStats {
@@ -159,11 +156,10 @@ class FluidSolver {
     size_t size() const { return kind.size(); }
   };
 
-  // ImmersedGrains.cpp
+  // StaggeredUnknowns.cpp
   void buildComponent(int d);
   void buildStencils(int d);
   double faceArea(int d, int i, int j, int k) const;
-  bool insideGrain(const std::array<double, 3>& x) const;
   // MomentumAssembly.cpp
   void computeFaceEps(const std::vector<double>& eps, int d, std::vector<double>& out) const;
   void computeFluxes();
@@ -173,7 +169,7 @@ class FluidSolver {
   void correctorStage(bool final, StepStats& st);
 
   Grid grid_;
-  std::vector<Sphere> grains_;
+  ImmersedGrains grains_;
   FluidParams prm_;
   drag::Law law_ = nullptr;
   Comp comp_[3];

@@ -86,6 +86,8 @@ void readFluidSetup(ConfigNode& f, double particleDiameter, pb::FluidSetup& fl) 
   // Iteration limit of the momentum solves: max(max_iterations, this).
   fl.set_momentum_fallback_iterations(
       static_cast<uint32_t>(solver.integer("momentum_fallback_iterations", 1000, 1, 100000)));
+  // Smallest Shortley-Weller wall distance, in arm lengths (keeps the coefficients bounded).
+  fl.set_min_cut_fraction(solver.number("min_cut_fraction", 1e-3, Range::open(0.0, 1.0)));
   fl.set_threads(static_cast<uint32_t>(solver.integer("threads", 1, 1, kMaxThreads)));
   fl.set_void_fraction_time(solver.choice("void_fraction_time", "euler", {"euler"}));
   ConfigNode kernel = f.childOrEmpty("kernel");
