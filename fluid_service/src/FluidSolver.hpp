@@ -18,13 +18,22 @@
 // zero; a fluid unknown whose stencil arm crosses a sphere surface gets the wall distance
 // theta*h on that arm (Shortley-Weller), so the velocity converges at second order and
 // the drag with refinement (checked against Zick & Homsy 1982 in tests/physics).
+//
+// The class is defined by job across files: FluidSolver.cpp (set-up, state files),
+// StaggeredUnknowns.cpp (unknowns per component, boundary kinds, Shortley-Weller arms
+// through the ImmersedGrains, stencil data),
+// MomentumAssembly.cpp (face eps, fluxes, momentum equation), Piso.cpp (the time step:
+// predictor and pressure correctors), ParticleCoupling.cpp (kernel spreading of particle
+// volume and drag, sampling at the particles) and FluidDiagnostics.cpp (cell fields and
+// the diagnostics below).
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "DragLaws.hpp"
+#include "DragRegistry.hpp"
 #include "Grid.hpp"
+#include "ImmersedGrains.hpp"
 #include "Kernel.hpp"
 #include "PressureSolver.hpp"
 #include "Stencil7.hpp"
@@ -35,11 +44,8 @@ class Hdf5File;
 
 namespace cfddem::fluid {
 
-struct Sphere {
-  std::array<double, 3> c{};
-  double r = 0;
-};
-
+// Every value comes from the Configure message (FluidService.cpp); the defaults live in the
+// orchestrator's config factory (orchestrator/config/FluidSetupFactory.cpp), none here.
 struct FluidParams {
   double rho = 0, mu = 0;
   double inletVelocity = 0;       // uniform w at the inlet face (m/s)
@@ -47,13 +53,14 @@ struct FluidParams {
   double initialVelocity = 0;     // initial uniform w
   std::array<double, 3> gravity{};
   std::array<double, 3> meanPressureGradient{};  // imposed dP/dx for periodic axes (Pa/m)
-  int correctors = 2, outerIterations = 1;
-  double pressureTolerance = 1e-6, pressureRelTolerance = 0.05, momentumTolerance = 1e-5;
-  int maxIterations = 200;
-  double kernelSigma = 1e-6, kernelCutoff = 3, voidFloor = 0.2;
-  std::string dragLaw = "gidaspow";
-  drag::Params drag;
-  double minCutFraction = 1e-3;   // smallest Shortley-Weller wall distance, in arm lengths
+  int correctors = 0, outerIterations = 0;
+  double pressureTolerance = 0, pressureRelTolerance = 0, momentumTolerance = 0;
+  int maxIterations = 0;                // linear solver iteration limit
+  int momentumFallbackIterations = 0;   // momentum solves run up to max(maxIterations, this)
+  double kernelSigma = 0, kernelCutoff = 0, voidFloor = 0;
+  std::string dragLaw;                  // a key of the drag registry (drag/DragRegistry.hpp)
+  drag::Params drag;                    // rho, mu, d and the law's parameters in registry order
+  double minCutFraction = 0;      // smallest Shortley-Weller wall distance, in arm lengths
 };
 
 struct StepStats {
@@ -149,18 +156,20 @@ class FluidSolver {
     size_t size() const { return kind.size(); }
   };
 
+  // StaggeredUnknowns.cpp
   void buildComponent(int d);
   void buildStencils(int d);
+  double faceArea(int d, int i, int j, int k) const;
+  // MomentumAssembly.cpp
   void computeFaceEps(const std::vector<double>& eps, int d, std::vector<double>& out) const;
   void computeFluxes();
   void assembleMomentum(int d, double dt);
   void addPressureToB(int d);
+  // Piso.cpp
   void correctorStage(bool final, StepStats& st);
-  double faceArea(int d, int i, int j, int k) const;
-  bool insideGrain(const std::array<double, 3>& x) const;
 
   Grid grid_;
-  std::vector<Sphere> grains_;
+  ImmersedGrains grains_;
   FluidParams prm_;
   drag::Law law_ = nullptr;
   Comp comp_[3];
@@ -179,6 +188,7 @@ class FluidSolver {
   Kernel scratchKernel_;
   std::array<double, 3> sourceTotal_{}, sourceLost_{};
   size_t unmapped_ = 0;
+  // FluidDiagnostics.cpp
   void updateCellFields() const;
   mutable std::vector<double> cellU_, cellG_;
   mutable std::vector<int> cellN_;

@@ -72,7 +72,14 @@ const std::vector<BadCase>& badCases() {
       {"zero_restitution", {{"dem.particle_particle.restitution", "0"}},
        {"dem.particle_particle.restitution: 0 is out of range", "(0, 1]"}},
       {"insertion_ends_early", {{"dem.insertion.start_time", "5.0e-6"}}, {"dem.insertion.end_time: ends before start_time"}},
-      {"unknown_drag_law", {{"fluid.drag", "{law: ergun}"}}, {"fluid.drag.law: unknown 'ergun'"}},
+      {"unknown_drag_law", {{"fluid.drag", "{law: ergun}"}},
+       {"fluid.drag.law: unknown 'ergun'; expected stokes|schiller_naumann|gidaspow|di_felice"}},
+      {"drag_parameter_of_another_law", {{"fluid.drag", "{law: schiller_naumann, switch: 0.7}"}},
+       {"fluid.drag.switch: not a parameter of drag law schiller_naumann; it takes coefficient, exponent"}},
+      {"drag_parameter_out_of_range", {{"fluid.drag", "{law: gidaspow, switch: 1.5}"}},
+       {"fluid.drag.switch: 1.5 is out of range", "(0, 1)"}},
+      {"uniform_but_stretched", {{"fluid.grid.stretch_kind", "uniform"}, {"fluid.grid.stretch_z", "2"}},
+       {"fluid.grid.stretch_z: 2 with stretch_kind uniform"}},
       {"timeout_not_number", {{"supervision.reply_timeout", "fast"}}, {"supervision.reply_timeout: got 'fast'"}},
       {"bad_boolean", {{"output.plots", "maybe"}}, {"output.plots: got 'maybe'; expected true or false"}},
       {"vector_as_scalar", {{"dem.insertion.velocity", "0.5"}}, {"dem.insertion.velocity: got '0.5'; expected a list"}},
@@ -95,10 +102,8 @@ TEST_P(BadConfig, IsRefusedNamingTheKey) {
   EXPECT_NE(msg.find("case.yaml:"), std::string::npos) << "message does not name the file:\n" << msg;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCases, BadConfig, ::testing::Range<size_t>(0, 33),
+INSTANTIATE_TEST_SUITE_P(AllCases, BadConfig, ::testing::Range<size_t>(0, badCases().size()),
                          [](const ::testing::TestParamInfo<size_t>& i) { return std::string(badCases()[i.param].name); });
-
-TEST(Config, CaseCountCoversTheList) { EXPECT_EQ(badCases().size(), 33u); }
 
 TEST(Config, AllProblemsAreReportedAtOnce) {
   const std::string msg = errorFor({{"coupling.scheme", "x"}, {"fluid.viscosity", "-1"}, {"checkpoint.keep", "0"}}, "multi");
@@ -170,4 +175,24 @@ TEST(Config, ContactParametersComeFromTheRegistry) {
   const std::string msg = errorFor({{"dem.contact", "{damping: none}"}}, "no-damping");
   EXPECT_NE(msg.find("dem.particle_particle.restitution: is not taken by the contact law"), std::string::npos) << msg;
   EXPECT_NE(msg.find("damping=hertz_mindlin take it"), std::string::npos) << msg;
+}
+
+// The drag law's parameters travel by name, every one of them (defaults from the drag
+// registry included) and in the registry's order, so the config hash is deterministic.
+TEST(Config, DragParametersAreSentByNameInRegistryOrder) {
+  test::TempDir dir("config-drag");
+  const std::string file = dir / "case.yaml";
+  test::writeCase(baseCase(), {{"fluid.drag", "{wen_yu_exponent: 0.7, law: gidaspow}"}}, file);
+  const RunConfig rc = loadRunConfig(file);
+  const auto& drag = rc.fluidConfigure.fluid().drag();
+  EXPECT_EQ(drag.law(), "gidaspow");
+  ASSERT_EQ(drag.parameters_size(), 3);
+  EXPECT_EQ(drag.parameters(0).name(), "switch");
+  EXPECT_EQ(drag.parameters(0).value(), 0.8);
+  EXPECT_EQ(drag.parameters(1).name(), "wen_yu_coefficient");
+  EXPECT_EQ(drag.parameters(1).value(), 0.15);
+  EXPECT_EQ(drag.parameters(2).name(), "wen_yu_exponent");
+  EXPECT_EQ(drag.parameters(2).value(), 0.7);
+  test::writeCase(baseCase(), {{"fluid.drag", "{law: stokes}"}}, file);
+  EXPECT_EQ(loadRunConfig(file).fluidConfigure.fluid().drag().parameters_size(), 0);
 }
