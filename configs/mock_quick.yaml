@@ -1,6 +1,6 @@
 # Mock peers through the whole backbone in a few seconds: protocol, lockstep windows,
 # checkpoints (at least two on the way), final state. The physics numbers are the
-# study's (spec/case.md); the services are the mocks, which use only a few of them.
+# study's (docs/case.md); the services are the mocks, which use only a few of them.
 run:
   name: mock_quick
   end_time: 3.0e-5          # s: 3000 windows of dt_fluid

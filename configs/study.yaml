@@ -1,4 +1,4 @@
-# The study's case (spec/case.md): 1-micron lignin particles depositing in one pore of a
+# The study's case (docs/case.md): 1-micron lignin particles depositing in one pore of a
 # ceramic membrane. 1000 particles inserted at 5e5 per second for 2e-3 s, 2.2e-3 s in all,
 # CFD step 1e-8 s, DEM step 1e-10 s (100 sub-steps per window).
 # Viscosity: 1.467e-3 Pa s, the likelier value for black liquor (the study prints

@@ -1,4 +1,4 @@
-# The study's calibration grid (spec/case.md): mu_r_pp in {0.1, 0.6, 1.2, 1.8, 2.4, 3.0}
+# The study's calibration grid (docs/case.md): mu_r_pp in {0.1, 0.6, 1.2, 1.8, 2.4, 3.0}
 # crossed with mu_r_pm in {0.1, 1.0, 2.0, 3.0}, 24 coupled runs of configs/study.yaml.
 #   orchestrator sweep configs/study_sweep.yaml --out runs/study_sweep --jobs 2
 # Resumable: rerun the same command after an interruption. The calibration report names

@@ -3,8 +3,7 @@
 # (ContactRegistry). The config factory links it to validate a case through the registry.
 add_library(dem_models
   models/ContactKernels.cpp
-  models/ContactRegistry.cpp
-  models/Deposited.cpp)
+  models/ContactRegistry.cpp)
 target_include_directories(dem_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/models)
 target_link_libraries(dem_models PUBLIC cfddem_common PRIVATE cfddem_warnings)
 

@@ -16,6 +16,7 @@ target_link_libraries(cfddem_proto_gen PUBLIC protobuf::libprotobuf)
 add_library(protocol
   src/Codec.cpp
   src/Completeness.cpp
+  src/Deposited.cpp
   src/DataSchema.cpp
   src/Channel.cpp
   src/Messages.cpp

@@ -1,6 +1,6 @@
 #pragma once
 // Contact formulas as pure functions (style.md lesson 5), unit-tested against closed forms
-// with no particle system around them. Symbols as in spec/physics.md section 1: overlap
+// with no particle system around them. Symbols as in docs/physics.md §1: overlap
 // delta (> 0 in compression), effective modulus E*, radius R*, shear modulus G*, mass m*,
 // surface energy gamma; forces positive when repulsive.
 #include <cmath>
@@ -10,12 +10,12 @@ namespace cfddem::dem::kernels {
 /// Young's modulus from shear modulus and Poisson ratio: E = 2 G (1 + nu).
 inline double youngsModulus(double G, double nu) { return 2.0 * G * (1.0 + nu); }
 
-/// 1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j (physics.md 1).
+/// 1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j (docs/physics.md §1).
 inline double effectiveModulus(double Ei, double nui, double Ej, double nuj) {
   return 1.0 / ((1.0 - nui * nui) / Ei + (1.0 - nuj * nuj) / Ej);
 }
 
-/// 1/G* = 2(2 - nu_i)(1 + nu_i)/E_i + 2(2 - nu_j)(1 + nu_j)/E_j (physics.md 1).
+/// 1/G* = 2(2 - nu_i)(1 + nu_i)/E_i + 2(2 - nu_j)(1 + nu_j)/E_j (docs/physics.md §1).
 inline double effectiveShearModulus(double Ei, double nui, double Ej, double nuj) {
   return 1.0 / (2.0 * (2.0 - nui) * (1.0 + nui) / Ei + 2.0 * (2.0 - nuj) * (1.0 + nuj) / Ej);
 }
@@ -25,12 +25,12 @@ inline double effectiveRadius(double Ri, double Rj) { return Rj > 0 ? Ri * Rj / 
 /// 1/m* = 1/m_i + 1/m_j; pass mj <= 0 for a fixed partner of infinite mass.
 inline double effectiveMass(double mi, double mj) { return mj > 0 ? mi * mj / (mi + mj) : mi; }
 
-/// Hertz elastic force F = 4/3 E* sqrt(R*) delta^(3/2) (physics.md 1).
+/// Hertz elastic force F = 4/3 E* sqrt(R*) delta^(3/2) (docs/physics.md §1).
 inline double hertzForce(double delta, double Es, double Rs) {
   return delta > 0 ? 4.0 / 3.0 * Es * std::sqrt(Rs) * delta * std::sqrt(delta) : 0.0;
 }
 
-/// Damping ratio from restitution: beta = ln e / sqrt(ln^2 e + pi^2) (physics.md 1); <= 0.
+/// Damping ratio from restitution: beta = ln e / sqrt(ln^2 e + pi^2) (docs/physics.md §1); <= 0.
 inline double dampingRatio(double e) {
   if (e >= 1.0) return 0.0;
   const double l = std::log(e);
@@ -38,18 +38,18 @@ inline double dampingRatio(double e) {
 }
 
 /// Normal damping coefficient: F_nd = -eta v_n with eta = -2 sqrt(5/6) beta sqrt(S_n m*),
-/// S_n = 2 E* a (physics.md 1, Hertz-Mindlin). Returns eta >= 0.
+/// S_n = 2 E* a (docs/physics.md §1, Hertz-Mindlin). Returns eta >= 0.
 inline double normalDampingCoefficient(double beta, double Es, double a, double ms) {
   return -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2.0 * Es * a * ms);
 }
 
-/// Tangential stiffness S_t = 8 G* sqrt(R* delta_+) (physics.md 1, Mindlin no-slip).
+/// Tangential stiffness S_t = 8 G* sqrt(R* delta_+) (docs/physics.md §1, Mindlin no-slip).
 inline double tangentialStiffness(double Gs, double Rs, double delta) {
   return delta > 0 ? 8.0 * Gs * std::sqrt(Rs * delta) : 0.0;
 }
 
 // ------------------------------------------------------------------ JKR
-// Convention (physics.md 1, the study's eq. 6): gamma is the surface energy of the pair;
+// Convention (docs/physics.md §1, the study's eq. 6): gamma is the surface energy of the pair;
 // delta(a) = a^2/R* - 2 sqrt(pi gamma a / E*),
 // F(a)     = 4 E* a^3/(3 R*) - 4 sqrt(pi gamma E*) a^(3/2).
 // With this law the largest tension (pull-off under force control) is 3 pi gamma R*
@@ -91,7 +91,7 @@ double jkrContactRadius(double delta, double Es, double Rs, double gamma);
 
 // ------------------------------------------------------------------ time scales
 
-/// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (physics.md 5).
+/// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766) (docs/physics.md §5).
 inline double rayleighTimeStep(double R, double rho, double G, double nu) {
   return M_PI * R * std::sqrt(rho / G) / (0.1631 * nu + 0.8766);
 }

@@ -15,13 +15,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Each parameter once; the rows that take it point here, so its default, range and unit
 // cannot differ between models.
 const ParamSpec kRestitution{"restitution", ParamScope::Interaction, true, 1.0, 0.0, 1.0, true, false, "-",
-                             "coefficient of restitution e, gives beta = ln e / sqrt(ln^2 e + pi^2) (physics.md 1)"};
+                             "coefficient of restitution e, gives beta = ln e / sqrt(ln^2 e + pi^2) (docs/physics.md §1)"};
 const ParamSpec kSlidingFriction{"sliding_friction", ParamScope::Interaction, true, 0.0, 0.0, kInf, false, false, "-",
-                                 "sliding friction coefficient mu_s (physics.md 1)"};
+                                 "sliding friction coefficient mu_s (docs/physics.md §1)"};
 const ParamSpec kRollingFriction{"rolling_friction", ParamScope::Interaction, true, 0.0, 0.0, kInf, false, false, "-",
-                                 "rolling friction coefficient mu_r (physics.md 1)"};
+                                 "rolling friction coefficient mu_r (docs/physics.md §1)"};
 const ParamSpec kSurfaceEnergy{"surface_energy", ParamScope::Interaction, false, 0.0, 0.0, kInf, false, false, "J/m^2",
-                               "surface energy gamma of the pair, the study's eq. 6 (physics.md 1)"};
+                               "surface energy gamma of the pair, the study's eq. 6 (docs/physics.md §1)"};
 const ParamSpec kRollingDamping{"rolling_damping", ParamScope::Interaction, false, 0.3, 0.0, kInf, false, false, "-",
                                 "viscous damping ratio eta_r of the epsd rolling damper (Ai et al. 2011)"};
 const ParamSpec kRestThreshold{"rolling_rest_threshold", ParamScope::Contact, false, 0.0, 0.0, kInf, false, false,
@@ -59,22 +59,22 @@ const std::vector<SubModelInfo>& subModelRegistry() {
       // slot, key, kind, cohesive, beyondContact, historySize, needs, parameters, reference
       {"normal", "none", static_cast<int>(NormalKind::None), false, false, 0, "", {}, "no normal force"},
       {"normal", "hertz", static_cast<int>(NormalKind::Hertz), false, false, 0, "", {},
-       "F = 4/3 E* sqrt(R*) delta^3/2 (physics.md 1)"},
+       "F = 4/3 E* sqrt(R*) delta^3/2 (docs/physics.md §1)"},
       {"normal", "jkr", static_cast<int>(NormalKind::Jkr), true, true, 1, "", {&kSurfaceEnergy},
-       "JKR, the study's eq. 6, hysteretic, breaks at delta_c (physics.md 1)"},
+       "JKR, the study's eq. 6, hysteretic, breaks at delta_c (docs/physics.md §1)"},
       {"damping", "none", static_cast<int>(DampingKind::None), false, false, 0, "", {}, "no damping"},
       {"damping", "hertz_mindlin", static_cast<int>(DampingKind::HertzMindlin), false, false, 0, "normal",
-       {&kRestitution}, "-2 sqrt(5/6) beta sqrt(S_n m*) v_n, S_n = 2 E* a (physics.md 1)"},
+       {&kRestitution}, "-2 sqrt(5/6) beta sqrt(S_n m*) v_n, S_n = 2 E* a (docs/physics.md §1)"},
       {"tangential", "none", static_cast<int>(TangentialKind::None), false, false, 0, "", {}, "no tangential force"},
       {"tangential", "mindlin", static_cast<int>(TangentialKind::Mindlin), false, false, 3, "normal",
        {&kSlidingFriction},
-       "Mindlin no-slip spring S_t = 8 G* sqrt(R* delta+), damped, Coulomb cap mu_s F_crit (physics.md 1)"},
+       "Mindlin no-slip spring S_t = 8 G* sqrt(R* delta+), damped, Coulomb cap mu_s F_crit (docs/physics.md §1)"},
       {"rolling", "none", static_cast<int>(RollingKind::None), false, false, 0, "", {}, "no rolling resistance"},
       {"rolling", "cdt", static_cast<int>(RollingKind::Cdt), false, false, 0, "normal",
        {&kRollingFriction, &kRestThreshold},
        "per-body directional constant torque -mu_r F_crit R_i w_i/|w_i| (the study's eq. 16, EDEM)"},
       {"rolling", "cdt_relative", static_cast<int>(RollingKind::CdtRelative), false, false, 0, "normal",
-       {&kRollingFriction}, "constant torque on the relative rolling spin with R* (physics.md 1)"},
+       {&kRollingFriction}, "constant torque on the relative rolling spin with R* (docs/physics.md §1)"},
       {"rolling", "epsd", static_cast<int>(RollingKind::Epsd), false, false, 3, "normal",
        {&kRollingFriction, &kRollingDamping},
        "elastic-plastic spring-dashpot, k_r = 2.25 k_n mu_r^2 R*^2 (Ai et al. 2011)"},
@@ -160,7 +160,7 @@ const std::vector<ParamSpec>& materialParameters() {
       {"density", ParamScope::Interaction, true, 0.0, 0.0, kInf, true, false, "kg/m^3", "material density"},
       {"shear_modulus", ParamScope::Interaction, true, 0.0, 0.0, kInf, true, false, "Pa", "shear modulus G"},
       {"poisson_ratio", ParamScope::Interaction, true, 0.0, -1.0, 0.5, true, true, "-",
-       "Poisson ratio nu; E = 2 G (1 + nu) (physics.md 1)"},
+       "Poisson ratio nu; E = 2 G (1 + nu) (docs/physics.md §1)"},
   };
   return table;
 }

@@ -51,7 +51,7 @@ struct InteractionProps {
   double restitution = 0, slidingFriction = 0, rollingFriction = 0, surfaceEnergy = 0, rollingDamping = 0;
 };
 
-/// Rotates a history vector into the current tangent plane (physics.md 1): removes the
+/// Rotates a history vector into the current tangent plane (docs/physics.md §1): removes the
 /// normal component and restores the length.
 inline Vec3 projectKeepingLength(const Vec3& v, const Vec3& n) {
   const double len2 = norm2(v);

@@ -3,7 +3,7 @@
 // tangential, rolling), each picked by keyword from the registry (ContactRegistry.hpp,
 // style.md lessons 3-4). Each sub-model's formula is an inline pure function in
 // models/contact/; evaluate() only composes them, one switch per slot. The normal model's
-// critical load feeds the friction and rolling limits explicitly (F_crit, physics.md 1).
+// critical load feeds the friction and rolling limits explicitly (F_crit, docs/physics.md §1).
 //
 // Per-contact state (history) lives in ContactHistory, kept by the neighbour list keyed by
 // the particle pair; material-pair constants live in PairParams (style.md lesson 6).
@@ -52,7 +52,7 @@ class ContactLaw {
   /// The normal model produces tension (registry row).
   bool cohesive() const { return choice_.rows[0] && choice_.normal().cohesive; }
 
-  /// Pair constants with the mixing rules of physics.md 1. `Rj <= 0` and `mj <= 0` mean a
+  /// Pair constants with the mixing rules of docs/physics.md §1. `Rj <= 0` and `mj <= 0` mean a
   /// plane / fixed partner. The reach includes the break overlap when the normal model
   /// acts beyond contact (registry row).
   PairParams makePair(const MaterialProps& mi, double Ri, const MaterialProps& mj, double Rj, bool fixedPartner,
@@ -96,7 +96,7 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
   // Relative velocity of the material points at the contact: (v_i - v_j) + (di w_i + dj w_j) x n.
   const Vec3 vrel = vij + cross(di * wi + dj * wj, n);
   const double vn = dot(vrel, n);  // > 0 when approaching
-  // F_crit: the load measured from the pull-off point (physics.md 1, as LAMMPS' JKR).
+  // F_crit: the load measured from the pull-off point (docs/physics.md §1, as LAMMPS' JKR).
   const double fcrit = std::fabs(fe + 2.0 * p.pulloff);
   double fn = fe;
   // ---- damping slot

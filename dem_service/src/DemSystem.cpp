@@ -74,7 +74,7 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
   const MaterialProps wm = materialFrom(d.wall_material(), "dem.wall_material");
   volume_ = 4.0 / 3.0 * M_PI * radius_ * radius_ * radius_;
   mass_ = pm.density * volume_;
-  inertia_ = 0.4 * mass_ * radius_ * radius_;  // I = 2/5 m R^2 (physics.md 1)
+  inertia_ = 0.4 * mass_ * radius_ * radius_;  // I = 2/5 m R^2 (docs/physics.md §1)
   gravity_ = toVec(d.gravity());
   fluidForces_ = d.fluid_forces();
   if (d.drag_integration() == "implicit") dragMode_ = DragIntegration::Implicit;
@@ -129,7 +129,7 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
     ps_.push_back(law_.makePair(pm, radius_, wm, 0.0, true, ipw));
   }
 
-  // ---- time step against the Rayleigh time (physics.md 5)
+  // ---- time step against the Rayleigh time (docs/physics.md §5)
   const double tR = kernels::rayleighTimeStep(radius_, pm.density, pm.G, pm.nu);
   const double frac = d.rayleigh_fraction_warn();
   if (dt_ > frac * tR)
@@ -175,13 +175,13 @@ void DemSystem::halfKick(size_t begin, size_t end, double h) {
     Vec3 vn;
     if (b > 0) {
       if (dragMode_ == DragIntegration::Exponential) {
-        // Exact solution of m dv/dt = F + beta (u - v) over h with F, u, beta held (physics.md 2).
+        // Exact solution of m dv/dt = F + beta (u - v) over h with F, u, beta held (docs/physics.md §2).
         const double z = b * h / m;
         const double e1 = -std::expm1(-z);
         const double phi = z > 1e-12 ? e1 / z : 1.0 - 0.5 * z;
         vn = v + e1 * (parts_.uf[i] - v) + (h / m * phi) * F;
       } else {
-        // Implicit Euler: v' = (v + h/m (F + beta u)) / (1 + h beta / m) (physics.md 2).
+        // Implicit Euler: v' = (v + h/m (F + beta u)) / (1 + h beta / m) (docs/physics.md §2).
         vn = (1.0 / (1.0 + h * b / m)) * (v + (h / m) * (F + b * parts_.uf[i]));
       }
       parts_.dragImpulse[i] += m * (vn - v) - h * F;

@@ -1,5 +1,5 @@
 #pragma once
-// The DEM of adhesive spheres (spec/physics.md 1, 2, 5): particles with a contact law of
+// The DEM of adhesive spheres (docs/physics.md §1, 2, 5): particles with a contact law of
 // sub-models, fixed grains and planes, insertion and removal, velocity-Verlet integration
 // with the fluid drag integrated exactly (or implicitly) over each half-step, OpenMP over
 // particles and pairs with a deterministic reduction for a given thread count.
@@ -110,7 +110,7 @@ class DemSystem {
   double elasticEnergy() const;
   std::vector<ContactRecord> contacts() const;
   /// Per particle: deposited, i.e. on a grain or connected to one through alive particle
-  /// contacts (Deposited.hpp; wall planes do not count).
+  /// contacts (cfddem/protocol/Deposited.hpp; wall planes do not count).
   std::vector<char> depositedFlags() const;
   /// Current contact force on particle i from contacts, gravity and pressure gradient.
   const Vec3& force(size_t i) const { return parts_.f[i]; }

@@ -1,10 +1,10 @@
 // DemSystem: read-outs of the particle state, none of which changes it: the state check,
-// the contact network, the deposited flags (Deposited.hpp), diagnostics, elastic energy.
+// the contact network, the deposited flags (protocol Deposited.hpp), diagnostics, elastic energy.
 #include <algorithm>
 #include <cmath>
 
 #include "DemSystem.hpp"
-#include "Deposited.hpp"
+#include "cfddem/protocol/Deposited.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::dem {
@@ -51,7 +51,7 @@ std::vector<ContactRecord> DemSystem::contacts() const {
 
 std::vector<char> DemSystem::depositedFlags() const {
   // The alive contacts as a graph: particle pairs, and the particles on a grain (planes
-  // do not count, the definition of Deposited.hpp).
+  // do not count: the schema's definition, cfddem/protocol/Deposited.hpp).
   const size_t n = parts_.x.size();
   if (nl_.particles() != n) return std::vector<char>(n, 0);
   std::vector<std::pair<uint32_t, uint32_t>> pp;
@@ -62,7 +62,7 @@ std::vector<char> DemSystem::depositedFlags() const {
     for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k)
       if (nl_.staticHistory(k).alive != 0.0 && !statics_[nl_.staticPartner(k)].plane) onGrain.push_back(static_cast<uint32_t>(i));
   }
-  return dem::depositedFlags(n, pp, onGrain);
+  return protocol::schema::depositedFlags(n, pp, onGrain);
 }
 
 DemDiagnostics DemSystem::diagnostics() const {

@@ -35,7 +35,7 @@ void DemSystem::setFluidSamples(const pb::FluidSamples& s) {
                                             formatDouble(eps).c_str(), isFinite(u), isFinite(g)));
     parts_.beta[i] = b;
     parts_.uf[i] = u;
-    parts_.fp[i] = (-volume_) * g;  // pressure-gradient force -V_p grad p (physics.md 2, model A)
+    parts_.fp[i] = (-volume_) * g;  // pressure-gradient force -V_p grad p (docs/physics.md §2, model A)
   }
 }
 

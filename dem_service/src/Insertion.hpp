@@ -1,5 +1,5 @@
 #pragma once
-// Particle insertion (case.md): particles appear at random points of the plane z = plane_z
+// Particle insertion (docs/case.md): particles appear at random points of the plane z = plane_z
 // at a constant rate between start_time and end_time, up to `total`; a point too close to
 // a particle or a static partner (min_gap) is redrawn, up to max_attempts times, after
 // which the insertion is deferred to the next step. Owns its random stream and counters.

@@ -1,7 +1,7 @@
 #pragma once
 // Volume-averaged incompressible Navier-Stokes on a staggered (MAC) Cartesian grid
-// (spec/physics.md 3, the study's eqs. 1-3), "model A" pairing: the fluid carries
-// -eps grad p and the particles -V_p grad p (physics.md 2), so a fixed bed obeys Ergun.
+// (docs/physics.md §3, the study's eqs. 1-3), "model A" pairing: the fluid carries
+// -eps grad p and the particles -V_p grad p (docs/physics.md §2), so a fixed bed obeys Ergun.
 //
 //   d(rho eps)/dt + div(rho eps u) = 0
 //   d(rho eps u)/dt + div(rho eps u u) = -eps grad p + div(mu eps grad u) - S + rho eps g

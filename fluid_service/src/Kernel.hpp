@@ -1,5 +1,5 @@
 #pragma once
-// Gaussian kernel coupling (spec/physics.md 4): each particle's volume and force are spread
+// Gaussian kernel coupling (docs/physics.md §4): each particle's volume and force are spread
 // over nearby cells with weights w_c = integral over cell c of a Gaussian of standard
 // deviation sigma (separable: a product of erf differences per axis), truncated at
 // cutoff*sigma, reflected at symmetry and wall faces (image particle across the plane),

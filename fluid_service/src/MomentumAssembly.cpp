@@ -1,5 +1,5 @@
 // FluidSolver, momentum: face void fractions, face fluxes and the implicit momentum
-// equation per component (FluidSolver.hpp; physics.md 3).
+// equation per component (FluidSolver.hpp; docs/physics.md §3).
 #include <algorithm>
 #include <cmath>
 

@@ -1,5 +1,5 @@
 // FluidSolver, particle coupling: the particles' volume and drag spread onto the grid by the
-// kernel, and the fluid sampled back at the particles with the drag law (physics.md 2, 4).
+// kernel, and the fluid sampled back at the particles with the drag law (docs/physics.md §2, 4).
 #include <algorithm>
 #include <cmath>
 
@@ -20,7 +20,7 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
   pr_.assign(r, r + n);
   kernel_.map(n, x);
   unmapped_ = 0;
-  // eps = 1 - sum_p V_p w_pc / V_c, floored (physics.md 4).
+  // eps = 1 - sum_p V_p w_pc / V_c, floored (docs/physics.md §4).
   std::vector<double> solidVol(grid_.cells(), 0.0);
   for (size_t p = 0; p < n; ++p) {
     if (!kernel_.mapped(p)) {

@@ -1,5 +1,5 @@
 // FluidSolver, the time step: momentum predictor and PISO pressure correctors (Issa 1986;
-// FluidSolver.hpp, physics.md 3).
+// FluidSolver.hpp, docs/physics.md §3).
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -9,16 +9,17 @@
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
+#include "cfddem/protocol/Deposited.hpp"
 #include "cfddem/protocol/SchemaFile.hpp"
 
 namespace cfddem::orch {
 
 namespace {
-constexpr double kQ0 = 2.02, kM = 87.38, kN = 25.81;  // spec/case.md, eq. 17 constants
+constexpr double kQ0 = 2.02, kM = 87.38, kN = 25.81;  // docs/case.md, eq. 17 constants
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
-// The study's eq. 17 (spec/case.md): eps = 1 - [(Q/Q0 - 1) / (m - n)]^(1/4).
+// The study's eq. 17 (docs/case.md): eps = 1 - [(Q/Q0 - 1) / (m - n)]^(1/4).
 double porosityEq17(double q) {
   const double x = (q / kQ0 - 1.0) / (kM - kN);
   return x >= 0 && x <= 1 ? 1.0 - std::pow(x, 0.25) : kNaN;
@@ -40,31 +41,23 @@ DepositStats analyseDeposit(const Packing& p, const DepositOptions& o) {
   s.isDeposited.assign(n, 0);
   s.coordinationPP.assign(n, 0);
   s.coordinationAll.assign(n, 0);
-  std::vector<std::vector<uint32_t>> adj(n);
   for (const auto& [a, b] : p.ppContacts) {
     if (a >= n || b >= n) throw std::invalid_argument("deposit analysis: contact names a particle index out of range");
-    adj[a].push_back(b);
-    adj[b].push_back(a);
     ++s.coordinationPP[a];
     ++s.coordinationPP[b];
   }
-  std::vector<uint32_t> queue;
+  std::vector<uint32_t> onGrain;
+  onGrain.reserve(p.pgContacts.size());
   for (const auto& [a, g] : p.pgContacts) {
     if (a >= n) throw std::invalid_argument("deposit analysis: grain contact names a particle index out of range");
     ++s.coordinationAll[a];
-    if (!s.isDeposited[a]) {
-      s.isDeposited[a] = 1;
-      queue.push_back(a);
-    }
+    onGrain.push_back(a);
   }
   for (size_t i = 0; i < n; ++i) s.coordinationAll[i] += s.coordinationPP[i];
-  // Breadth-first through particle-particle contacts from the particles on grains.
-  for (size_t head = 0; head < queue.size(); ++head)
-    for (uint32_t b : adj[queue[head]])
-      if (!s.isDeposited[b]) {
-        s.isDeposited[b] = 1;
-        queue.push_back(b);
-      }
+  // Deposited: the schema's one definition (connected to a grain contact through
+  // particle-particle contacts), the same function the DEM's counter uses.
+  const std::vector<char> flags = protocol::schema::depositedFlags(n, p.ppContacts, onGrain);
+  s.isDeposited.assign(flags.begin(), flags.end());
   double sumPP = 0, sumAll = 0;
   for (size_t i = 0; i < n; ++i) {
     if (!s.isDeposited[i]) continue;

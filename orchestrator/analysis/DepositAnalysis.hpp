@@ -1,5 +1,5 @@
 #pragma once
-// Deposit analysis (spec/physics.md 6, spec/case.md "What the user reads out of a run"),
+// Deposit analysis (docs/physics.md §6, docs/case.md "What the user reads out of a run"),
 // as pure functions over a particle packing so that it is tested on constructed packings.
 //
 // Definitions used throughout (written into summary.json next to the numbers):

@@ -1,5 +1,5 @@
 #pragma once
-// The user's read-out of a finished run (spec/case.md "What the user reads out of a run"):
+// The user's read-out of a finished run (docs/case.md "What the user reads out of a run"):
 // deposit analysis of the final particle snapshot merged into summary.json, time series of
 // pressure drop, penetrated particles and capture efficiency, the coordination histogram
 // and pictures of the deposit at the configured times, all as PNG in DIR/plots.

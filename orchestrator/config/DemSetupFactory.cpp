@@ -77,7 +77,7 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
   // ---- contact law: keys and combinations through the registry
   ConfigNode contact = d.childOrEmpty("contact");
   auto* cm = dem.mutable_contact();
-  // The law when the case names none: the study's (case.md).
+  // The law when the case names none: the study's (docs/case.md).
   const std::pair<const char*, const char*> defaults[] = {
       {"normal", "jkr"}, {"damping", "hertz_mindlin"}, {"tangential", "mindlin"}, {"rolling", "cdt"}};
   std::string keys[4];

@@ -39,7 +39,7 @@ struct Geometry {
   std::vector<double> radii;
 };
 
-/// Grains must sit inside the domain and leave throats a particle can pass (case.md).
+/// Grains must sit inside the domain and leave throats a particle can pass (docs/case.md).
 void checkGrains(ConfigNode& grainsNode, const Geometry& g, double particleDiameter) {
   const size_t n = g.radii.size();
   for (size_t i = 0; i < n; ++i) {
@@ -155,7 +155,7 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
         rc.substeps = static_cast<uint32_t>(integerRatio(rc.dtFluid, rc.dtDem));
         if (rc.substeps == 0)
           time.problem("dt_dem", strformat("dt_fluid / dt_dem = %s / %s = %s is not an integer; expected dt_dem to "
-                                           "divide dt_fluid exactly (physics.md 5)",
+                                           "divide dt_fluid exactly (docs/physics.md §5)",
                                            formatDouble(rc.dtFluid).c_str(), formatDouble(rc.dtDem).c_str(),
                                            formatDouble(rc.dtFluid / rc.dtDem).c_str()));
         if (endTime > 0) {

@@ -12,7 +12,7 @@ namespace cfddem::orch::summary {
 inline constexpr const char* kStatus = "status";  // complete | interrupted | failed
 inline constexpr const char* kConfigHash = "config_hash";
 inline constexpr const char* kFinalDiagnostics = "final_diagnostics";  // "fluid/<key>", "dem/<key>"
-// The report (spec/case.md "What the user reads out of a run").
+// The report (docs/case.md "What the user reads out of a run").
 inline constexpr const char* kGenerated = "particles_generated";
 inline constexpr const char* kDeposited = "particles_deposited";
 inline constexpr const char* kPenetrated = "particles_penetrated";

@@ -1,4 +1,4 @@
-// orchestrator: the one command a user runs (architecture.md, "Processes").
+// orchestrator: the one command a user runs (docs/architecture.md, "Processes").
 #include <unistd.h>
 
 #include <cstdio>

@@ -1,6 +1,6 @@
 #pragma once
 // `orchestrator sweep FILE --out DIR --jobs N`: the rolling-friction calibration grid
-// (spec/case.md): one coupled run per (mu_r_pp, mu_r_pm), run as child orchestrators, N at a
+// (docs/case.md): one coupled run per (mu_r_pp, mu_r_pm), run as child orchestrators, N at a
 // time; resumable (complete cases are skipped, interrupted ones resume from their newest
 // checkpoint, failed ones are listed with their error); then a table (CSV and Markdown),
 // plots against mu_r_pp (one line per mu_r_pm) and the calibration report.

@@ -73,7 +73,7 @@ class MockDem final : public protocol::ServiceHandler {
         for (int c = 0; c < 3; ++c) {
           double& vc = v_[3 * p + c];
           const double u = uf[3 * p + c];
-          // Implicit drag (physics.md 2): v' = (v + dt/m (m g + beta u)) / (1 + dt beta / m).
+          // Implicit drag (docs/physics.md §2): v' = (v + dt/m (m g + beta u)) / (1 + dt beta / m).
           vc = (vc + dt / mass_ * (mass_ * g[c] + b * u)) / (1.0 + dt * b / mass_);
           drag[3 * p + c] += b * (u - vc);
           x_[3 * p + c] += vc * dt;

@@ -61,7 +61,7 @@ std::pair<double, double> binaryCollision(pb::Configure c, double v0) {
 }  // namespace
 
 TEST(DemPhysics, HertzCollisionReturnsTheInputRestitution) {
-  // physics.md 1: with the unclamped Hertz-Mindlin damping the coefficient of restitution
+  // docs/physics.md §1: with the unclamped Hertz-Mindlin damping the coefficient of restitution
   // of a binary collision equals the input e.
   for (double e : {0.1, 0.5, 0.9}) {
     pb::Configure c = baseSetup();

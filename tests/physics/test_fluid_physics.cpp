@@ -150,7 +150,7 @@ TEST(FluidPhysics, StokesFlowThroughSimpleCubicArrayMatchesZickHomsy) {
 }
 
 namespace {
-// Black liquor at the likelier viscosity (spec/case.md) with the given inlet speed, kernel
+// Black liquor at the likelier viscosity (docs/case.md) with the given inlet speed, kernel
 // bandwidth and drag law, for 1-um particles.
 FluidParams liquor(double inlet, double sigma, const std::string& law) {
   FluidParams p = factoryDefaults(law);
@@ -188,7 +188,7 @@ double relDiff(double a, double b) { return std::fabs(a - b) / std::max(std::fab
 
 // Kernel weights sum to one over fluid cells, so the spread volume and the spread force
 // equal the particle's to round-off, also next to symmetry planes, in corners, at the inlet
-// and touching the grain (spec/physics.md 4).
+// and touching the grain (docs/physics.md §4).
 TEST(FluidPhysics, KernelConservesVolumeAndForceNextToWallsAndGrains) {
   FluidSolver s = studyBox(40, 40, 120, 1e-6);
   const double r = 0.5e-6, vp = 4.0 / 3.0 * M_PI * r * r * r;
@@ -309,7 +309,7 @@ TEST(FluidPhysics, FixedBedPressureDropMatchesErgun) {
 
 // A particle crossing the grid at constant speed, pushing the fluid with a constant force:
 // the pressure drop must settle to F/A (momentum balance of the box, no shear on symmetry
-// planes) and stay smooth while the particle crosses cell after cell (spec/physics.md 3).
+// planes) and stay smooth while the particle crosses cell after cell (docs/physics.md §3).
 // A kernel narrower than a cell (sigma = h/10, nearly "dump into the containing cell")
 // shows the oscillation the default kernel removes, so the measure can fail.
 namespace {

@@ -1,6 +1,6 @@
 // Each contact sub-model (dem_service/models/contact/) as a pure function against its
 // closed form, no particle system around it (style.md lesson 5). The pair constants are
-// the study's lignin pair (spec/case.md) made by ContactLaw::makePair.
+// the study's lignin pair (docs/case.md) made by ContactLaw::makePair.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,7 +31,7 @@ double relErr(double a, double b) { return std::fabs(a - b) / std::max(std::fabs
 // ------------------------------------------------------------------ normal slot
 
 TEST(NormalHertz, ForceAndContactRadiusAreTheClosedForm) {
-  // physics.md 1: F = 4/3 E* sqrt(R*) delta^3/2, a = sqrt(R* delta).
+  // docs/physics.md §1: F = 4/3 E* sqrt(R*) delta^3/2, a = sqrt(R* delta).
   const PairParams p = pairFor("hertz", "none", "none", "none");
   for (double delta : {1e-10, 1e-9, 2e-8}) {
     double u = 0, fe = 0;
@@ -69,7 +69,7 @@ TEST(NormalJkr, ForceOnTheStableBranchIsTheStudysEquation6) {
 }
 
 TEST(NormalJkr, HysteresisFormsOnTouchingAndBreaksAtTheCriticalOverlap) {
-  // physics.md 1: no contact at negative overlap unless alive; alive down to delta_c.
+  // docs/physics.md §1: no contact at negative overlap unless alive; alive down to delta_c.
   const PairParams p = pairFor("jkr", "none", "none", "none");
   const double dc = kernels::jkrCriticalOverlap(p.Es, p.Rs, p.gamma);
   EXPECT_EQ(p.deltaBreak, dc);
@@ -87,7 +87,7 @@ TEST(NormalJkr, HysteresisFormsOnTouchingAndBreaksAtTheCriticalOverlap) {
 // ------------------------------------------------------------------ damping slot
 
 TEST(DampingHertzMindlin, CoefficientsAreTheClosedForms) {
-  // physics.md 1: eta_n = -2 sqrt(5/6) beta sqrt(2 E* a m*), eta_t = -2 sqrt(5/6) beta sqrt(8 G* sqrt(R* delta) m*).
+  // docs/physics.md §1: eta_n = -2 sqrt(5/6) beta sqrt(2 E* a m*), eta_t = -2 sqrt(5/6) beta sqrt(8 G* sqrt(R* delta) m*).
   const PairParams p = pairFor("hertz", "hertz_mindlin", "mindlin", "none");
   const double beta = kernels::dampingRatio(0.1);
   const double delta = 1e-9, a = std::sqrt(p.Rs * delta), vn = 0.3;
@@ -106,7 +106,7 @@ TEST(DampingHertzMindlin, CoefficientsAreTheClosedForms) {
 // ------------------------------------------------------------------ tangential slot
 
 TEST(TangentialMindlin, ElasticStepIsTheSpringForceAndSlipIsCappedAtCoulomb) {
-  // physics.md 1: F_t = -S_t s - eta_t v_t with S_t = 8 G* sqrt(R* delta), s += dt v_t;
+  // docs/physics.md §1: F_t = -S_t s - eta_t v_t with S_t = 8 G* sqrt(R* delta), s += dt v_t;
   // |F_t| <= mu_s F_crit.
   const PairParams p = pairFor("hertz", "none", "mindlin", "none");
   const Vec3 n{0, 0, 1};
@@ -139,7 +139,7 @@ TEST(RollingCdt, MagnitudeIsMuRFcritRi) {
 }
 
 TEST(RollingCdtRelative, ConstantTorqueAgainstTheRelativeSpinCappedAtOneStepStop) {
-  // M = -mu_r F_crit R* w_r/|w_r|, |M| <= I_red |w_r| / dt (physics.md 1).
+  // M = -mu_r F_crit R* w_r/|w_r|, |M| <= I_red |w_r| / dt (docs/physics.md §1).
   const PairParams p = pairFor("jkr", "hertz_mindlin", "mindlin", "cdt_relative");
   const double fcrit = 3.7e-7, dt = 1e-10;
   const double Ired = p.Ii * p.Ij / (p.Ii + p.Ij);

@@ -12,7 +12,7 @@ using namespace cfddem::dem;
 using namespace cfddem::dem::kernels;
 
 namespace {
-// The study's lignin pair (spec/case.md): G = 2e7, nu = 0.25, d = 1e-6, gamma = 0.6.
+// The study's lignin pair (docs/case.md): G = 2e7, nu = 0.25, d = 1e-6, gamma = 0.6.
 const double kE = youngsModulus(2e7, 0.25);
 const double kEs = effectiveModulus(kE, 0.25, kE, 0.25);
 const double kRs = effectiveRadius(0.5e-6, 0.5e-6);

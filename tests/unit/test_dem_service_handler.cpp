@@ -51,7 +51,7 @@ TEST(DemServiceHandler, CompleteSetupIsAccepted) {
 }
 
 TEST(DemServiceHandler, CompleteSetupWithAnImpossibleValueIsRefusedNamingTheField) {
-  // Complete, so requireComplete passes; nu = 0.7 makes E* negative (physics.md 1), which
+  // Complete, so requireComplete passes; nu = 0.7 makes E* negative (docs/physics.md §1), which
   // the DEM refuses through the registry's range for poisson_ratio.
   cfddem::v1::Configure c = baseConfigure();
   c.mutable_dem()->mutable_particle_material()->set_poisson_ratio(0.7);

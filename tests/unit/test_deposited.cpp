@@ -1,16 +1,16 @@
-// The DEM's deposited flags (dem_service/models/Deposited.hpp) on constructed contact
-// graphs: the definition of the deposit analysis (physics.md 6), planes do not count;
+// The one definition of "deposited" (protocol/include/cfddem/protocol/Deposited.hpp,
+// protocol/SCHEMA.md) on constructed contact graphs (docs/physics.md §6), planes do not count;
 // and the DEM's deposited counter on a pair resting on a plane and on a grain.
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
 #include "DemSystem.hpp"
-#include "Deposited.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
+#include "cfddem/protocol/Deposited.hpp"
 
-using cfddem::dem::depositedFlags;
+using cfddem::protocol::schema::depositedFlags;
 
 TEST(Deposited, ConnectedToAGrainThroughParticleContacts) {
   // Chain 0-1-2 with 0 on a grain, pair 3-4 free, 5 alone.

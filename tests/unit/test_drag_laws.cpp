@@ -1,5 +1,5 @@
 // Drag laws as pure functions against values computed by hand from the published formulas
-// (spec/physics.md 2), and the drag registry the config factory and the fluid service share.
+// (docs/physics.md §2), and the drag registry the config factory and the fluid service share.
 // Every case: water-like fluid rho = 1000 kg/m^3, mu = 1e-3 Pa s, particle d = 100 um, so
 // Re = rho eps d |u-v| / mu = 100 eps |u-v| (the Wen-Yu branch of Gidaspow: 100 |u-v|).
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 #pragma once
 // Normal slot, jkr: the study's eq. 6 in u = sqrt(a), F = 4 E* a^3/(3 R*) - 4 sqrt(pi gamma
-// E*) a^(3/2) (physics.md 1); hysteretic: forms on touching, holds in tension down to the
+// E*) a^(3/2) (docs/physics.md §1); hysteretic: forms on touching, holds in tension down to the
 // critical overlap delta_c where it breaks.
 #include <algorithm>
 #include <cmath>
@@ -31,7 +31,7 @@ inline double jkrSqrtRadius(const PairParams& p, double delta, double u0) {
 
 /// Elastic force `fe` and u = sqrt(a) for overlap delta, given the contact's history `h`
 /// (alive flag, previous u); false when there is no contact (not yet touching, or broken
-/// below delta_c = p.deltaBreak). The study's eq. 6 (physics.md 1).
+/// below delta_c = p.deltaBreak). The study's eq. 6 (docs/physics.md §1).
 inline bool jkrNormal(const PairParams& p, double delta, const ContactHistory& h, double& u, double& fe) {
   if ((h.alive == 0.0 && delta < 0) || delta < p.deltaBreak) return false;
   u = p.gamma > 0 ? jkrSqrtRadius(p, delta, h.alive != 0.0 ? h.sqrtRadius : 0.0)

@@ -1,6 +1,6 @@
 #pragma once
 // Rolling slot, cdt_relative: constant torque on the relative rolling spin,
-// M = -mu_r F_crit R* w_r/|w_r|, w_r = (w_i - w_j) in the tangent plane (physics.md 1),
+// M = -mu_r F_crit R* w_r/|w_r|, w_r = (w_i - w_j) in the tangent plane (docs/physics.md §1),
 // capped at the torque that stops the relative rotation in one step, I_red |w_r| / dt.
 #include <algorithm>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Tangential slot, mindlin: no-slip spring S_t = 8 G* sqrt(R* delta+) on the accumulated
-// tangential displacement, damped by the damping slot, Coulomb cap mu_s F_crit (physics.md 1).
+// tangential displacement, damped by the damping slot, Coulomb cap mu_s F_crit (docs/physics.md §1).
 #include <cmath>
 
 #include "ContactTypes.hpp"

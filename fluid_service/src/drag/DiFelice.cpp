@@ -5,7 +5,7 @@
 
 namespace cfddem::fluid::drag {
 
-// Di Felice (1994), Int. J. Multiphase Flow 20, 153-159 (physics.md 2).
+// Di Felice (1994), Int. J. Multiphase Flow 20, 153-159 (docs/physics.md §2).
 double diFelice(const Params& p, double eps, double slip) {
   const double re = std::max(p.rho * eps * p.d * slip / p.mu, kTinyRe);
   const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2.0);

@@ -1,5 +1,5 @@
 #pragma once
-// What every drag law is (spec/physics.md 2): a pure function returning the per-particle
+// What every drag law is (docs/physics.md §2): a pure function returning the per-particle
 // drag coefficient beta_i (kg/s), F_d = beta_i (u - v), from the fluid and particle
 // properties, the law's own parameters (in its registry row's order, DragRegistry.cpp),
 // the fluid volume fraction eps at the particle and the slip |u - v|.

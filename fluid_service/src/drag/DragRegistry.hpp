@@ -1,5 +1,5 @@
 #pragma once
-// The drag-law registry (spec/physics.md 2): the one table of the laws a case may choose,
+// The drag-law registry (docs/physics.md §2): the one table of the laws a case may choose,
 // the parameters each takes (name, default, range, unit, citation) and its reference.
 // The orchestrator's config factory validates a case through it and sends the parameters
 // by name in the row's order; the fluid service maps them back through it.

@@ -5,7 +5,7 @@
 
 namespace cfddem::fluid::drag {
 
-// Gidaspow (1994), Multiphase Flow and Fluidization (physics.md 2).
+// Gidaspow (1994), Multiphase Flow and Fluidization (docs/physics.md §2).
 double gidaspow(const Params& p, double eps, double slip) {
   const double solid = std::max(1.0 - eps, 1e-12);
   const double vp = M_PI / 6.0 * p.d * p.d * p.d;

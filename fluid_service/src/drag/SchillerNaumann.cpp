@@ -4,7 +4,7 @@
 
 namespace cfddem::fluid::drag {
 
-// The study's eqs. 10-11 (physics.md 2).
+// The study's eqs. 10-11 (docs/physics.md §2).
 double schillerNaumann(const Params& p, double eps, double slip) {
   const double re = p.rho * eps * p.d * slip / p.mu;
   const double area = 0.25 * M_PI * p.d * p.d;

@@ -1,5 +1,5 @@
 # Base setup for the DEM verification tests (tests/physics/test_dem_physics.cpp): the
-# study's lignin particle and ceramic grain (spec/case.md), a small periodic box, no
+# study's lignin particle and ceramic grain (docs/case.md), a small periodic box, no
 # insertion, no gravity. Each test changes what it needs in code and says why.
 run:
   name: dem_physics

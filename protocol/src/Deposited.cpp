@@ -1,8 +1,8 @@
-#include "Deposited.hpp"
+#include "cfddem/protocol/Deposited.hpp"
 
 #include <stdexcept>
 
-namespace cfddem::dem {
+namespace cfddem::protocol::schema {
 
 std::vector<char> depositedFlags(size_t n, const std::vector<std::pair<uint32_t, uint32_t>>& ppContacts,
                                  const std::vector<uint32_t>& onGrain) {
@@ -30,4 +30,4 @@ std::vector<char> depositedFlags(size_t n, const std::vector<std::pair<uint32_t,
   return dep;
 }
 
-}  // namespace cfddem::dem
+}  // namespace cfddem::protocol::schema
