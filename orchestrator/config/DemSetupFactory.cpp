@@ -3,25 +3,15 @@
 #include <cstdint>
 
 #include "ContactRegistry.hpp"
+#include "SetupFields.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::orch {
 namespace {
 
-constexpr int64_t kMaxThreads = 256;
-constexpr int64_t kMaxInt = int64_t{1} << 53;
-
 using dem::ContactChoice;
 using dem::ParamScope;
 using dem::ParamSpec;
-
-pb::Vec3 toVec3(const std::array<double, 3>& a) {
-  pb::Vec3 v;
-  v.set_x(a[0]);
-  v.set_y(a[1]);
-  v.set_z(a[2]);
-  return v;
-}
 
 Range rangeOf(const ParamSpec& s) { return Range{s.lo, s.hi, s.loOpen, s.hiOpen}; }
 

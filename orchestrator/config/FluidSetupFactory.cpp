@@ -1,22 +1,12 @@
 #include "FluidSetupFactory.hpp"
 
 #include "DragRegistry.hpp"
+#include "SetupFields.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::orch {
 namespace pb = ::cfddem::v1;
 namespace {
-
-constexpr int64_t kMaxCells = 4096;
-constexpr int64_t kMaxThreads = 256;
-
-pb::Vec3 toVec3(const std::array<double, 3>& a) {
-  pb::Vec3 v;
-  v.set_x(a[0]);
-  v.set_y(a[1]);
-  v.set_z(a[2]);
-  return v;
-}
 
 /// The stretch kinds as spelled in a case, in the proto's StretchKind order.
 const std::vector<std::pair<std::string, pb::StretchKind>> kStretchKinds = {

@@ -6,22 +6,13 @@
 #include "ConfigNode.hpp"
 #include "DemSetupFactory.hpp"
 #include "FluidSetupFactory.hpp"
+#include "SetupFields.hpp"
 #include "cfddem/common/Sha256.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::orch {
 namespace {
 
-constexpr int64_t kMaxThreads = 256;
-constexpr int64_t kMaxInt = int64_t{1} << 53;
-
-pb::Vec3 toVec3(const std::array<double, 3>& a) {
-  pb::Vec3 v;
-  v.set_x(a[0]);
-  v.set_y(a[1]);
-  v.set_z(a[2]);
-  return v;
-}
 
 /// n = a / b when that ratio is an integer to round-off; 0 otherwise.
 uint64_t integerRatio(double a, double b) {
