@@ -56,7 +56,19 @@ fluid:
   drag: {law: gidaspow}     # the study's choice (Ergun / Wen & Yu)
 dem:
   particle_diameter: 1.0e-6
-  contact: {normal: jkr, damping: hertz_mindlin, tangential: mindlin, rolling: cdt}
+  # The study ran EDEM 2020, so the contact law is EDEM's (docs/physics.md §1): its
+  # Hertz-Mindlin with JKR (one force-overlap curve both ways, attraction from the gap
+  # delta_c), its standard rolling friction on the contact's net normal force
+  # (M = -mu_r |F_n| R_i w_i/|w_i|), and its JKR sliding friction on the repulsive part
+  # 4 E* a^3/(3 R*). The pre-issue-9 law: jkr_variant hysteretic, both loads pulloff_offset.
+  contact:
+    normal: jkr
+    damping: hertz_mindlin
+    tangential: mindlin
+    rolling: cdt
+    jkr_variant: edem
+    rolling_load: net
+    sliding_load: repulsive
   particle_particle: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.2, surface_energy: 0.6}
   particle_grain: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.0, surface_energy: 1.0}
   drag_integration: exponential

@@ -80,6 +80,20 @@ inline double jkrCriticalOverlap(double Es, double Rs, double gamma) {
   return -3.0 * ac * ac / Rs;
 }
 
+/// EDEM's critical contact radius a_c = [9 pi gamma R*^2 / (2 E*) (3/4 - 1/sqrt 2)]^(1/3)
+/// (EDEM 2020 Hertz-Mindlin with JKR; docs/physics.md §1). It lies on the unstable branch
+/// (a_c < the turning point (pi gamma R*^2/(4 E*))^(1/3)), where F(a_c) = -1.5 pi gamma R*.
+inline double jkrEdemCriticalRadius(double Es, double Rs, double gamma) {
+  return std::cbrt(9.0 * M_PI * gamma * Rs * Rs / (2.0 * Es) * (0.75 - 1.0 / std::sqrt(2.0)));
+}
+
+/// EDEM's largest gap with a non-zero force: delta_c = a_c^2/R* - sqrt(4 pi gamma a_c / E*)
+/// (< 0; docs/physics.md §1), just above the hysteretic break overlap -3 a_t^2/R*.
+inline double jkrEdemCriticalOverlap(double Es, double Rs, double gamma) {
+  const double ac = jkrEdemCriticalRadius(Es, Rs, gamma);
+  return ac * ac / Rs - std::sqrt(4.0 * M_PI * gamma * ac / Es);
+}
+
 /// Contact radius on the stable branch (a >= a_c) for overlap delta >= delta_c, in closed
 /// form: with u = sqrt(a) the relation is the quartic u^4 - c u - R* delta = 0,
 /// c = 2 R* sqrt(pi gamma / E*); Ferrari's resolvent y^3 + R* delta y - c^2/8 = 0 is solved

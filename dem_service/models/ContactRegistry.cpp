@@ -61,18 +61,18 @@ const std::vector<SubModelInfo>& subModelRegistry() {
       {"normal", "hertz", static_cast<int>(NormalKind::Hertz), false, false, 0, "", {},
        "F = 4/3 E* sqrt(R*) delta^3/2 (docs/physics.md §1)"},
       {"normal", "jkr", static_cast<int>(NormalKind::Jkr), true, true, 1, "", {&kSurfaceEnergy},
-       "JKR, the study's eq. 6, hysteretic, breaks at delta_c (docs/physics.md §1)"},
+       "JKR, the study's eq. 6; jkr_variant hysteretic (breaks at the instability) or edem (attracts from delta_c) (docs/physics.md §1)"},
       {"damping", "none", static_cast<int>(DampingKind::None), false, false, 0, "", {}, "no damping"},
       {"damping", "hertz_mindlin", static_cast<int>(DampingKind::HertzMindlin), false, false, 0, "normal",
        {&kRestitution}, "-2 sqrt(5/6) beta sqrt(S_n m*) v_n, S_n = 2 E* a (docs/physics.md §1)"},
       {"tangential", "none", static_cast<int>(TangentialKind::None), false, false, 0, "", {}, "no tangential force"},
       {"tangential", "mindlin", static_cast<int>(TangentialKind::Mindlin), false, false, 3, "normal",
        {&kSlidingFriction},
-       "Mindlin no-slip spring S_t = 8 G* sqrt(R* delta+), damped, Coulomb cap mu_s F_crit (docs/physics.md §1)"},
+       "Mindlin no-slip spring S_t = 8 G* sqrt(R* delta+), damped, Coulomb cap mu_s F_load, F_load per sliding_load (docs/physics.md §1)"},
       {"rolling", "none", static_cast<int>(RollingKind::None), false, false, 0, "", {}, "no rolling resistance"},
       {"rolling", "cdt", static_cast<int>(RollingKind::Cdt), false, false, 0, "normal",
        {&kRollingFriction, &kRestThreshold},
-       "per-body directional constant torque -mu_r F_crit R_i w_i/|w_i| (the study's eq. 16, EDEM)"},
+       "per-body directional constant torque -mu_r F_load R_i w_i/|w_i|, F_load per rolling_load (the study's eq. 16, EDEM)"},
       {"rolling", "cdt_relative", static_cast<int>(RollingKind::CdtRelative), false, false, 0, "normal",
        {&kRollingFriction}, "constant torque on the relative rolling spin with R* (docs/physics.md §1)"},
       {"rolling", "epsd", static_cast<int>(RollingKind::Epsd), false, false, 3, "normal",
@@ -153,6 +153,64 @@ std::vector<ContactProblem> combinationProblems(const ContactChoice& c) {
                                              m->historySize, m->slot, historyCapacity(m->slot))});
   }
   return problems;
+}
+
+// The load measures: one list, shared by the rolling and the sliding limit (docs/physics.md §1).
+const std::vector<OptionValue>& loadMeasures() {
+  static const std::vector<OptionValue> values = {
+      {"net", static_cast<int>(LoadMeasure::Net),
+       "|F_n|, the contact's total normal force (elastic JKR + damping); EDEM's standard rolling friction"},
+      {"repulsive", static_cast<int>(LoadMeasure::Repulsive),
+       "the elastic repulsive part 4 E* a^3 / (3 R*) (Hertz: the Hertz force); EDEM's JKR sliding friction, "
+       "LIGGGHTS' cdt k_n delta_n"},
+      {"pulloff_offset", static_cast<int>(LoadMeasure::PulloffOffset),
+       "F_crit = |F_JKR + 2 F_pulloff| (Thornton; LAMMPS' granular JKR)"},
+  };
+  return values;
+}
+
+std::vector<std::string> OptionSpec::keys() const {
+  std::vector<std::string> out;
+  for (const auto& v : values) out.push_back(v.key);
+  return out;
+}
+
+int OptionSpec::kindOf(const std::string& value) const {
+  for (const auto& v : values)
+    if (value == v.key) return v.kind;
+  throw std::invalid_argument("contact." + std::string(key) + ": unknown '" + value + "'; expected " +
+                              join(keys(), "|"));
+}
+
+bool OptionSpec::takenBy(const ContactChoice& c) const {
+  for (const auto* m : c.rows)
+    if (m != nullptr && std::string(slot) == m->slot)
+      return std::string(model).empty() ? std::string(m->key) != "none" : std::string(model) == m->key;
+  return false;
+}
+
+const std::vector<OptionSpec>& contactOptions() {
+  // Defaults: the study software's (EDEM's) choices, since the default law is the study's.
+  static const std::vector<OptionSpec> table = {
+      {"rolling_load", "net", "rolling", "", loadMeasures(),
+       "the load F_load of the rolling limit mu_r F_load (cdt, cdt_relative; epsd/epsd2 cap mu_r R* F_load)"},
+      {"sliding_load", "repulsive", "tangential", "", loadMeasures(),
+       "the load F_load of the Coulomb cap |F_t| <= mu_s F_load (mindlin)"},
+      {"jkr_variant", "edem", "normal", "jkr",
+       {{"hysteretic", static_cast<int>(JkrVariant::Hysteretic),
+         "forms on touching (delta >= 0), holds in tension down to delta_min = -3 a_t^2/R*, where it breaks"},
+        {"edem", static_cast<int>(JkrVariant::Edem),
+         "EDEM 2020: the stable branch a(delta) both ways, force from the gap delta_c = a_c^2/R* - sqrt(4 pi gamma "
+         "a_c/E*), zero beyond it"}},
+       "the JKR force-overlap law (docs/physics.md §1, \"JKR as EDEM applies it\")"},
+  };
+  return table;
+}
+
+const OptionSpec& contactOption(const std::string& key) {
+  for (const auto& o : contactOptions())
+    if (key == o.key) return o;
+  throw std::invalid_argument("unknown contact option '" + key + "'");
 }
 
 const std::vector<ParamSpec>& materialParameters() {

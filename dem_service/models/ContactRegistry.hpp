@@ -17,6 +17,12 @@ enum class NormalKind { None, Hertz, Jkr };
 enum class DampingKind { None, HertzMindlin };
 enum class TangentialKind { None, Mindlin };
 enum class RollingKind { None, Cdt, CdtRelative, Epsd, Epsd2 };
+/// The load that multiplies mu_r (rolling limit) or mu_s (Coulomb cap): docs/physics.md §1,
+/// "Load measure in the friction and rolling limits".
+enum class LoadMeasure { Net, Repulsive, PulloffOffset };
+/// The JKR force-overlap law: hysteretic (forms on touching, breaks at the instability) or
+/// as EDEM applies it (one curve both ways, attraction from the gap delta_c).
+enum class JkrVariant { Hysteretic, Edem };
 
 /// The slots of a contact law, in the order they compose.
 inline const std::vector<std::string>& contactSlots() {
@@ -93,6 +99,36 @@ struct ContactProblem {
 /// Combination check: every sub-model that needs another slot gets a model there; every
 /// history fits its slot's capacity. Empty when the law works.
 std::vector<ContactProblem> combinationProblems(const ContactChoice& c);
+
+// ---------------------------------------------------------------- contact options
+/// One allowed value of a named contact option (dem.contact.<option>).
+struct OptionValue {
+  const char* key;
+  int kind;             // the enum value (LoadMeasure, JkrVariant)
+  const char* meaning;  // what it computes and who uses it
+};
+
+/// A named choice of the contact law that is not a slot: the load measures of the rolling
+/// and sliding limits, the JKR variant. Taken when the law's `slot` holds `model` (or, with
+/// model "", any model but none).
+struct OptionSpec {
+  const char* key;
+  const char* defaultValue;
+  const char* slot;
+  const char* model;
+  std::vector<OptionValue> values;
+  const char* meaning;
+  std::vector<std::string> keys() const;
+  /// The enum value of `value`; throws std::invalid_argument "contact.<key>: unknown 'v';
+  /// expected a|b|c".
+  int kindOf(const std::string& value) const;
+  bool takenBy(const ContactChoice& c) const;
+};
+
+/// The table of contact options (rolling_load, sliding_load, jkr_variant).
+const std::vector<OptionSpec>& contactOptions();
+/// One option by key; throws std::invalid_argument.
+const OptionSpec& contactOption(const std::string& key);
 
 // ---------------------------------------------------------------- materials
 /// The parameters of a material (dem materials.particle, .grain, .wall). The ranges are

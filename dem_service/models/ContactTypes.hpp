@@ -31,6 +31,7 @@ struct PairParams {
   double rollDamping = 0;    // epsd viscous damping ratio
   double pulloff = 0;        // |largest tension| of the normal law (0 for Hertz)
   double deltaBreak = 0;     // overlap below which an alive contact breaks (<= 0)
+  double deltaForm = 0;      // overlap from which a new contact forms (0; edem JKR: delta_c < 0)
   double Ii = 0, Ij = 0;     // moments of inertia (Ij = 0: fixed partner)
   double mi = 0, mj = 0;     // masses (mj = 0: fixed partner)
   double reach = 0;          // largest centre distance at which the pair interacts

@@ -17,6 +17,13 @@ void ContactLaw::init(const std::string& normalKey, const std::string& dampingKe
   rolling = static_cast<RollingKind>(c.rows[3]->kind);
 }
 
+void ContactLaw::setOptions(const std::string& rollingLoadKey, const std::string& slidingLoadKey,
+                            const std::string& jkrVariantKey) {
+  rollingLoad = static_cast<LoadMeasure>(contactOption("rolling_load").kindOf(rollingLoadKey));
+  slidingLoad = static_cast<LoadMeasure>(contactOption("sliding_load").kindOf(slidingLoadKey));
+  jkrVariant = static_cast<JkrVariant>(contactOption("jkr_variant").kindOf(jkrVariantKey));
+}
+
 PairParams ContactLaw::makePair(const MaterialProps& mi, double Ri, const MaterialProps& mj, double Rj,
                                 bool fixedPartner, const InteractionProps& ip) const {
   using namespace kernels;
@@ -42,7 +49,13 @@ PairParams ContactLaw::makePair(const MaterialProps& mi, double Ri, const Materi
   p.rollDamping = ip.rollingDamping;
   if (nm.cohesive && p.gamma > 0) {
     p.pulloff = jkrPulloffForce(p.Rs, p.gamma);
-    p.deltaBreak = jkrCriticalOverlap(p.Es, p.Rs, p.gamma);
+    if (jkrVariant == JkrVariant::Edem) {
+      // One curve both ways, from EDEM's delta_c (docs/physics.md §1, "JKR as EDEM applies it").
+      p.deltaBreak = jkrEdemCriticalOverlap(p.Es, p.Rs, p.gamma);
+      p.deltaForm = p.deltaBreak;
+    } else {
+      p.deltaBreak = jkrCriticalOverlap(p.Es, p.Rs, p.gamma);
+    }
   }
   // A model acting beyond contact holds the pair down to the break overlap (< 0).
   p.reach = nm.beyondContact ? p.Ri + p.Rj - p.deltaBreak : p.Ri + p.Rj;

@@ -3,7 +3,7 @@
 // tangential, rolling), each picked by keyword from the registry (ContactRegistry.hpp,
 // style.md lessons 3-4). Each sub-model's formula is an inline pure function in
 // models/contact/; evaluate() only composes them, one switch per slot. The normal model's
-// critical load feeds the friction and rolling limits explicitly (F_crit, docs/physics.md §1).
+// load measure of each limit (rolling_load, sliding_load) feeds it explicitly (docs/physics.md §1).
 //
 // Per-contact state (history) lives in ContactHistory, kept by the neighbour list keyed by
 // the particle pair; material-pair constants live in PairParams (style.md lesson 6).
@@ -14,6 +14,7 @@
 #include "ContactTypes.hpp"
 #include "Vec3.hpp"
 #include "contact/DampingHertzMindlin.hpp"
+#include "contact/LoadMeasure.hpp"
 #include "contact/NormalHertz.hpp"
 #include "contact/NormalJkr.hpp"
 #include "contact/RollingCdt.hpp"
@@ -40,12 +41,18 @@ class ContactLaw {
   TangentialKind tangential = TangentialKind::None;
   RollingKind rolling = RollingKind::None;
   double restThreshold = 0;  // |w| below which a CDT-rolling body is brought to rest
+  LoadMeasure rollingLoad = LoadMeasure::Net;        // F_load of the rolling limit
+  LoadMeasure slidingLoad = LoadMeasure::Repulsive;  // F_load of the Coulomb cap
+  JkrVariant jkrVariant = JkrVariant::Hysteretic;
 
   /// Builds the law from the four keys through the registry; throws std::invalid_argument
   /// for unknown keys or a combination that does not work (combinationProblems: a slot
   /// needed but 'none', a history larger than its slot's ContactHistory field).
   void init(const std::string& normalKey, const std::string& dampingKey, const std::string& tangentialKey,
             const std::string& rollingKey);
+  /// The named options by their registry keys (contactOptions()); throws
+  /// std::invalid_argument naming the option and the allowed values.
+  void setOptions(const std::string& rollingLoadKey, const std::string& slidingLoadKey, const std::string& jkrVariantKey);
   std::string describe() const { return choice_.rows[0] ? choice_.describe() : std::string("uninitialised"); }
   /// The chosen registry rows.
   const ContactChoice& choice() const { return choice_; }
@@ -96,18 +103,19 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
   // Relative velocity of the material points at the contact: (v_i - v_j) + (di w_i + dj w_j) x n.
   const Vec3 vrel = vij + cross(di * wi + dj * wj, n);
   const double vn = dot(vrel, n);  // > 0 when approaching
-  // F_crit: the load measured from the pull-off point (docs/physics.md §1, as LAMMPS' JKR).
-  const double fcrit = std::fabs(fe + 2.0 * p.pulloff);
   double fn = fe;
   // ---- damping slot
   const bool damped = damping == DampingKind::HertzMindlin;
   if (damped) fn += contact::hertzMindlinNormalDamping(p, u, vn);
+  // The loads of the two limits, each by its named measure (docs/physics.md §1).
+  const double slideLoad = contact::contactLoad(slidingLoad, p, fe, fn, a);
+  const double rollLoad = contact::contactLoad(rollingLoad, p, fe, fn, a);
   Vec3 force = (-fn) * n;
   Vec3 ti{}, tj{};
   // ---- tangential slot
   if (tangential == TangentialKind::Mindlin) {
     const Vec3 vt = vrel - vn * n;
-    const Vec3 ft = contact::mindlinTangential(p, n, vt, delta, dt, fcrit, damped, h.tangential);
+    const Vec3 ft = contact::mindlinTangential(p, n, vt, delta, dt, slideLoad, damped, h.tangential);
     force += ft;
     ti += cross(di * n, ft);
     tj += cross(dj * n, ft);
@@ -119,12 +127,12 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
       break;
     case RollingKind::Cdt:
       // Magnitudes only: the integrator applies them against each body's spin.
-      out.rollI = contact::cdtRollingResistance(p, fcrit, di);
-      out.rollJ = contact::cdtRollingResistance(p, fcrit, dj);
+      out.rollI = contact::cdtRollingResistance(p, rollLoad, di);
+      out.rollJ = contact::cdtRollingResistance(p, rollLoad, dj);
       break;
     case RollingKind::CdtRelative: {
       Vec3 m;
-      if (contact::cdtRelativeTorque(p, relativeRollingSpin(wi, wj, n), fcrit, dt, m)) {
+      if (contact::cdtRelativeTorque(p, relativeRollingSpin(wi, wj, n), rollLoad, dt, m)) {
         ti += m;
         tj -= m;
       }
@@ -136,7 +144,7 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
       const double kr =
           rolling == RollingKind::Epsd ? contact::epsdRollingStiffness(p, a) : contact::epsd2RollingStiffness(p, delta);
       bool plastic = false;
-      const Vec3 m = contact::epsdSpringTorque(h.rolling, n, wr, kr, dt, p.muR * p.Rs * fcrit, plastic);
+      const Vec3 m = contact::epsdSpringTorque(h.rolling, n, wr, kr, dt, p.muR * p.Rs * rollLoad, plastic);
       h.rolling = m;
       Vec3 total = m;
       if (rolling == RollingKind::Epsd && !plastic) total -= contact::epsdDamperCoefficient(p, di, dj, kr) * wr;

@@ -85,6 +85,7 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
     const auto& c = d.contact();
     law_.init(c.normal(), c.damping(), c.tangential(), c.rolling());
     law_.restThreshold = c.rolling_rest_threshold();
+    law_.setOptions(c.rolling_load(), c.sliding_load(), c.jkr_variant());
   } catch (const std::invalid_argument& e) {
     throw SetupError(e.what());
   }
@@ -271,7 +272,8 @@ void DemSystem::computeForces(int tid) {
     parts_.t[i] = Vec3{};
     parts_.roll[i] = 0.0;
   }
-  const double touch2 = (2.0 * radius_) * (2.0 * radius_);
+  // A new contact forms from the overlap deltaForm (0, or EDEM JKR's delta_c < 0).
+  const double touch2 = (2.0 * radius_ - pp_.deltaForm) * (2.0 * radius_ - pp_.deltaForm);
   const double reach2 = pp_.reach * pp_.reach;
   ContactResult out;
   const Vec3 zero{};
@@ -285,7 +287,7 @@ void DemSystem::computeForces(int tid) {
       ContactHistory& h = nl_.history(k);
       const Vec3 r = box_.minimumImage(parts_.x[j] - xi);
       const double r2 = norm2(r);
-      // Cheap rejection before the square root: not touching and not held by adhesion.
+      // Cheap rejection before the square root: not within forming range, not held by adhesion.
       if (r2 >= (h.alive != 0.0 ? reach2 : touch2)) {
         if (h.alive != 0.0) h = ContactHistory{};
         continue;
@@ -312,7 +314,7 @@ void DemSystem::computeForces(int tid) {
       if (sp.plane) r = Vec3{0.0, 0.0, sp.z0 - xi.z};
       else r = box_.minimumImage(sp.centre - xi);
       const double r2 = norm2(r);
-      const double touch = p.Ri + p.Rj;
+      const double touch = p.Ri + p.Rj - p.deltaForm;
       if (r2 >= (h.alive != 0.0 ? p.reach * p.reach : touch * touch)) {
         if (h.alive != 0.0) h = ContactHistory{};
         continue;

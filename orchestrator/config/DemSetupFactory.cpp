@@ -95,6 +95,27 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
     else contact.problem(spec->key, "registry parameter without a field in ContactModel");
   }
 
+  // Named options (load measures, JKR variant): values and defaults from the registry; given
+  // for a law that does not take them, refused like a parameter.
+  for (const auto& opt : dem::contactOptions()) {
+    std::string v = opt.defaultValue;
+    if (law != nullptr && !opt.takenBy(*law)) {
+      if (contact.has(opt.key)) {
+        contact.problem(opt.key, strformat("is not taken by the contact law %s; only %s=%s take it (remove the key)",
+                                           law->describe().c_str(), opt.slot,
+                                           *opt.model ? opt.model : "any but none"));
+        contact.markUsed(opt.key);
+      }
+    } else {
+      v = contact.choice(opt.key, opt.defaultValue, opt.keys());
+    }
+    const std::string key = opt.key;
+    if (key == "rolling_load") cm->set_rolling_load(v);
+    else if (key == "sliding_load") cm->set_sliding_load(v);
+    else if (key == "jkr_variant") cm->set_jkr_variant(v);
+    else contact.problem(key, "registry option without a field in ContactModel");
+  }
+
   readInteraction(d.child("particle_particle"), law, *dem.mutable_particle_particle());
   readInteraction(d.child("particle_grain"), law, *dem.mutable_particle_obstacle());
   if (d.has("particle_wall")) readInteraction(d.child("particle_wall"), law, *dem.mutable_particle_wall());

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "ContactKernels.hpp"
 #include "DemService.hpp"
@@ -31,6 +33,14 @@ void setContact(pb::Configure& c, const char* normal, const char* damping, const
   m->set_damping(damping);
   m->set_tangential(tangential);
   m->set_rolling(rolling);
+}
+
+/// The named options of the law (docs/physics.md §1): load measures per limit, JKR variant.
+void setOptions(pb::Configure& c, const char* rollingLoad, const char* slidingLoad, const char* jkrVariant) {
+  auto* m = c.mutable_dem()->mutable_contact();
+  m->set_rolling_load(rollingLoad);
+  m->set_sliding_load(slidingLoad);
+  m->set_jkr_variant(jkrVariant);
 }
 
 /// Head-on collision of two equal spheres; returns (restitution, contact time).
@@ -87,9 +97,10 @@ TEST(DemPhysics, HertzContactTimeMatchesTheClosedForm) {
 
 TEST(DemPhysics, JkrForceOverlapMatchesTheClosedForm) {
   // Two particles held at given separations: the contact force equals F(a(delta)) of
-  // the study's eq. 6 along the loading and unloading branches.
+  // the study's eq. 6 along the loading and unloading branches (the hysteretic variant).
   pb::Configure c = baseSetup();
   setContact(c, "jkr", "none", "none", "none");
+  setOptions(c, "pulloff_offset", "pulloff_offset", "hysteretic");
   DemSystem s(c);
   const auto& p = s.pairParticle();
   const double R = s.radius();
@@ -111,9 +122,10 @@ TEST(DemPhysics, JkrForceOverlapMatchesTheClosedForm) {
 
 TEST(DemPhysics, JkrPullOffForceAndBreakageOverlap) {
   // Displacement-controlled separation: the largest tension equals 3 pi gamma R* (the
-  // law's pull-off force) and the contact breaks at delta_c = -3 a_c^2 / R*.
+  // law's pull-off force) and the contact breaks at delta_c = -3 a_c^2 / R* (hysteretic).
   pb::Configure c = baseSetup();
   setContact(c, "jkr", "none", "none", "none");
+  setOptions(c, "pulloff_offset", "pulloff_offset", "hysteretic");
   DemSystem s(c);
   const auto& p = s.pairParticle();
   const double R = s.radius();
@@ -358,4 +370,228 @@ TEST(DemPhysics, StateRoundTripContinuesBitIdentically) {
       EXPECT_EQ(a.angularVelocities()[i][k], b.angularVelocities()[i][k]);
     }
   }
+}
+
+// ------------------------------------------------------------------ load measures (issue 9)
+
+namespace {
+
+enum class Partner { Grain, FixedSphere };
+const char* name(Partner p) { return p == Partner::Grain ? "grain" : "fixed sphere"; }
+const Vec3 kPartnerCentre{10e-6, 10e-6, 6e-6};
+
+/// A sphere on a fixed partner: the grain (ceramic, R_g = 4 um, dem.particle_grain values) or
+/// a fixed lignin sphere of the particle's radius (dem.particle_particle values); cdt rolling.
+pb::Configure partnerSetup(Partner partner, const char* rollingLoad, const char* slidingLoad, double muS,
+                           double muR) {
+  pb::Configure c = baseSetup();
+  setContact(c, "jkr", "hertz_mindlin", "mindlin", "cdt");
+  setOptions(c, rollingLoad, slidingLoad, "edem");
+  auto* d = c.mutable_dem();
+  if (partner == Partner::FixedSphere) {
+    *d->mutable_obstacle_material() = d->particle_material();
+    *d->mutable_particle_obstacle() = d->particle_particle();
+  }
+  auto* ob = d->mutable_obstacles();
+  for (int k = 0; k < 3; ++k) ob->add_centre(kPartnerCentre[k]);
+  ob->add_radius(partner == Partner::Grain ? 4e-6 : 0.5 * d->particle_diameter());
+  d->mutable_particle_obstacle()->set_sliding_friction(muS);
+  d->mutable_particle_obstacle()->set_rolling_friction(muR);
+  return c;
+}
+
+/// Contact radius on the stable JKR branch carrying the compressive load F > 0: F_JKR(a) = F
+/// (the study's eq. 6), by bisection above a_0 = (9 pi gamma R*^2/E*)^(1/3), where F_JKR = 0
+/// and from where it grows with a.
+double jkrRadiusForLoad(const PairParams& p, double F) {
+  double lo = std::cbrt(9.0 * M_PI * p.gamma * p.Rs * p.Rs / p.Es), hi = 2.0 * lo;
+  while (kernels::jkrForce(hi, p.Es, p.Rs, p.gamma) < F) hi *= 2.0;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (kernels::jkrForce(mid, p.Es, p.Rs, p.gamma) < F ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// F_load of a resting contact under the normal load F_N (docs/physics.md §1): at rest the
+/// contact's normal force is F_N (v_n = 0: no damping), so net = F_N; repulsive =
+/// 4 E* a^3/(3 R*) with F_JKR(a) = F_N; pulloff_offset = F_N + 2 * 3 pi gamma R*.
+double restingLoad(const PairParams& p, const std::string& measure, double FN) {
+  if (measure == "net") return FN;
+  if (measure == "repulsive") return 4.0 * p.Es * std::pow(jkrRadiusForLoad(p, FN), 3) / (3.0 * p.Rs);
+  return FN + 2.0 * kernels::jkrPulloffForce(p.Rs, p.gamma);
+}
+
+struct PushOutcome {
+  double maxSpin = 0;  // largest |w| while F_t is held (rad/s)
+  double travel = 0;   // path length of the centre over the second half of the hold (m)
+};
+
+/// The sphere placed at its JKR equilibrium under F_N on top of the partner, then pressed with
+/// F_N along the contact normal and pushed at its centre with F_t along the tangent (in the
+/// xz-plane), both following the contact frame each step, so that at rest the contact's
+/// normal force is F_N and its tangential force F_t exactly. F_t ramps up from 0 over `ramp`
+/// steps (about 100 periods of the tangential spring: quasi-static), then is held `hold` steps.
+/// The at-rest criteria are absolute: no spin at all (the CDT stops it exactly), and a travel
+/// below 1e-3 R over the second half of the hold (the rolling or sliding case moves ~1 R).
+PushOutcome push(const pb::Configure& c, double FN, double Ft, int ramp = 4000, int hold = 4000) {
+  DemSystem s(c);
+  const PairParams& p = s.pairStatic(0);
+  const double delta = kernels::jkrOverlap(jkrRadiusForLoad(p, FN), p.Es, p.Rs, p.gamma);
+  s.addParticle(kPartnerCentre + Vec3{0, 0, p.Ri + p.Rj - delta}, {});
+  const double V = 4.0 / 3.0 * M_PI * std::pow(s.radius(), 3);
+  auto step = [&](double ft) {
+    const Vec3 r = s.positions()[0] - kPartnerCentre;
+    const Vec3 n = (1.0 / norm(r)) * r;  // outward normal of the partner at the contact
+    Vec3 t = Vec3{1, 0, 0} - n[0] * n;
+    t = (1.0 / norm(t)) * t;
+    s.setUniformFluid(0.0, {}, (-1.0 / V) * ((-FN) * n + ft * t));  // force -V grad p at the centre
+    s.run(1);
+  };
+  for (int k = 0; k < 2000; ++k) step(0.0);
+  for (int k = 1; k <= ramp; ++k) step(Ft * k / ramp);
+  PushOutcome out;
+  for (int k = 0; k < hold; ++k) {
+    const Vec3 x0 = s.positions()[0];
+    step(Ft);
+    out.maxSpin = std::max(out.maxSpin, norm(s.angularVelocities()[0]));
+    // Path length over the second half (the ramp's lag has decayed; a rolling sphere may
+    // circle the partner, so the path, not the chord).
+    if (k >= hold / 2) out.travel += norm(s.positions()[0] - x0);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(DemPhysics, CdtRollingThresholdFollowsTheRollingLoad) {
+  // Static balance (docs/physics.md §1, the study's eq. 16 as EDEM applies it): at rest the
+  // tangential contact force balances F_t, so its torque about the centre is d_i F_t (d_i the
+  // centre-to-contact distance), and the CDT holds up to mu_r F_load d_i: the sphere rolls iff
+  // F_t > F_t* = mu_r F_load, whatever d_i. F_load of the resting contact: restingLoad().
+  // Sliding is out of reach: mu_s = 2 on the repulsive load exceeds every F_t* here.
+  // Checked at 0.98 F_t* (at rest: no spin, no travel) and 1.02 F_t* (rolls).
+  for (Partner partner : {Partner::Grain, Partner::FixedSphere})
+    for (const char* measure : {"net", "repulsive", "pulloff_offset"}) {
+      const pb::Configure c = partnerSetup(partner, measure, "repulsive", 2.0, 1.0);
+      const PairParams p = DemSystem(c).pairStatic(0);
+      const double FN = kernels::jkrPulloffForce(p.Rs, p.gamma);  // a load of the adhesion's size
+      const double threshold = 1.0 * restingLoad(p, measure, FN);
+      ASSERT_LT(threshold, 2.0 * restingLoad(p, "repulsive", FN)) << "sliding would come first";
+      const PushOutcome below = push(c, FN, 0.98 * threshold), above = push(c, FN, 1.02 * threshold);
+      const double R = 0.5e-6;
+      std::printf("rolling %-12s %-14s F_N %.4g N  F_t* %.4g N (%.3f F_N)  0.98: |w|max %.3g rad/s travel %.3g m"
+                  "  1.02: |w|max %.3g rad/s travel %.3g m\n",
+                  name(partner), measure, FN, threshold, threshold / FN, below.maxSpin, below.travel, above.maxSpin,
+                  above.travel);
+      EXPECT_LT(below.maxSpin, 1.0) << name(partner) << " " << measure << ": rolls below the threshold";
+      EXPECT_LT(below.travel, 1e-3 * R) << name(partner) << " " << measure;
+      EXPECT_GT(above.maxSpin, 1e4) << name(partner) << " " << measure << ": does not roll above the threshold";
+      EXPECT_GT(above.travel, 1e-2 * R) << name(partner) << " " << measure;
+    }
+}
+
+TEST(DemPhysics, CoulombCapFollowsTheSlidingLoad) {
+  // The Coulomb cap |F_t| <= mu_s F_load (docs/physics.md §1): at rest the tangential contact
+  // force equals F_t, so the sphere slides iff F_t > mu_s F_load (restingLoad()). Rolling is
+  // held: mu_r = 3 on the same measure gives a rolling threshold 10x the sliding one with
+  // mu_s = 0.3. Checked at 0.98 and 1.02 of mu_s F_load.
+  for (Partner partner : {Partner::Grain, Partner::FixedSphere})
+    for (const char* measure : {"net", "repulsive", "pulloff_offset"}) {
+      const pb::Configure c = partnerSetup(partner, measure, measure, 0.3, 3.0);
+      const PairParams p = DemSystem(c).pairStatic(0);
+      const double FN = kernels::jkrPulloffForce(p.Rs, p.gamma);
+      const double threshold = 0.3 * restingLoad(p, measure, FN);
+      const PushOutcome below = push(c, FN, 0.98 * threshold), above = push(c, FN, 1.02 * threshold);
+      const double R = 0.5e-6;
+      std::printf("sliding %-12s %-14s F_N %.4g N  mu_s F_load %.4g N  0.98: travel %.3g m |w|max %.3g"
+                  "  1.02: travel %.3g m |w|max %.3g\n",
+                  name(partner), measure, FN, threshold, below.travel, below.maxSpin, above.travel, above.maxSpin);
+      EXPECT_LT(below.travel, 1e-3 * R) << name(partner) << " " << measure << ": slides below the cap";
+      EXPECT_GT(above.travel, 1e-2 * R) << name(partner) << " " << measure << ": does not slide above the cap";
+      EXPECT_LT(above.maxSpin, 1.0) << name(partner) << " " << measure << ": it should slide, not roll";
+    }
+}
+
+// ------------------------------------------------------------------ EDEM's JKR (issue 9)
+
+TEST(DemPhysics, EdemJkrForceOverlapIsOneCurveBothWaysZeroBeyondDeltaC) {
+  // EDEM's Hertz-Mindlin with JKR (docs/physics.md §1): F = F_JKR(a(delta)) of the study's
+  // eq. 6 on the stable branch for every delta >= delta_c = a_c^2/R* - sqrt(4 pi gamma a_c/E*),
+  // a_c = [9 pi gamma R*^2/(2 E*) (3/4 - 1/sqrt 2)]^(1/3), on approach and on retreat alike;
+  // zero for delta < delta_c (a jump there, from F(a_stable(delta_c)) = -1.83 pi gamma R*).
+  pb::Configure c = baseSetup();
+  setContact(c, "jkr", "none", "none", "none");
+  setOptions(c, "net", "repulsive", "edem");
+  DemSystem s(c);
+  const auto& p = s.pairParticle();
+  const double R = s.radius();
+  const double dc = kernels::jkrEdemCriticalOverlap(p.Es, p.Rs, p.gamma);
+  ASSERT_EQ(p.deltaBreak, dc);
+  s.addParticle({5e-6, 10e-6, 10e-6}, {});
+  s.addParticle({5e-6 + 2 * R - 1.5 * dc, 10e-6, 10e-6}, {});  // apart, beyond |delta_c|
+  const int n = 200;
+  double worst = 0;
+  int attractiveBeforeTouching = 0;
+  for (int pass = 0; pass < 2; ++pass)  // 0: approach from 1.5 delta_c to 1e-7; 1: retreat
+    for (int k = 0; k <= n; ++k) {
+      const double f = pass == 0 ? double(k) / n : 1.0 - double(k) / n;
+      const double delta = 1.5 * dc + (1e-7 - 1.5 * dc) * f;
+      s.mutablePositions()[0] = {5e-6, 10e-6, 10e-6};
+      s.mutablePositions()[1] = {5e-6 + 2 * R - delta, 10e-6, 10e-6};
+      s.mutableVelocities()[0] = s.mutableVelocities()[1] = Vec3{};
+      s.run(1);
+      const double d = 2 * R - norm(s.positions()[1] - s.positions()[0]);
+      const double force = -s.force(0).x;
+      double expected = 0;
+      if (d >= dc) expected = kernels::jkrForce(kernels::jkrContactRadius(d, p.Es, p.Rs, p.gamma), p.Es, p.Rs, p.gamma);
+      worst = std::max(worst, std::fabs(force - expected) / p.pulloff);
+      if (d < 0 && force < 0 && pass == 0) ++attractiveBeforeTouching;
+      EXPECT_EQ(s.diagnostics().contactsPP, d >= dc ? 1u : 0u) << "delta = " << d;
+    }
+  std::printf("edem jkr: delta_c = %.4g m (hysteretic break %.4g m), worst |F - F_JKR| = %.2g pulloff, %d approach "
+              "points attractive before touching\n",
+              dc, kernels::jkrCriticalOverlap(p.Es, p.Rs, p.gamma), worst, attractiveBeforeTouching);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(attractiveBeforeTouching, 20) << "edem attracts before physical contact";
+}
+
+namespace {
+/// A particle sent past the grain along x at speed v, its straight path missing the grain
+/// surface by `gap`; returns its final distance from the grain surface and its final speed.
+std::pair<double, double> passGrain(const char* variant, double gapOverDeltaC, double v) {
+  pb::Configure c = partnerSetup(Partner::Grain, "net", "repulsive", 2.0, 1.0);
+  setOptions(c, "net", "repulsive", variant);
+  DemSystem s(c);
+  const PairParams& p = s.pairStatic(0);
+  const double dcEdem = kernels::jkrEdemCriticalOverlap(p.Es, p.Rs, p.gamma);
+  const double L = p.Ri + p.Rj + gapOverDeltaC * std::fabs(dcEdem);
+  const double x0 = 1.5e-6;  // outside reach: sqrt(x0^2 + L^2) - L > 1.5 |delta_c|
+  s.addParticle(kPartnerCentre + Vec3{-x0, 0, L}, {v, 0, 0});
+  s.run(static_cast<uint64_t>(2 * x0 / v / s.dt()));
+  const double gapEnd = norm(s.positions()[0] - kPartnerCentre) - p.Ri - p.Rj;
+  return {gapEnd, norm(s.velocities()[0])};
+}
+}  // namespace
+
+TEST(DemPhysics, EdemJkrCapturesAParticlePassingWithinDeltaC) {
+  // EDEM's JKR attracts from the gap |delta_c| (docs/physics.md §1): a slow particle whose
+  // path passes the grain at half that gap is pulled in and held (it ends in contact, within
+  // |delta_c|, slowed); one passing at 1.5 |delta_c| feels no force at all (its speed is
+  // unchanged to round-off); the hysteretic law does not capture the first one either
+  // (no force before touching).
+  const double v = 0.05;
+  const auto inside = passGrain("edem", 0.5, v), outside = passGrain("edem", 1.5, v),
+             hysteretic = passGrain("hysteretic", 0.5, v);
+  std::printf("edem pass at 0.5|delta_c|: final gap %.3g m speed %.3g m/s; at 1.5|delta_c|: gap %.3g m speed %.6g m/s;"
+              " hysteretic at 0.5|delta_c|: gap %.3g m speed %.6g m/s\n",
+              inside.first, inside.second, outside.first, outside.second, hysteretic.first, hysteretic.second);
+  const PairParams p = DemSystem(partnerSetup(Partner::Grain, "net", "repulsive", 2.0, 1.0)).pairStatic(0);
+  const double dc = std::fabs(kernels::jkrEdemCriticalOverlap(p.Es, p.Rs, p.gamma));
+  EXPECT_LT(inside.first, dc) << "edem: not captured at 0.5 |delta_c|";
+  EXPECT_LT(inside.second, 0.5 * v);
+  EXPECT_GT(outside.first, dc) << "1.5 |delta_c|: it flew on";
+  EXPECT_NEAR(outside.second, v, 1e-12 * v) << "no force beyond delta_c";
+  EXPECT_GT(hysteretic.first, dc) << "hysteretic: no attraction before touching";
+  EXPECT_NEAR(hysteretic.second, v, 1e-12 * v);
 }

@@ -67,6 +67,16 @@ const std::vector<BadCase>& badCases() {
        {"dem.contact.rolling: unknown 'cdtt'; expected none|cdt|cdt_relative|epsd|epsd2"}},
       {"parameter_not_taken", {{"dem.particle_particle.rolling_damping", "0.5"}},
        {"dem.particle_particle.rolling_damping: is not taken by the contact law normal=jkr", "rolling=epsd take it"}},
+      {"unknown_rolling_load", {{"dem.contact", "{rolling_load: netto}"}},
+       {"dem.contact.rolling_load: unknown 'netto'; expected net|repulsive|pulloff_offset"}},
+      {"unknown_sliding_load", {{"dem.contact", "{sliding_load: fcrit}"}},
+       {"dem.contact.sliding_load: unknown 'fcrit'; expected net|repulsive|pulloff_offset"}},
+      {"unknown_jkr_variant", {{"dem.contact", "{jkr_variant: lammps}"}},
+       {"dem.contact.jkr_variant: unknown 'lammps'; expected hysteretic|edem"}},
+      {"jkr_variant_without_jkr", {{"dem.contact", "{normal: hertz, jkr_variant: edem}"}},
+       {"dem.contact.jkr_variant: is not taken by the contact law normal=hertz", "only normal=jkr take it"}},
+      {"sliding_load_without_tangential", {{"dem.contact", "{tangential: none, sliding_load: net}"}},
+       {"dem.contact.sliding_load: is not taken by the contact law", "only tangential=any but none take it"}},
       {"rolling_needs_tangential", {{"dem.contact", "{rolling: epsd2, tangential: none}"}},
        {"dem.contact.rolling: 'epsd2' needs a tangential model, but contact.tangential is 'none'"}},
       {"zero_restitution", {{"dem.particle_particle.restitution", "0"}},
@@ -175,6 +185,35 @@ TEST(Config, ContactParametersComeFromTheRegistry) {
   const std::string msg = errorFor({{"dem.contact", "{damping: none}"}}, "no-damping");
   EXPECT_NE(msg.find("dem.particle_particle.restitution: is not taken by the contact law"), std::string::npos) << msg;
   EXPECT_NE(msg.find("damping=hertz_mindlin take it"), std::string::npos) << msg;
+}
+
+TEST(Config, ContactOptionsDefaultToEdemsChoices) {
+  // dem.contact.rolling_load / sliding_load / jkr_variant not given: the registry defaults,
+  // EDEM's (rolling net, sliding repulsive, JKR edem; dem_service/models/ContactRegistry.cpp).
+  const RunConfig rc = loadRunConfig(baseCase());
+  const auto& c = rc.demConfigure.dem().contact();
+  EXPECT_EQ(c.rolling_load(), "net");
+  EXPECT_EQ(c.sliding_load(), "repulsive");
+  EXPECT_EQ(c.jkr_variant(), "edem");
+  test::TempDir dir("config-options");
+  const std::string file = dir / "case.yaml";
+  test::writeCase(baseCase(),
+                  {{"dem.contact", "{rolling_load: pulloff_offset, sliding_load: net, jkr_variant: hysteretic}"}}, file);
+  const RunConfig given = loadRunConfig(file);
+  const auto& g = given.demConfigure.dem().contact();
+  EXPECT_EQ(g.rolling_load(), "pulloff_offset");
+  EXPECT_EQ(g.sliding_load(), "net");
+  EXPECT_EQ(g.jkr_variant(), "hysteretic");
+}
+
+TEST(Config, StudyConfigsUseEdemsChoices) {
+  for (const char* f : {"study.yaml", "study_quick.yaml", "study_printed_viscosity.yaml"}) {
+    const RunConfig rc = loadRunConfig(test::sourceDir() + "/configs/" + f);
+    const auto& c = rc.demConfigure.dem().contact();
+    EXPECT_EQ(c.rolling_load(), "net") << f;
+    EXPECT_EQ(c.sliding_load(), "repulsive") << f;
+    EXPECT_EQ(c.jkr_variant(), "edem") << f;
+  }
 }
 
 // The drag law's parameters travel by name, every one of them (defaults from the drag

@@ -210,3 +210,136 @@ TEST(RollingEpsd2, StiffnessIsKtRstarSquared) {
   }
   EXPECT_EQ(epsd2RollingStiffness(p, -1e-10), 0.0) << "no stiffness in tension";
 }
+
+// ------------------------------------------------------------------ load measures
+
+namespace {
+PairParams pairWith(const char* normal, const char* rolling, const char* rollingLoad, const char* slidingLoad,
+                    const char* variant, ContactLaw& law, bool fixedPartner = false) {
+  law.init(normal, "hertz_mindlin", "mindlin", rolling);
+  law.setOptions(rollingLoad, slidingLoad, variant);
+  return law.makePair(kLignin, kR, kLignin, kR, fixedPartner, kPair);
+}
+}  // namespace
+
+TEST(LoadMeasure, EachMeasureIsItsClosedForm) {
+  // docs/physics.md §1: net |F_n| (elastic + damping), repulsive 4 E* a^3/(3 R*),
+  // pulloff_offset |F_JKR + 2 F_pulloff| with F_pulloff = 3 pi gamma R*.
+  const PairParams p = pairFor("jkr", "hertz_mindlin", "mindlin", "cdt");
+  const double a = 1.3 * kernels::jkrCriticalRadius(p.Es, p.Rs, p.gamma);
+  const double fe = kernels::jkrForce(a, p.Es, p.Rs, p.gamma), fn = fe - 2.5e-8;
+  EXPECT_EQ(contactLoad(LoadMeasure::Net, p, fe, fn, a), std::fabs(fn));
+  EXPECT_LT(relErr(contactLoad(LoadMeasure::Repulsive, p, fe, fn, a),
+                   fe + 4.0 * std::sqrt(M_PI * p.gamma * p.Es) * std::pow(a, 1.5)),
+            1e-12)
+      << "the repulsive part is F_JKR plus the adhesive term";
+  EXPECT_LT(relErr(contactLoad(LoadMeasure::PulloffOffset, p, fe, fn, a), std::fabs(fe + 6.0 * M_PI * p.gamma * p.Rs)),
+            1e-14);
+  // Hertz: the repulsive part is the Hertz force, and pulloff_offset is |F_e|.
+  const PairParams h = pairFor("hertz", "hertz_mindlin", "mindlin", "cdt");
+  const double delta = 2e-9, ah = std::sqrt(h.Rs * delta), fh = kernels::hertzForce(delta, h.Es, h.Rs);
+  EXPECT_LT(relErr(contactLoad(LoadMeasure::Repulsive, h, fh, fh, ah), fh), 1e-12);
+  EXPECT_EQ(contactLoad(LoadMeasure::PulloffOffset, h, fh, fh + 1e-9, ah), fh);
+  EXPECT_EQ(contactLoad(LoadMeasure::Net, h, fh, fh + 1e-9, ah), fh + 1e-9);
+}
+
+namespace {
+/// A resting JKR contact between two lignin spheres along x with the second one spinning
+/// fast and sliding fast (both limits reached), evaluated once; the loads of that contact.
+struct Evaluated {
+  ContactResult out;
+  ContactHistory h;
+  PairParams p;
+  double fe, fn, a, delta, di;
+};
+void evaluateSlidingSpinning(Evaluated& e, const char* rolling, const char* rollingLoad, const char* slidingLoad) {
+  ContactLaw law;
+  e.p = pairWith("jkr", rolling, rollingLoad, slidingLoad, "hysteretic", law);
+  e.a = 3.0 * kernels::jkrCriticalRadius(e.p.Es, e.p.Rs, e.p.gamma);  // delta > 0: a tangential spring
+  e.delta = kernels::jkrOverlap(e.a, e.p.Es, e.p.Rs, e.p.gamma);
+  e.fe = kernels::jkrForce(e.a, e.p.Es, e.p.Rs, e.p.gamma);
+  e.fn = e.fe;  // no normal velocity: no damping
+  const double dist = 2 * kR - e.delta;
+  e.di = 0.5 * dist;
+  e.h.alive = 1.0;
+  e.h.sqrtRadius = std::sqrt(e.a);
+  // i spins about y: the relative spin is in the tangent plane; i slides along z at 1 m/s.
+  // Repeated, so that the epsd/epsd2 spring torques reach their cap.
+  for (int k = 0; k < 1000; ++k)
+    ASSERT_TRUE(law.evaluate(e.p, {dist, 0, 0}, dist, {0, 0, 1.0}, {0, 1e9, 0}, {}, 1e-10, e.h, e.out)) << k;
+}
+}  // namespace
+
+TEST(LoadMeasure, EveryRollingModelAndTheCoulombCapUseTheirChosenLoad) {
+  // The rolling limit is mu_r F_load R_i (cdt), mu_r F_load R* (cdt_relative, epsd, epsd2 at
+  // their cap); the Coulomb cap mu_s F_load (docs/physics.md §1), each F_load by its measure.
+  const char* measures[] = {"net", "repulsive", "pulloff_offset"};
+  const LoadMeasure kinds[] = {LoadMeasure::Net, LoadMeasure::Repulsive, LoadMeasure::PulloffOffset};
+  for (int r = 0; r < 3; ++r)
+    for (int s = 0; s < 3; ++s)
+      for (const char* rolling : {"cdt", "cdt_relative", "epsd", "epsd2"}) {
+        Evaluated e;
+        evaluateSlidingSpinning(e, rolling, measures[r], measures[s]);
+        const double rollLoad = contactLoad(kinds[r], e.p, e.fe, e.fn, e.a);
+        const double slideLoad = contactLoad(kinds[s], e.p, e.fe, e.fn, e.a);
+        const std::string what = std::string(rolling) + " rolling_load " + measures[r] + " sliding_load " + measures[s];
+        // Coulomb: the tangential force (along z) is mu_s F_load.
+        EXPECT_LT(relErr(std::fabs(e.out.force.z), 2.0 * slideLoad), 1e-9) << what;
+        if (std::string(rolling) == "cdt") {
+          EXPECT_LT(relErr(e.out.rollI, 1.2 * rollLoad * e.di), 1e-12) << what;
+        } else {
+          // Torque on i: the friction torque d_i n x F_t plus the rolling torque along -y.
+          const Vec3 friction = cross(e.di * Vec3{1, 0, 0}, Vec3{0, 0, e.out.force.z});
+          const double rollingTorque = std::fabs((e.out.torqueI - friction).y);
+          EXPECT_LT(relErr(rollingTorque, 1.2 * rollLoad * e.p.Rs), 1e-9) << what;
+        }
+      }
+}
+
+// ------------------------------------------------------------------ EDEM's JKR
+
+TEST(NormalJkrEdem, CriticalGapIsEdemsClosedForm) {
+  // EDEM (docs/physics.md §1): a_c = [9 pi gamma R*^2/(2 E*) (3/4 - 1/sqrt 2)]^(1/3),
+  // delta_c = a_c^2/R* - sqrt(4 pi gamma a_c/E*). Then F(a_c) = -1.5 pi gamma R* (solve
+  // 4/3 x - 4 sqrt(x) = -3/2 for x = E* a^3/(pi gamma R*^2): sqrt(x) = (3/2)(1 - 1/sqrt 2),
+  // x = (9/4)(3/2 - sqrt 2) = 9/2 (3/4 - 1/sqrt 2)), and delta_c lies between the hysteretic
+  // break overlap -3 a_t^2/R* and 0, 0.35 % above the former.
+  ContactLaw law;
+  const PairParams p = pairWith("jkr", "cdt", "net", "repulsive", "edem", law);
+  const double ac = kernels::jkrEdemCriticalRadius(p.Es, p.Rs, p.gamma);
+  const double dc = kernels::jkrEdemCriticalOverlap(p.Es, p.Rs, p.gamma);
+  EXPECT_LT(relErr(dc, ac * ac / p.Rs - std::sqrt(4 * M_PI * p.gamma * ac / p.Es)), 1e-15);
+  EXPECT_LT(relErr(kernels::jkrOverlap(ac, p.Es, p.Rs, p.gamma), dc), 1e-12) << "on the law's delta(a)";
+  EXPECT_LT(relErr(kernels::jkrForce(ac, p.Es, p.Rs, p.gamma), -1.5 * M_PI * p.gamma * p.Rs), 1e-12);
+  const double dmin = kernels::jkrCriticalOverlap(p.Es, p.Rs, p.gamma);
+  EXPECT_GT(dc, dmin);
+  EXPECT_LT(dc, 0.0);
+  EXPECT_NEAR(dc / dmin, 0.99654, 1e-4);
+  EXPECT_EQ(p.deltaBreak, dc);
+  EXPECT_EQ(p.deltaForm, dc) << "edem attracts from delta_c on approach";
+  EXPECT_EQ(p.reach, 2 * kR - dc) << "the neighbour reach includes |delta_c|";
+}
+
+TEST(NormalJkrEdem, SameStableBranchBothWaysAndAJumpToZeroAtDeltaC) {
+  // No history: a fresh pair and an alive one give the same force F(a_stable(delta)) for
+  // every delta >= delta_c; below delta_c no force. At delta_c the force jumps from
+  // F(a_stable(delta_c)) (-1.832 pi gamma R*: a = 1.084 a_t, just past the turning point a_t) to zero.
+  ContactLaw law;
+  const PairParams p = pairWith("jkr", "cdt", "net", "repulsive", "edem", law);
+  const double dc = p.deltaBreak;
+  ContactHistory fresh, alive;
+  alive.alive = 1.0;
+  for (double delta : {1e-7, 2e-8, 0.0, 0.5 * dc, 0.99 * dc, 0.99999 * dc}) {
+    double u1 = 0, f1 = 0, u2 = 0, f2 = 0;
+    ASSERT_TRUE(jkrNormal(p, delta, fresh, u1, f1)) << delta;
+    ASSERT_TRUE(jkrNormal(p, delta, alive, u2, f2)) << delta;
+    const double a = kernels::jkrContactRadius(delta, p.Es, p.Rs, p.gamma);
+    EXPECT_LT(relErr(f1, kernels::jkrForce(a, p.Es, p.Rs, p.gamma)), 1e-6) << delta;
+    EXPECT_EQ(f1, f2) << "the same curve on approach and retreat";
+  }
+  double u = 0, f = 0;
+  EXPECT_FALSE(jkrNormal(p, 1.00001 * dc, fresh, u, f));
+  EXPECT_FALSE(jkrNormal(p, 1.00001 * dc, alive, u, f));
+  ASSERT_TRUE(jkrNormal(p, dc, fresh, u, f));
+  EXPECT_NEAR(f / (M_PI * p.gamma * p.Rs), -1.832, 0.005) << "the jump at delta_c";
+}

@@ -8,8 +8,10 @@
 
 #include "ContactLaw.hpp"
 #include "ContactRegistry.hpp"
+#include "cfddem/common/Strings.hpp"
 
 using namespace cfddem::dem;
+using cfddem::join;
 
 TEST(ContactRegistry, EveryRowIsResolvableAndConsistent) {
   std::set<std::pair<std::string, std::string>> seen;
@@ -99,4 +101,30 @@ TEST(ContactLaw, TakesItsFlagsFromTheRows) {
   ASSERT_NO_THROW(law.init("hertz", "hertz_mindlin", "mindlin", "epsd2"));
   EXPECT_FALSE(law.cohesive());
   EXPECT_EQ(law.rolling, RollingKind::Epsd2);
+}
+
+TEST(ContactRegistry, OptionsListTheirValuesAndRefuseUnknownOnes) {
+  // One table of the named options (load measures per limit, JKR variant), defaults among
+  // the values; an unknown value names the option and the allowed values.
+  for (const auto& o : contactOptions()) {
+    EXPECT_NO_THROW(o.kindOf(o.defaultValue)) << o.key;
+    EXPECT_NO_THROW(findSubModel(o.slot, *o.model ? o.model : "none")) << o.key << " names a known slot/model";
+  }
+  EXPECT_EQ(join(contactOption("rolling_load").keys(), "|"), "net|repulsive|pulloff_offset");
+  EXPECT_EQ(join(contactOption("sliding_load").keys(), "|"), "net|repulsive|pulloff_offset");
+  EXPECT_EQ(join(contactOption("jkr_variant").keys(), "|"), "hysteretic|edem");
+  EXPECT_EQ(contactOption("rolling_load").kindOf("pulloff_offset"), static_cast<int>(LoadMeasure::PulloffOffset));
+  try {
+    contactOption("jkr_variant").kindOf("dmt");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "contact.jkr_variant: unknown 'dmt'; expected hysteretic|edem");
+  }
+  const ContactChoice hertz = ContactChoice::resolve("hertz", "none", "none", "cdt");
+  EXPECT_FALSE(contactOption("jkr_variant").takenBy(hertz));
+  EXPECT_FALSE(contactOption("sliding_load").takenBy(hertz));
+  EXPECT_TRUE(contactOption("rolling_load").takenBy(hertz));
+  ContactLaw law;
+  law.init("jkr", "none", "mindlin", "none");
+  EXPECT_THROW(law.setOptions("net", "repulsive", "jkr"), std::invalid_argument);
 }

@@ -1,7 +1,11 @@
 #pragma once
 // Normal slot, jkr: the study's eq. 6 in u = sqrt(a), F = 4 E* a^3/(3 R*) - 4 sqrt(pi gamma
-// E*) a^(3/2) (docs/physics.md §1); hysteretic: forms on touching, holds in tension down to the
-// critical overlap delta_c where it breaks.
+// E*) a^(3/2) (docs/physics.md §1). Variant hysteretic: forms on touching (delta >= 0), holds in
+// tension down to the instability -3 a_t^2/R* where it breaks. Variant edem (EDEM 2020): no
+// history, the force exists for every delta >= delta_c = a_c^2/R* - sqrt(4 pi gamma a_c/E*) on
+// approach and on retreat alike. Both take the stable branch a >= a_t (the largest root of
+// delta(a)); with edem the force therefore jumps at delta_c from F(a_stable(delta_c)) = -1.832
+// pi gamma R* to zero (delta_c lies 0.35 % above the turning point, see the unit test).
 #include <algorithm>
 #include <cmath>
 
@@ -30,10 +34,11 @@ inline double jkrSqrtRadius(const PairParams& p, double delta, double u0) {
 }
 
 /// Elastic force `fe` and u = sqrt(a) for overlap delta, given the contact's history `h`
-/// (alive flag, previous u); false when there is no contact (not yet touching, or broken
-/// below delta_c = p.deltaBreak). The study's eq. 6 (docs/physics.md §1).
+/// (alive flag, previous u); false when there is no contact (not yet formed: delta below
+/// p.deltaForm, 0 hysteretic, delta_c edem; or broken below p.deltaBreak). The study's eq. 6
+/// (docs/physics.md §1).
 inline bool jkrNormal(const PairParams& p, double delta, const ContactHistory& h, double& u, double& fe) {
-  if ((h.alive == 0.0 && delta < 0) || delta < p.deltaBreak) return false;
+  if ((h.alive == 0.0 && delta < p.deltaForm) || delta < p.deltaBreak) return false;
   u = p.gamma > 0 ? jkrSqrtRadius(p, delta, h.alive != 0.0 ? h.sqrtRadius : 0.0)
                   : std::sqrt(std::sqrt(p.Rs * std::max(delta, 0.0)));
   if (u < 0 || (p.gamma == 0 && delta <= 0)) return false;

@@ -1,7 +1,7 @@
 #pragma once
 // Rolling slot, epsd: elastic-plastic spring-dashpot (Ai et al. 2011). An incremental
 // spring torque on the relative rolling rotation, M_k = M_(k-1) - k_r dt w_r, capped at
-// mu_r R* F_crit, with k_r = 2.25 k_n mu_r^2 R*^2 (k_n = 2 E* a); while elastic a viscous
+// mu_r R* F_load, with k_r = 2.25 k_n mu_r^2 R*^2 (k_n = 2 E* a); while elastic a viscous
 // damper -C_r w_r, C_r = eta_r 2 sqrt(I_r k_r), acts as well.
 #include <cmath>
 
@@ -16,7 +16,7 @@ inline double epsdRollingStiffness(const PairParams& p, double a) {
 }
 
 /// The spring torque after one step: the previous one rotated into the tangent plane of n,
-/// minus k_r dt w_r, capped at `limit` (= mu_r R* F_crit); `plastic` tells whether the cap
+/// minus k_r dt w_r, capped at `limit` (= mu_r R* F_load); `plastic` tells whether the cap
 /// acted (Ai et al. 2011). Shared by epsd and epsd2.
 inline Vec3 epsdSpringTorque(const Vec3& previous, const Vec3& n, const Vec3& wr, double kr, double dt, double limit,
                              bool& plastic) {
