@@ -41,8 +41,10 @@ class ContactLaw {
   TangentialKind tangential = TangentialKind::None;
   RollingKind rolling = RollingKind::None;
   double restThreshold = 0;  // |w| below which a CDT-rolling body is brought to rest
-  LoadMeasure rollingLoad = LoadMeasure::Net;        // F_load of the rolling limit
-  LoadMeasure slidingLoad = LoadMeasure::Repulsive;  // F_load of the Coulomb cap
+  // The named options, set by setOptions from the Configure message (DemSystem always does);
+  // until then the law before issue 9. Defaults for cases live in the registry only.
+  LoadMeasure rollingLoad = LoadMeasure::PulloffOffset;  // F_load of the rolling limit
+  LoadMeasure slidingLoad = LoadMeasure::PulloffOffset;  // F_load of the Coulomb cap
   JkrVariant jkrVariant = JkrVariant::Hysteretic;
 
   /// Builds the law from the four keys through the registry; throws std::invalid_argument

@@ -101,9 +101,12 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
     std::string v = opt.defaultValue;
     if (law != nullptr && !opt.takenBy(*law)) {
       if (contact.has(opt.key)) {
-        contact.problem(opt.key, strformat("is not taken by the contact law %s; only %s=%s take it (remove the key)",
-                                           law->describe().c_str(), opt.slot,
-                                           *opt.model ? opt.model : "any but none"));
+        std::string takers;
+        for (const auto& m : dem::subModelRegistry())
+          if (std::string(opt.slot) == m.slot && std::string(m.key) != "none" && (!*opt.model || std::string(opt.model) == m.key))
+            takers += (takers.empty() ? "" : ", ") + std::string(m.slot) + "=" + m.key;
+        contact.problem(opt.key, strformat("is not taken by the contact law %s; only %s take it (remove the key)",
+                                           law->describe().c_str(), takers.c_str()));
         contact.markUsed(opt.key);
       }
     } else {

@@ -76,7 +76,7 @@ const std::vector<BadCase>& badCases() {
       {"jkr_variant_without_jkr", {{"dem.contact", "{normal: hertz, jkr_variant: edem}"}},
        {"dem.contact.jkr_variant: is not taken by the contact law normal=hertz", "only normal=jkr take it"}},
       {"sliding_load_without_tangential", {{"dem.contact", "{tangential: none, sliding_load: net}"}},
-       {"dem.contact.sliding_load: is not taken by the contact law", "only tangential=any but none take it"}},
+       {"dem.contact.sliding_load: is not taken by the contact law", "only tangential=mindlin take it"}},
       {"rolling_needs_tangential", {{"dem.contact", "{rolling: epsd2, tangential: none}"}},
        {"dem.contact.rolling: 'epsd2' needs a tangential model, but contact.tangential is 'none'"}},
       {"zero_restitution", {{"dem.particle_particle.restitution", "0"}},
