@@ -27,6 +27,8 @@ output:
   snapshot_every_windows: 20000
   progress_interval: 10
   picture_times: [5.0e-4, 1.0e-3, 1.5e-3, 2.2e-3]
+  contact_definition: interacting  # what Q, the histogram and the pm share count: every live contact,
+                                   # EDEM's notion (a JKR pair within delta_c is a contact); or touching
 domain:
   lo: [0.0, 0.0, 0.0]
   hi: [20.0e-6, 20.0e-6, 60.0e-6]

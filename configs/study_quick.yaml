@@ -28,6 +28,8 @@ output:
   snapshot_every_windows: 3000
   progress_interval: 5
   picture_times: [5.0e-5, 1.0e-4, 2.0e-4]
+  contact_definition: interacting  # what Q, the histogram and the pm share count: every live contact,
+                                   # EDEM's notion (a JKR pair within delta_c is a contact); or touching
 domain:
   lo: [0.0, 0.0, 0.0]
   hi: [20.0e-6, 20.0e-6, 60.0e-6]

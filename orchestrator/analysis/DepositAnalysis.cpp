@@ -34,6 +34,18 @@ double porosityYang(double q) {
   return x <= 1 ? 1.0 - std::pow(x, 0.25) : kNaN;
 }
 
+const char* contactDefinitionName(ContactDefinition d) {
+  return d == ContactDefinition::Touching ? "touching" : "interacting";
+}
+
+const char* contactDefinitionText(ContactDefinition d) {
+  return d == ContactDefinition::Touching
+             ? "touching: a live contact counts when its normal overlap is >= 0 (the spheres touch or overlap); "
+               "pairs interacting across a gap are not counted"
+             : "interacting: every live contact counts (any pair with a live contact force, including pairs "
+               "attracting across a gap, negative overlap, as with EDEM's JKR within delta_c)";
+}
+
 DepositStats analyseDeposit(const Packing& p, const DepositOptions& o) {
   DepositStats s;
   const size_t n = p.radius.size();
@@ -41,17 +53,31 @@ DepositStats analyseDeposit(const Packing& p, const DepositOptions& o) {
   s.isDeposited.assign(n, 0);
   s.coordinationPP.assign(n, 0);
   s.coordinationAll.assign(n, 0);
-  for (const auto& [a, b] : p.ppContacts) {
+  if (!p.ppOverlap.empty() && p.ppOverlap.size() != p.ppContacts.size())
+    throw std::invalid_argument("deposit analysis: ppOverlap must be empty or hold one overlap per ppContacts entry");
+  if (!p.pgOverlap.empty() && p.pgOverlap.size() != p.pgContacts.size())
+    throw std::invalid_argument("deposit analysis: pgOverlap must be empty or hold one overlap per pgContacts entry");
+  // Whether contact c counts (DepositOptions::contacts); deposited uses every live contact.
+  const bool touchingOnly = o.contacts == ContactDefinition::Touching;
+  auto counts = [touchingOnly](const std::vector<double>& overlap, size_t c) {
+    return !touchingOnly || overlap.empty() || overlap[c] >= 0.0;
+  };
+  for (size_t c = 0; c < p.ppContacts.size(); ++c) {
+    const auto& [a, b] = p.ppContacts[c];
     if (a >= n || b >= n) throw std::invalid_argument("deposit analysis: contact names a particle index out of range");
+    if (!counts(p.ppOverlap, c)) continue;
     ++s.coordinationPP[a];
     ++s.coordinationPP[b];
   }
   std::vector<uint32_t> onGrain;
   onGrain.reserve(p.pgContacts.size());
-  for (const auto& [a, g] : p.pgContacts) {
+  for (size_t c = 0; c < p.pgContacts.size(); ++c) {
+    const uint32_t a = p.pgContacts[c].first;
     if (a >= n) throw std::invalid_argument("deposit analysis: grain contact names a particle index out of range");
-    ++s.coordinationAll[a];
     onGrain.push_back(a);
+    if (!counts(p.pgOverlap, c)) continue;
+    ++s.coordinationAll[a];
+    ++s.contactsPG;
   }
   for (size_t i = 0; i < n; ++i) s.coordinationAll[i] += s.coordinationPP[i];
   // Deposited: the schema's one definition (connected to a grain contact through
@@ -71,9 +97,8 @@ DepositStats analyseDeposit(const Packing& p, const DepositOptions& o) {
     bump(s.histogramAll, s.coordinationAll[i]);
     bump(s.histogramPP, s.coordinationPP[i]);
   }
-  for (const auto& [a, b] : p.ppContacts)
-    if (s.isDeposited[a]) ++s.contactsPP;  // both ends are deposited when one is
-  s.contactsPG = p.pgContacts.size();
+  for (size_t c = 0; c < p.ppContacts.size(); ++c)
+    if (s.isDeposited[p.ppContacts[c].first] && counts(p.ppOverlap, c)) ++s.contactsPP;  // both ends are deposited when one is
   const double nd = static_cast<double>(s.deposited);
   s.meanCoordinationPP = s.deposited ? sumPP / nd : 0.0;
   s.meanCoordinationAll = s.deposited ? sumAll / nd : 0.0;
@@ -184,6 +209,8 @@ Packing readParticleSnapshot(const std::string& file) {
   const auto gr = f.read<double>(P::kStaticRadius.path);
   const auto gc = f.readExact<double>(P::kStaticCentre.path, 3 * gr.size());
   const auto plane = f.readExact<int32_t>(P::kStaticPlane.path, gr.size());
+  const bool haveOverlap = f.exists(P::kContactOverlap.path);
+  const auto overlap = haveOverlap ? f.readExact<double>(P::kContactOverlap.path, ci.size()) : std::vector<double>{};
   // Grains are the non-plane statics; map static index -> grain index.
   std::vector<int64_t> grainOf(gr.size(), -1);
   for (size_t s = 0; s < gr.size(); ++s)
@@ -199,10 +226,14 @@ Packing readParticleSnapshot(const std::string& file) {
       auto b = index.find(cj[c]);
       if (b == index.end()) throw std::runtime_error(file + ": contact names unknown particle id");
       p.ppContacts.emplace_back(a->second, b->second);
+      if (haveOverlap) p.ppOverlap.push_back(overlap[c]);
     } else {
       const auto s = static_cast<size_t>(partner[c]);
       if (s >= grainOf.size()) throw std::runtime_error(file + ": contact names unknown static partner");
-      if (grainOf[s] >= 0) p.pgContacts.emplace_back(a->second, static_cast<uint32_t>(grainOf[s]));
+      if (grainOf[s] >= 0) {
+        p.pgContacts.emplace_back(a->second, static_cast<uint32_t>(grainOf[s]));
+        if (haveOverlap) p.pgOverlap.push_back(overlap[c]);
+      }
     }
   }
   return p;

@@ -5,8 +5,18 @@
 // Definitions used throughout (written into summary.json next to the numbers):
 // - deposited: held in the contact network connected to a grain, directly or through other
 //   particles (breadth-first search from particles touching a grain);
-// - coordination number of a particle: the number of live contacts; "particles_only"
-//   counts particle-particle contacts, "including_grains" adds particle-grain contacts;
+// - deposited follows the live contact network whatever the contact definition below
+//   (the one definition, protocol/include/cfddem/protocol/Deposited.hpp, which the DEM's
+//   counter and the snapshot's /deposited flags use too): a particle held by attraction
+//   across a gap (EDEM's JKR within delta_c) is captured, so it is deposited;
+// - contact (what the coordination number, the histograms and pm_contact_share count), a
+//   named choice, DepositOptions::contacts (output.contact_definition):
+//   "interacting": every live contact the DEM reports (any pair with a live contact force,
+//   which with EDEM's JKR includes pairs within the attraction gap, negative overlap);
+//   "touching": only the live contacts with overlap >= 0 (the spheres touch or overlap);
+// - coordination number of a particle: the number of its contacts (by that definition);
+//   "particles_only" counts particle-particle contacts, "including_grains" adds
+//   particle-grain contacts;
 // - Q, the mean coordination number, is taken over deposited particles; the porosities
 //   from Q use the including_grains variant (a particle resting on the membrane has a
 //   contact there), the particles_only variant is reported beside it;
@@ -32,11 +42,22 @@ struct Packing {
   std::vector<double> radius;
   std::vector<std::pair<uint32_t, uint32_t>> ppContacts;  // particle indices
   std::vector<std::pair<uint32_t, uint32_t>> pgContacts;  // (particle index, grain index)
+  // Normal overlap of each contact (m, negative across a gap), parallel to ppContacts and
+  // pgContacts; empty means every contact touches (overlap >= 0).
+  std::vector<double> ppOverlap, pgOverlap;
   std::vector<std::array<double, 3>> grainCentre;
   std::vector<double> grainRadius;
 };
 
+/// What counts as a contact in the coordination number, histograms and pm share.
+enum class ContactDefinition { Interacting, Touching };
+/// The names in a case (output.contact_definition) and in summary.json.
+const char* contactDefinitionName(ContactDefinition d);
+/// One sentence defining `d`, written into summary.json next to the choice.
+const char* contactDefinitionText(ContactDefinition d);
+
 struct DepositOptions {
+  ContactDefinition contacts = ContactDefinition::Interacting;
   double voxel = 0;      // voxel edge for the geometric porosity (0: diameter / 25)
   double regionPad = 0;  // added to the half-side of each particle's cube
 };
@@ -66,7 +87,8 @@ class MissingSnapshotData : public std::runtime_error {
 
 /// Reads a particle snapshot written to the data schema (protocol/DataSchema.hpp:
 /// positions, radii, the contact network, statics) into a packing. Particle-wall plane
-/// contacts are not grain contacts and are skipped (SCHEMA.md "deposited"). Throws
+/// contacts are not grain contacts and are skipped (SCHEMA.md "deposited"). The contacts'
+/// overlaps are read when the snapshot has /contacts/overlap (left empty otherwise). Throws
 /// MissingSnapshotData listing every dataset of schema::particles::kForDeposit it lacks.
 Packing readParticleSnapshot(const std::string& file);
 

@@ -74,6 +74,7 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
   DepositOptions opt;
   opt.voxel = cfg.geometricVoxel;
   opt.regionPad = cfg.depositRegionPad;
+  opt.contacts = cfg.contactDefinition == "touching" ? ContactDefinition::Touching : ContactDefinition::Interacting;
   DepositStats last;
   Packing lastPacking;
   bool haveDeposit = false;
@@ -93,10 +94,17 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
   r[summary::kPenetrated] = penetrated;
   r["particles_suspended"] = inDomain - deposited;
   r[summary::kCaptureEfficiency] = generated > 0 ? num(deposited / generated) : nlohmann::json(nullptr);
+  r[summary::kContactDefinition] = {{"choice", contactDefinitionName(opt.contacts)},
+                                    {"definition", contactDefinitionText(opt.contacts)},
+                                    {"applies_to", "mean_coordination_number, coordination_histogram, pm_contact_share, "
+                                                   "contacts_* and the porosities from Q"},
+                                    {"deposited", "every live contact (the one definition, protocol Deposited.hpp), "
+                                                  "whatever the choice"}};
   r[summary::kMeanCoordination] = {{"including_grains", num(last.meanCoordinationAll)},
                                    {"particles_only", num(last.meanCoordinationPP)},
-                                   {"definition", "mean over deposited particles of the number of live contacts; "
-                                                  "including_grains counts particle-grain contacts too"}};
+                                   {"definition", "mean over deposited particles of the number of contacts (by "
+                                                  "contact_definition); including_grains counts particle-grain "
+                                                  "contacts too"}};
   nlohmann::json hist = nlohmann::json::array(), histPP = nlohmann::json::array();
   for (size_t v : last.histogramAll) hist.push_back(v);
   for (size_t v : last.histogramPP) histPP.push_back(v);
@@ -104,7 +112,7 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
                                  {"definition", "number of deposited particles with 0, 1, 2, ... contacts"}};
   r[summary::kPmContactShare] = num(last.pmContactShare);
   r["contacts_particle_particle"] = last.contactsPP;
-  r["contacts_particle_particle_all"] = lastPacking.ppContacts.size();  // deposited or not
+  r["contacts_particle_particle_all"] = lastPacking.ppContacts.size();  // deposited or not, every live contact
   r["contacts_particle_grain"] = last.contactsPG;
   r[summary::kPorosityEq17] = num(last.porosityEq17);
   r[summary::kPorosityYang] = num(last.porosityYang);

@@ -118,3 +118,78 @@ TEST(DepositAnalysis, PorosityCorrelations) {
   EXPECT_TRUE(std::isnan(porosityEq17(2.0)));
   EXPECT_TRUE(std::isnan(porosityYang(2.02 * 87.38 / 25.81 + 0.1)));
 }
+
+// output.contact_definition: a particle-particle pair at a small negative overlap (held by
+// attraction across the gap, as EDEM's JKR within delta_c) counts as a contact under
+// "interacting" and not under "touching"; deposited is the same under both (every live
+// contact, protocol Deposited.hpp).
+namespace {
+/// Three particles in a row from a grain: 0 touches the grain (overlap +1 nm), 1 touches 0
+/// (+2 nm), 2 is held by 1 across a 5 nm gap (overlap -5 nm).
+Packing rowWithAGap() {
+  Packing p;
+  for (int i = 0; i < 3; ++i) {
+    p.position.push_back({5e-6 + (2 * i + 1) * r, 0, 0});
+    p.radius.push_back(r);
+  }
+  p.ppContacts = {{0, 1}, {1, 2}};
+  p.ppOverlap = {2e-9, -5e-9};
+  p.pgContacts = {{0, 0}};
+  p.pgOverlap = {1e-9};
+  p.grainCentre.push_back({0, 0, 0});
+  p.grainRadius.push_back(5e-6);
+  return p;
+}
+}  // namespace
+
+TEST(DepositAnalysis, ContactDefinitionInteractingCountsAPairAcrossAGap) {
+  DepositOptions o;
+  o.contacts = ContactDefinition::Interacting;
+  const DepositStats s = analyseDeposit(rowWithAGap(), o);
+  EXPECT_EQ(s.deposited, 3u);
+  EXPECT_EQ(s.coordinationPP, (std::vector<int>{1, 2, 1}));
+  EXPECT_EQ(s.contactsPP, 2u);
+  EXPECT_EQ(s.contactsPG, 1u);
+  EXPECT_DOUBLE_EQ(s.meanCoordinationAll, 5.0 / 3.0);  // (2 + 2 + 1) / 3
+  EXPECT_DOUBLE_EQ(s.pmContactShare, 1.0 / 3.0);
+  EXPECT_EQ(s.histogramAll, (std::vector<size_t>{0, 1, 2}));
+}
+
+TEST(DepositAnalysis, ContactDefinitionTouchingSkipsAPairAcrossAGap) {
+  DepositOptions o;
+  o.contacts = ContactDefinition::Touching;
+  const DepositStats s = analyseDeposit(rowWithAGap(), o);
+  // Deposited does not follow the choice: particle 2 is held, so it is deposited.
+  EXPECT_EQ(s.deposited, 3u);
+  EXPECT_TRUE(s.isDeposited[2]);
+  EXPECT_EQ(s.coordinationPP, (std::vector<int>{1, 1, 0}));
+  EXPECT_EQ(s.contactsPP, 1u);
+  EXPECT_EQ(s.contactsPG, 1u);
+  EXPECT_DOUBLE_EQ(s.meanCoordinationAll, 3.0 / 3.0);  // (2 + 1 + 0) / 3
+  EXPECT_DOUBLE_EQ(s.pmContactShare, 1.0 / 2.0);
+  EXPECT_EQ(s.histogramAll, (std::vector<size_t>{1, 1, 1}));  // particle 2 has no touching contact
+}
+
+TEST(DepositAnalysis, ContactDefinitionTouchingCountsExactContactAndGrainGap) {
+  // overlap == 0 touches; a grain contact across a gap is not counted under touching, but
+  // the particle stays deposited (it is held by the grain).
+  Packing p = rowWithAGap();
+  p.ppOverlap = {0.0, 0.0};
+  p.pgOverlap = {-1e-9};
+  DepositOptions o;
+  o.contacts = ContactDefinition::Touching;
+  const DepositStats s = analyseDeposit(p, o);
+  EXPECT_EQ(s.deposited, 3u);
+  EXPECT_EQ(s.contactsPP, 2u);
+  EXPECT_EQ(s.contactsPG, 0u);
+  EXPECT_DOUBLE_EQ(s.pmContactShare, 0.0);
+  EXPECT_DOUBLE_EQ(s.meanCoordinationAll, 4.0 / 3.0);
+  EXPECT_STREQ(contactDefinitionName(o.contacts), "touching");
+  EXPECT_STREQ(contactDefinitionName(ContactDefinition::Interacting), "interacting");
+}
+
+TEST(DepositAnalysis, OverlapListOfTheWrongLengthIsRefused) {
+  Packing p = rowWithAGap();
+  p.ppOverlap.pop_back();
+  EXPECT_THROW(analyseDeposit(p, DepositOptions{}), std::invalid_argument);
+}
