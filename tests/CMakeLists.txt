@@ -70,6 +70,10 @@ cfddem_test(test_fluid_service integration 300 integration/test_fluid_service.cp
 target_link_libraries(test_fluid_service PRIVATE fluid_core cfddem_config nlohmann_json::nlohmann_json)
 add_dependencies(test_fluid_service orchestrator fluid_service mock_dem)
 
+cfddem_test(test_one_way integration 600 integration/test_one_way.cpp)
+target_link_libraries(test_one_way PRIVATE fluid_core cfddem_config nlohmann_json::nlohmann_json)
+add_dependencies(test_one_way orchestrator fluid_service dem_service)
+
 cfddem_test(test_study integration 900 integration/test_study.cpp)
 target_link_libraries(test_study PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_study orchestrator fluid_service dem_service)

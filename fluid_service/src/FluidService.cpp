@@ -122,6 +122,13 @@ void buildFromSetup(const pb::Configure& c, Grid& grid, std::vector<Sphere>& gra
   readFluidParams(f, prm);
   require(f.void_fraction_time() == "euler",
           "fluid.solver.void_fraction_time: '" + f.void_fraction_time() + "', expected euler");
+  require(f.coupling_mode() == "two_way" || f.coupling_mode() == "one_way_frozen",
+          "fluid.coupling_mode: '" + f.coupling_mode() + "', expected two_way|one_way_frozen");
+  if (f.coupling_mode() == "one_way_frozen") {
+    require(f.spinup_tolerance() > 0 && f.spinup_tolerance() < 1, "fluid.spinup.tolerance: expected in (0, 1)");
+    require(f.spinup_max_steps() >= 1, "fluid.spinup.max_steps: expected >= 1");
+    require(f.spinup_dt() > 0, "fluid.spinup.dt: expected > 0");
+  }
   const auto& ob = f.obstacles();
   require(ob.centre_size() == 3 * ob.radius_size(), "fluid.obstacles: centre must hold 3 numbers per radius");
   grains.clear();
@@ -131,7 +138,9 @@ void buildFromSetup(const pb::Configure& c, Grid& grid, std::vector<Sphere>& gra
   }
 }
 
-void FluidService::configure(const pb::Configure& request, pb::ConfigureDone& done) {
+void FluidService::configure(const pb::Configure& request, pb::ConfigureDone& done) { setUp(request, done, true); }
+
+void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, bool spinUp) {
   protocol::requireComplete(request);
   Grid grid;
   std::vector<Sphere> grains;
@@ -153,6 +162,31 @@ void FluidService::configure(const pb::Configure& request, pb::ConfigureDone& do
   done.add_warnings(strformat("fluid_service: %dx%dx%d cells (%zu inside grains), drag law %s, kernel sigma %s m",
                               grid.nx(), grid.ny(), grid.nz(), solid, prm.dragLaw.c_str(),
                               formatDouble(prm.kernelSigma).c_str()));
+  // One-way frozen: the clean-bed flow, spun up here (pseudo-time, not simulated time); the
+  // windows then only sample it. A restart reads the frozen field from the checkpoint.
+  const pb::FluidSetup& f = request.fluid();
+  frozen_ = f.coupling_mode() == "one_way_frozen";
+  spin_ = SpinUpStats{};
+  if (frozen_ && spinUp) {
+    spin_ = solver_->spinUp(f.spinup_dt(), f.spinup_tolerance(), static_cast<int>(f.spinup_max_steps()));
+    if (!std::isfinite(spin_.change) || !std::isfinite(solver_->pressureDrop()))
+      throw ServiceError(pb::ERROR_CODE_PHYSICS, strformat("fluid.coupling_mode one_way_frozen: the clean-bed spin-up "
+                                                           "diverged after %d steps of %s s", spin_.steps,
+                                                           formatDouble(f.spinup_dt()).c_str()));
+    done.add_warnings(strformat(
+        "fluid_service: one_way_frozen: clean-bed spin-up %s after %d steps of %s s (pseudo-time %s s, not simulated "
+        "time): max|du|/max|u| = %s %s tolerance %s; pressure drop %s Pa; %.2f s wall. The windows sample this "
+        "frozen field: no particle feedback, no fluid step",
+        spin_.converged ? "steady" : "NOT steady (step limit fluid.spinup.max_steps reached)", spin_.steps,
+        formatDouble(f.spinup_dt()).c_str(), formatDouble(spin_.steps * f.spinup_dt()).c_str(),
+        formatDouble(spin_.change).c_str(), spin_.converged ? "<" : ">=", formatDouble(f.spinup_tolerance()).c_str(),
+        formatDouble(solver_->pressureDrop()).c_str(), spin_.seconds));
+    auto* d = done.mutable_diagnostics();
+    protocol::addScalar(*d, "spinup_steps", spin_.steps);
+    protocol::addScalar(*d, "spinup_change", spin_.change);
+    protocol::addScalar(*d, "spinup_seconds", spin_.seconds);
+    protocol::addScalar(*d, "spinup_converged", spin_.converged ? 1.0 : 0.0);
+  }
 }
 
 void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
@@ -179,9 +213,16 @@ void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
   for (int i = 0; i < n; ++i)
     if (!(ps.radius(i) > 0)) throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, strformat("particles: radius[%d] <= 0", i));
   FluidSolver& s = *solver_;
-  s.setParticles(static_cast<size_t>(n), ps.id().data(), ps.position().data(), ps.velocity().data(), ps.radius().data(),
-                 ps.mean_drag_size() ? ps.mean_drag().data() : nullptr);
-  const StepStats st = s.step(a.dt());
+  StepStats st;
+  if (frozen_) {
+    // One-way frozen: sample the spun-up clean-bed field; no particle feedback, no step.
+    s.setParticlesFrozen(static_cast<size_t>(n), ps.id().data(), ps.position().data(), ps.velocity().data(),
+                         ps.radius().data());
+  } else {
+    s.setParticles(static_cast<size_t>(n), ps.id().data(), ps.position().data(), ps.velocity().data(),
+                   ps.radius().data(), ps.mean_drag_size() ? ps.mean_drag().data() : nullptr);
+    st = s.step(a.dt());
+  }
   const auto force = s.sourceForce();
   for (int q = 0; q < 3; ++q) impulse_[q] += force[q] * a.dt();
   std::vector<double> u, g, e, beta;
@@ -236,7 +277,8 @@ uint64_t FluidService::readState(const std::string& dir, const std::vector<std::
   try {
     Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::ReadOnly);
     pb::ConfigureDone ignored;
-    configure(protocol::readStateSetup(f, dir + "/fluid.h5"), ignored);  // the checkpoint's own setup
+    // The checkpoint's own setup; a frozen field is read below instead of spun up again.
+    setUp(protocol::readStateSetup(f, dir + "/fluid.h5"), ignored, false);
     solver_->readState(f);
     const auto m = f.readExact<double>("/momentum_exchanged", 3);
     for (int q = 0; q < 3; ++q) impulse_[q] = m[q];

@@ -27,11 +27,18 @@ class FluidService final : public protocol::ServiceHandler {
   void writeSnapshot(const pb::Snapshot& request, pb::SnapshotDone& done) override;
 
   FluidSolver* solver() { return solver_.get(); }
+  /// fluid.coupling_mode one_way_frozen: the field was spun up at configure and is frozen.
+  bool frozen() const { return frozen_; }
+  /// The spin-up of the one-way frozen mode (zero with two_way).
+  const SpinUpStats& spinUp() const { return spin_; }
 
  private:
   pb::Configure cfg_;
   std::unique_ptr<FluidSolver> solver_;
+  void setUp(const pb::Configure& request, pb::ConfigureDone& done, bool spinUp);
   uint64_t window_ = 0;  // next window expected
+  bool frozen_ = false;
+  SpinUpStats spin_;
   double impulse_[3] = {0, 0, 0};  // cumulative momentum given to the fluid by particles (N s)
 };
 

@@ -71,6 +71,14 @@ struct StepStats {
   double tAssemble = 0, tMomentum = 0, tPressureBuild = 0, tPressureSolve = 0;
 };
 
+/// Result of FluidSolver::spinUp.
+struct SpinUpStats {
+  int steps = 0;             // steps taken
+  bool converged = false;    // change fell below the tolerance within the step limit
+  double change = 0;         // max|u^{n+1} - u^n| / max|u^{n+1}| of the last step
+  double seconds = 0;        // wall time
+};
+
 class FluidSolver {
  public:
   void setup(const Grid& grid, const std::vector<Sphere>& grains, const FluidParams& params);
@@ -87,6 +95,15 @@ class FluidSolver {
                     const double* meanDrag);
   /// One time step of dt.
   StepStats step(double dt);
+  /// The clean-bed flow for the one-way frozen mode: steps of dt without particles until the
+  /// largest change of a velocity unknown over a step is below tol times the largest
+  /// velocity (or maxSteps). Pseudo-time: the steady field of the discrete equations does
+  /// not depend on dt.
+  SpinUpStats spinUp(double dt, double tol, int maxSteps);
+  /// One-way frozen mode: the particles for sample() only (positions, velocities, radii),
+  /// mapped by the kernel; the fluid state (velocity, pressure, void fraction, sources) is
+  /// left as it is, so the particles do not act on the fluid.
+  void setParticlesFrozen(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r);
   /// Samples at the current particles: u (3n), grad p (3n), eps (n), beta (n).
   void sample(std::vector<double>& u, std::vector<double>& gradp, std::vector<double>& eps,
               std::vector<double>& beta) const;

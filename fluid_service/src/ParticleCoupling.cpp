@@ -120,6 +120,20 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
   }
 }
 
+void FluidSolver::setParticlesFrozen(size_t n, const uint64_t* ids, const double* x, const double* v,
+                                     const double* r) {
+  pid_.resize(n);
+  for (size_t p = 0; p < n; ++p) pid_[p] = ids ? ids[p] : static_cast<uint64_t>(p);
+  px_.assign(x, x + 3 * n);
+  pv_.assign(v, v + 3 * n);
+  pr_.assign(r, r + n);
+  kernel_.map(n, x);
+  unmapped_ = 0;
+  for (size_t p = 0; p < n; ++p) unmapped_ += kernel_.mapped(p) ? 0 : 1;
+  sourceTotal_ = {0, 0, 0};
+  sourceLost_ = {0, 0, 0};
+}
+
 void FluidSolver::sample(std::vector<double>& u, std::vector<double>& gradp, std::vector<double>& eps,
                          std::vector<double>& beta) const {
   const size_t n = kernel_.particles();

@@ -144,4 +144,30 @@ StepStats FluidSolver::step(double dt) {
   return st;
 }
 
+SpinUpStats FluidSolver::spinUp(double dt, double tol, int maxSteps) {
+  SpinUpStats r;
+  const double t0 = seconds();
+  setParticles(0, nullptr, nullptr, nullptr, nullptr, nullptr);  // clean bed: eps = 1, no sources
+  for (int n = 1; n <= maxSteps; ++n) {
+    step(dt);
+    double du = 0, umax = 0;
+    for (int d = 0; d < 3; ++d) {
+      const Comp& C = comp_[d];
+      for (size_t c = 0; c < C.size(); ++c) {
+        du = std::max(du, std::fabs(C.u[c] - C.uOld[c]));
+        umax = std::max(umax, std::fabs(C.u[c]));
+      }
+    }
+    r.steps = n;
+    r.change = umax > 0 ? du / umax : 0.0;
+    if (!std::isfinite(r.change)) break;
+    if (r.change < tol) {
+      r.converged = true;
+      break;
+    }
+  }
+  r.seconds = seconds() - t0;
+  return r;
+}
+
 }  // namespace cfddem::fluid

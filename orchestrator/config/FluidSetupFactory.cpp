@@ -48,7 +48,7 @@ void readDrag(ConfigNode& drag, pb::DragSetup& out) {
 
 }  // namespace
 
-void readFluidSetup(ConfigNode& f, double particleDiameter, pb::FluidSetup& fl) {
+void readFluidSetup(ConfigNode& f, double particleDiameter, double dtFluid, pb::FluidSetup& fl) {
   fl.set_density(f.number("density", Range::positive()));
   fl.set_viscosity(f.number("viscosity", Range::positive()));
   fl.set_inlet_velocity(f.number("inlet_velocity", Range{}));
@@ -87,6 +87,29 @@ void readFluidSetup(ConfigNode& f, double particleDiameter, pb::FluidSetup& fl) 
   k->set_void_floor(kernel.number("void_floor", 0.2, Range::open(0.0, 1.0)));
   ConfigNode drag = f.childOrEmpty("drag");
   readDrag(drag, *fl.mutable_drag());
+  // two_way: the coupled CFD-DEM (docs/physics.md §2-5). one_way_frozen: the fluid solves the
+  // clean-bed flow once at configure (spin-up until steady, not simulated time) and then
+  // only samples that frozen field at the particles: no particle feedback, no fluid step.
+  fl.set_coupling_mode(f.choice("coupling_mode", "two_way", {"two_way", "one_way_frozen"}));
+  const bool frozen = fl.coupling_mode() == "one_way_frozen";
+  if (!frozen) {
+    if (f.has("spinup")) {
+      f.problem("spinup", "is taken only with fluid.coupling_mode one_way_frozen (coupling_mode is '" +
+                              fl.coupling_mode() + "')");
+      f.markUsed("spinup");
+    }
+    fl.set_spinup_tolerance(0.0);
+    fl.set_spinup_max_steps(0);
+    fl.set_spinup_dt(0.0);
+    return;
+  }
+  // Steady when the largest change of a velocity unknown over one spin-up step is below
+  // tolerance times the largest velocity; max_steps is the limit (a warning if reached);
+  // dt is the spin-up's pseudo-time step (the steady field does not depend on it).
+  ConfigNode spin = f.childOrEmpty("spinup");
+  fl.set_spinup_tolerance(spin.number("tolerance", 1e-7, Range::open(0.0, 1.0)));
+  fl.set_spinup_max_steps(static_cast<uint32_t>(spin.integer("max_steps", 50000, 1, 10000000)));
+  fl.set_spinup_dt(spin.number("dt", dtFluid, Range::positive()));
 }
 
 }  // namespace cfddem::orch

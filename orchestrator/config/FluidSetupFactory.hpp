@@ -10,7 +10,8 @@ namespace cfddem::orch {
 
 /// Fills the fluid-only fields of `out` from the `fluid` node (domain, gravity, obstacles and
 /// particle_diameter are shared with the DEM and filled by RunConfig). `particleDiameter`
-/// is the default kernel bandwidth. Problems are reported through the node.
-void readFluidSetup(ConfigNode& fluid, double particleDiameter, ::cfddem::v1::FluidSetup& out);
+/// is the default kernel bandwidth, `dtFluid` the default spin-up step of the one-way
+/// frozen mode. Problems are reported through the node.
+void readFluidSetup(ConfigNode& fluid, double particleDiameter, double dtFluid, ::cfddem::v1::FluidSetup& out);
 
 }  // namespace cfddem::orch

@@ -199,6 +199,9 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
       if (out.has("picture_times")) rc.pictureTimes = out.numbers("picture_times", Range::nonNegative());
       rc.depositRegionPad = out.number("deposit_region_pad", 0.0, Range::nonNegative());
       rc.geometricVoxel = out.number("porosity_voxel", 0.0, Range::nonNegative());
+      // interacting: every live contact (EDEM's notion: a JKR pair within delta_c is a
+      // contact); touching: overlap >= 0 only. Deposited uses every live contact either way.
+      rc.contactDefinition = out.choice("contact_definition", "interacting", {"interacting", "touching"});
     }
 
     // ---- geometry shared by both services
@@ -247,7 +250,7 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
     // ---- fluid section (FluidSetupFactory.cpp)
     {
       ConfigNode f = root.child("fluid");
-      readFluidSetup(f, dem.particle_diameter(), fl);
+      readFluidSetup(f, dem.particle_diameter(), rc.dtFluid, fl);
     }
 
     // ---- fill the shared parts

@@ -51,6 +51,9 @@ struct RunConfig {
   // Analysis settings (deposit statistics), see DepositAnalysis.
   double depositRegionPad = 0;
   double geometricVoxel = 0;
+  // What counts as a contact in the coordination number, histograms and pm share:
+  // "interacting" (every live contact) or "touching" (overlap >= 0); DepositAnalysis.hpp.
+  std::string contactDefinition;
 
   pb::Configure fluidConfigure;
   pb::Configure demConfigure;

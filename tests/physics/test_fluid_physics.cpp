@@ -25,7 +25,7 @@ FluidParams factoryDefaults(const std::string& law = "gidaspow") {
     orch::ConfigNode f(YAML::Load("{density: 1, viscosity: 1, inlet_velocity: 0, grid: {nx: 2, ny: 2, nz: 2}, "
                                   "drag: {law: " + law + "}}"),
                        "fluid", ctx);
-    orch::readFluidSetup(f, 1e-6, fl);
+    orch::readFluidSetup(f, 1e-6, 1e-8, fl);
   }
   EXPECT_TRUE(ctx->problems.empty()) << ctx->problems.front();
   fl.set_particle_diameter(1e-6);

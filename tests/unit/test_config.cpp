@@ -86,6 +86,14 @@ const std::vector<BadCase>& badCases() {
       {"section_not_mapping", {{"fluid", "5"}}, {"fluid: expected a mapping of keys, got '5'"}},
       {"insertion_plane_outside", {{"dem.insertion.plane_z", "7.0e-5"}}, {"dem.insertion.plane_z", "not lie inside"}},
       {"unknown_fluid_sides", {{"domain.fluid_sides", "open"}}, {"domain.fluid_sides: unknown 'open'; expected symmetry|periodic"}},
+      {"unknown_contact_definition", {{"output.contact_definition", "overlapping"}},
+       {"output.contact_definition: unknown 'overlapping'; expected interacting|touching"}},
+      {"unknown_coupling_mode", {{"fluid.coupling_mode", "one_way"}},
+       {"fluid.coupling_mode: unknown 'one_way'; expected two_way|one_way_frozen"}},
+      {"spinup_with_two_way", {{"fluid.coupling_mode", "two_way"}, {"fluid.spinup", "{tolerance: 1.0e-6}"}},
+       {"fluid.spinup", "only with fluid.coupling_mode one_way_frozen"}},
+      {"spinup_tolerance_out_of_range", {{"fluid.coupling_mode", "one_way_frozen"}, {"fluid.spinup", "{tolerance: 0}"}},
+       {"fluid.spinup.tolerance: 0 is out of range"}},
   };
   return cases;
 }
@@ -139,6 +147,27 @@ TEST(Config, ValidCaseBuildsBothSetups) {
   EXPECT_EQ(rc.fluidConfigure.fluid().domain().fluid_boundary_size(), 6);
   EXPECT_EQ(rc.demConfigure.dem().contact().normal(), "jkr");
   EXPECT_EQ(rc.configHash.size(), 64u);
+}
+
+TEST(Config, CouplingModeAndContactDefinitionDefaultsAndChoices) {
+  const RunConfig base = loadRunConfig(baseCase());
+  EXPECT_EQ(base.fluidConfigure.fluid().coupling_mode(), "two_way");
+  EXPECT_EQ(base.fluidConfigure.fluid().spinup_max_steps(), 0u);
+  EXPECT_EQ(base.contactDefinition, "interacting");
+  test::TempDir dir("config-oneway");
+  test::writeCase(baseCase(),
+                  {{"fluid.coupling_mode", "one_way_frozen"}, {"fluid.spinup", "{max_steps: 300}"},
+                   {"output.contact_definition", "touching"}},
+                  dir / "oneway.yaml");
+  const RunConfig rc = loadRunConfig(dir / "oneway.yaml");
+  const auto& f = rc.fluidConfigure.fluid();
+  EXPECT_EQ(f.coupling_mode(), "one_way_frozen");
+  EXPECT_EQ(f.spinup_max_steps(), 300u);
+  EXPECT_DOUBLE_EQ(f.spinup_tolerance(), 1e-7);          // the factory's default
+  EXPECT_DOUBLE_EQ(f.spinup_dt(), rc.fluidConfigure.dt_fluid());  // default: dt_fluid
+  EXPECT_EQ(rc.contactDefinition, "touching");
+  // The coupling mode determines the simulated states: it is in the config hash.
+  EXPECT_NE(rc.configHash, base.configHash);
 }
 
 TEST(Config, HashFollowsPhysicsNotRunControl) {
