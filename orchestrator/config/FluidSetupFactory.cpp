@@ -93,11 +93,12 @@ void readFluidSetup(ConfigNode& f, double particleDiameter, double dtFluid, pb::
   fl.set_coupling_mode(f.choice("coupling_mode", "two_way", {"two_way", "one_way_frozen"}));
   const bool frozen = fl.coupling_mode() == "one_way_frozen";
   if (!frozen) {
-    if (f.has("spinup")) {
+    // (An unknown coupling_mode is reported by choice() already; spinup is not blamed for it.)
+    if (f.has("spinup") && f.text("coupling_mode", "two_way") == "two_way") {
       f.problem("spinup", "is taken only with fluid.coupling_mode one_way_frozen (coupling_mode is '" +
                               fl.coupling_mode() + "')");
-      f.markUsed("spinup");
     }
+    f.markUsed("spinup");
     fl.set_spinup_tolerance(0.0);
     fl.set_spinup_max_steps(0);
     fl.set_spinup_dt(0.0);
