@@ -140,6 +140,9 @@ class FluidSolver {
   void readState(Hdf5File& f);
 
  private:
+  /// Keeps the particles' ids, positions, velocities and radii, maps them onto the kernel
+  /// and counts the unmapped ones (shared by the two-way and the frozen path).
+  void storeParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r);
   enum Kind : uint8_t { Free = 0, Fixed = 1, Outlet = 2 };
   struct Cut {
     uint32_t index;

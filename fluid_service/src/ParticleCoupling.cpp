@@ -11,8 +11,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
-void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r,
-                               const double* meanDrag) {
+void FluidSolver::storeParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r) {
   pid_.resize(n);
   for (size_t p = 0; p < n; ++p) pid_[p] = ids ? ids[p] : static_cast<uint64_t>(p);
   px_.assign(x, x + 3 * n);
@@ -20,13 +19,16 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
   pr_.assign(r, r + n);
   kernel_.map(n, x);
   unmapped_ = 0;
+  for (size_t p = 0; p < n; ++p) unmapped_ += kernel_.mapped(p) ? 0 : 1;
+}
+
+void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r,
+                               const double* meanDrag) {
+  storeParticles(n, ids, x, v, r);
   // eps = 1 - sum_p V_p w_pc / V_c, floored (docs/physics.md §4).
   std::vector<double> solidVol(grid_.cells(), 0.0);
   for (size_t p = 0; p < n; ++p) {
-    if (!kernel_.mapped(p)) {
-      ++unmapped_;
-      continue;
-    }
+    if (!kernel_.mapped(p)) continue;
     const double vp = 4.0 / 3.0 * kPi * r[p] * r[p] * r[p];
     kernel_.forEach(p, [&](size_t cell, double w) { solidVol[cell] += vp * w; });
   }
@@ -122,14 +124,7 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
 
 void FluidSolver::setParticlesFrozen(size_t n, const uint64_t* ids, const double* x, const double* v,
                                      const double* r) {
-  pid_.resize(n);
-  for (size_t p = 0; p < n; ++p) pid_[p] = ids ? ids[p] : static_cast<uint64_t>(p);
-  px_.assign(x, x + 3 * n);
-  pv_.assign(v, v + 3 * n);
-  pr_.assign(r, r + n);
-  kernel_.map(n, x);
-  unmapped_ = 0;
-  for (size_t p = 0; p < n; ++p) unmapped_ += kernel_.mapped(p) ? 0 : 1;
+  storeParticles(n, ids, x, v, r);
   sourceTotal_ = {0, 0, 0};
   sourceLost_ = {0, 0, 0};
 }
