@@ -31,6 +31,8 @@ struct ContactResult {
   Vec3 torqueI;    // contact torques (tangential + rolling spring/relative)
   Vec3 torqueJ;
   double rollI = 0, rollJ = 0;  // CDT per-body rolling resistance magnitudes (N m)
+  double rollLimit = 0;         // cdt_relative: limit mu_r F_load R* (N m), applied after the kick
+  Vec3 normal;                  // unit normal from i to j (for cdt_relative's tangent plane)
   double overlap = 0;
 };
 
@@ -123,7 +125,7 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
     tj += cross(dj * n, ft);
   }
   // ---- rolling slot
-  out.rollI = out.rollJ = 0;
+  out.rollI = out.rollJ = out.rollLimit = 0;
   switch (rolling) {
     case RollingKind::None:
       break;
@@ -132,14 +134,11 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
       out.rollI = contact::cdtRollingResistance(p, rollLoad, di);
       out.rollJ = contact::cdtRollingResistance(p, rollLoad, dj);
       break;
-    case RollingKind::CdtRelative: {
-      Vec3 m;
-      if (contact::cdtRelativeTorque(p, relativeRollingSpin(wi, wj, n), rollLoad, dt, m)) {
-        ti += m;
-        tj -= m;
-      }
+    case RollingKind::CdtRelative:
+      // The limit only: the integrator applies it against the pair's relative spin.
+      out.rollLimit = contact::cdtRelativeLimit(p, rollLoad);
+      out.normal = n;
       break;
-    }
     case RollingKind::Epsd:
     case RollingKind::Epsd2: {
       const Vec3 wr = relativeRollingSpin(wi, wj, n);

@@ -204,6 +204,26 @@ void DemSystem::halfKick(size_t begin, size_t end, double h) {
   }
 }
 
+void DemSystem::applyRelativeRolling(double h) {
+  // cdt_relative (docs/physics.md §1): after the kick, each contact's limit acts on the
+  // pair's relative rolling spin as a friction impulse of at most h mu_r F_load R*, which
+  // stops that spin but never reverses it. One pass, contacts in a fixed order (a contact
+  // sees the spins its predecessors in the pass left).
+  for (const RemoteList& list : remote_)
+    for (const RollingPair& c : list.rolling) {
+      const bool fixed = c.j == kFixedPartner;
+      const Vec3 wj = fixed ? Vec3{} : parts_.w[c.j];
+      const Vec3 wr = relativeRollingSpin(parts_.w[c.i], wj, c.n);
+      const double wn = norm(wr);
+      if (!(wn > 0)) continue;
+      const double Ired = fixed ? c.Ii : c.Ii * c.Ij / (c.Ii + c.Ij);
+      const double L = contact::cdtRelativeImpulse(c.limit, Ired, wn, h, law_.restThreshold);
+      const Vec3 dir = (1.0 / wn) * wr;
+      parts_.w[c.i] -= (L / c.Ii) * dir;
+      if (!fixed) parts_.w[c.j] += (L / c.Ij) * dir;
+    }
+}
+
 void DemSystem::boundaries() {
   // Periodic wrap, reflection, outlet removal (serial: it may compact the arrays).
   bool removed = false;
@@ -265,7 +285,9 @@ void DemSystem::computeForces(int tid) {
   // (applyRemote), in thread order: deterministic for a given thread count.
   const size_t b = nl_.ownerBegin(tid), e = nl_.ownerEnd(tid);
   auto& remote = remote_[static_cast<size_t>(tid)].items;
+  auto& rollingPairs = remote_[static_cast<size_t>(tid)].rolling;
   remote.clear();
+  rollingPairs.clear();
   const Vec3 mg = mass_ * gravity_;
   for (size_t i = b; i < e; ++i) {
     parts_.f[i] = mg + parts_.fp[i];
@@ -294,6 +316,7 @@ void DemSystem::computeForces(int tid) {
       }
       const double dist = std::sqrt(r2);
       if (!law_.evaluate(pp_, r, dist, vi - parts_.v[j], wi, parts_.w[j], dt_, h, out)) continue;
+      if (out.rollLimit > 0) rollingPairs.push_back({static_cast<uint32_t>(i), j, out.normal, out.rollLimit, pp_.Ii, pp_.Ij});
       fi += out.force;
       ti += out.torqueI;
       ri += out.rollI;
@@ -321,6 +344,8 @@ void DemSystem::computeForces(int tid) {
       }
       const double dist = std::sqrt(r2);
       if (!law_.evaluate(p, r, dist, vi, wi, zero, dt_, h, out)) continue;
+      if (out.rollLimit > 0)
+        rollingPairs.push_back({static_cast<uint32_t>(i), kFixedPartner, out.normal, out.rollLimit, p.Ii, 0.0});
       fi += out.force;
       ti += out.torqueI;
       ri += out.rollI;
@@ -357,6 +382,7 @@ void DemSystem::run(uint64_t steps) {
   std::vector<ThreadSlot> slots(static_cast<size_t>(nt));
   SpinBarrier barrier(nt);
   const uint64_t first = step_;
+  const bool relativeRolling = law_.rolling == RollingKind::CdtRelative;
   // Velocity Verlet in leapfrog form inside a run: the closing half-kick of a step and the
   // opening half-kick of the next use the same forces and are done as one kick; the run
   // starts and ends with a half-kick, so velocities are synchronous at run boundaries
@@ -380,13 +406,18 @@ void DemSystem::run(uint64_t steps) {
         mdAll = std::max(mdAll, sl.maxDisp2);
       }
       if (mdAll > 0.25 * nl_.skin() * nl_.skin()) serial = true;
-      if (serial) {
+      if (serial || relativeRolling) {
         // Every thread reached the same decision from the same slots.
         if (tid == 0) {
+          // The cdt_relative impulses belong to this kick: before the next forces, and before
+          // boundaries() may renumber the particles the contacts name.
+          if (relativeRolling) applyRelativeRolling(s == 0 ? 0.5 * dt_ : dt_);
+          if (serial) {
           boundaries();
           insertion_.insert(first + s, parts_.x, statics_,
                             [this](const Vec3& x, const Vec3& v) { addParticle(x, v); });
           ensureNeighbors();
+          }
         }
         barrier.wait(sense);
       }
@@ -397,6 +428,7 @@ void DemSystem::run(uint64_t steps) {
     applyRemote(tid, nt);
     halfKick(b, e, 0.5 * dt_);
   }
+  if (relativeRolling) applyRelativeRolling(0.5 * dt_);
   step_ = first + steps;
 }
 

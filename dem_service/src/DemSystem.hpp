@@ -125,6 +125,7 @@ class DemSystem {
   void computeForces(int tid);
   void applyRemote(int tid, int nthreads);
   void halfKick(size_t begin, size_t end, double h);
+  void applyRelativeRolling(double h);
   std::pair<double, int> kickDrift(size_t begin, size_t end, double h);
   void boundaries();
   void ensureNeighbors();
@@ -153,8 +154,18 @@ class DemSystem {
     Vec3 force, torque;
     double roll;
   };
+  // A cdt_relative contact found by computeForces: its limit is applied after the kick
+  // (applyRelativeRolling), in thread order then contact order: deterministic for a thread count.
+  struct RollingPair {
+    uint32_t i, j;  // j = kFixedPartner for a grain or wall
+    Vec3 n;         // unit normal from i to j
+    double limit;   // mu_r F_load R* (N m)
+    double Ii, Ij;  // moments of inertia (Ij unused for a fixed partner)
+  };
+  static constexpr uint32_t kFixedPartner = UINT32_MAX;
   struct alignas(64) RemoteList {
     std::vector<RemoteContribution> items;
+    std::vector<RollingPair> rolling;
   };
   std::vector<RemoteList> remote_;
 

@@ -381,11 +381,11 @@ const char* name(Partner p) { return p == Partner::Grain ? "grain" : "fixed sphe
 const Vec3 kPartnerCentre{10e-6, 10e-6, 6e-6};
 
 /// A sphere on a fixed partner: the grain (ceramic, R_g = 4 um, dem.particle_grain values) or
-/// a fixed lignin sphere of the particle's radius (dem.particle_particle values); cdt rolling.
+/// a fixed lignin sphere of the particle's radius (dem.particle_particle values).
 pb::Configure partnerSetup(Partner partner, const char* rollingLoad, const char* slidingLoad, double muS,
-                           double muR) {
+                           double muR, const char* rolling = "cdt") {
   pb::Configure c = baseSetup();
-  setContact(c, "jkr", "hertz_mindlin", "mindlin", "cdt");
+  setContact(c, "jkr", "hertz_mindlin", "mindlin", rolling);
   setOptions(c, rollingLoad, slidingLoad, "edem");
   auto* d = c.mutable_dem();
   if (partner == Partner::FixedSphere) {
@@ -467,28 +467,35 @@ PushOutcome push(const pb::Configure& c, double FN, double Ft, int ramp = 4000, 
 TEST(DemPhysics, CdtRollingThresholdFollowsTheRollingLoad) {
   // Static balance (docs/physics.md §1, the study's eq. 16 as EDEM applies it): at rest the
   // tangential contact force balances F_t, so its torque about the centre is d_i F_t (d_i the
-  // centre-to-contact distance), and the CDT holds up to mu_r F_load d_i: the sphere rolls iff
-  // F_t > F_t* = mu_r F_load, whatever d_i. F_load of the resting contact: restingLoad().
+  // centre-to-contact distance). cdt holds up to mu_r F_load d_i: the sphere rolls iff
+  // F_t > F_t* = mu_r F_load, whatever d_i. cdt_relative holds up to mu_r F_load R*: it rolls
+  // iff F_t > mu_r F_load R*/d_i. F_load of the resting contact: restingLoad().
   // Sliding is out of reach: mu_s = 2 on the repulsive load exceeds every F_t* here.
   // Checked at 0.98 F_t* (at rest: no spin, no travel) and 1.02 F_t* (rolls).
-  for (Partner partner : {Partner::Grain, Partner::FixedSphere})
-    for (const char* measure : {"net", "repulsive", "pulloff_offset"}) {
-      const pb::Configure c = partnerSetup(partner, measure, "repulsive", 2.0, 1.0);
-      const PairParams p = DemSystem(c).pairStatic(0);
-      const double FN = kernels::jkrPulloffForce(p.Rs, p.gamma);  // a load of the adhesion's size
-      const double threshold = 1.0 * restingLoad(p, measure, FN);
-      ASSERT_LT(threshold, 2.0 * restingLoad(p, "repulsive", FN)) << "sliding would come first";
-      const PushOutcome below = push(c, FN, 0.98 * threshold), above = push(c, FN, 1.02 * threshold);
-      const double R = 0.5e-6;
-      std::printf("rolling %-12s %-14s F_N %.4g N  F_t* %.4g N (%.3f F_N)  0.98: |w|max %.3g rad/s travel %.3g m"
-                  "  1.02: |w|max %.3g rad/s travel %.3g m\n",
-                  name(partner), measure, FN, threshold, threshold / FN, below.maxSpin, below.travel, above.maxSpin,
-                  above.travel);
-      EXPECT_LT(below.maxSpin, 1.0) << name(partner) << " " << measure << ": rolls below the threshold";
-      EXPECT_LT(below.travel, 1e-3 * R) << name(partner) << " " << measure;
-      EXPECT_GT(above.maxSpin, 1e4) << name(partner) << " " << measure << ": does not roll above the threshold";
-      EXPECT_GT(above.travel, 1e-2 * R) << name(partner) << " " << measure;
-    }
+  for (const char* rolling : {"cdt", "cdt_relative"})
+    for (Partner partner : {Partner::Grain, Partner::FixedSphere})
+      for (const char* measure : {"net", "repulsive", "pulloff_offset"}) {
+        const pb::Configure c = partnerSetup(partner, measure, "repulsive", 2.0, 1.0, rolling);
+        const PairParams p = DemSystem(c).pairStatic(0);
+        const double FN = kernels::jkrPulloffForce(p.Rs, p.gamma);  // a load of the adhesion's size
+        double threshold = 1.0 * restingLoad(p, measure, FN);
+        if (std::string(rolling) == "cdt_relative") {
+          const double dist = p.Ri + p.Rj - kernels::jkrOverlap(jkrRadiusForLoad(p, FN), p.Es, p.Rs, p.gamma);
+          threshold *= p.Rs / (dist * p.Ri / (p.Ri + p.Rj));
+        }
+        ASSERT_LT(threshold, 2.0 * restingLoad(p, "repulsive", FN)) << "sliding would come first";
+        const PushOutcome below = push(c, FN, 0.98 * threshold), above = push(c, FN, 1.02 * threshold);
+        const double R = 0.5e-6;
+        std::printf("%-12s %-12s %-14s F_N %.4g N  F_t* %.4g N (%.3f F_N)  0.98: |w|max %.3g rad/s travel %.3g m"
+                    "  1.02: |w|max %.3g rad/s travel %.3g m\n",
+                    rolling, name(partner), measure, FN, threshold, threshold / FN, below.maxSpin, below.travel,
+                    above.maxSpin, above.travel);
+        const std::string what = std::string(rolling) + " " + name(partner) + " " + measure;
+        EXPECT_LT(below.maxSpin, 1.0) << what << ": rolls below the threshold";
+        EXPECT_LT(below.travel, 1e-3 * R) << what;
+        EXPECT_GT(above.maxSpin, 1e4) << what << ": does not roll above the threshold";
+        EXPECT_GT(above.travel, 1e-2 * R) << what;
+      }
 }
 
 TEST(DemPhysics, CoulombCapFollowsTheSlidingLoad) {

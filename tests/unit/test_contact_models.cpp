@@ -138,27 +138,23 @@ TEST(RollingCdt, MagnitudeIsMuRFcritRi) {
   EXPECT_EQ(cdtRollingResistance(p, 0.0, kR), 0.0);
 }
 
-TEST(RollingCdtRelative, ConstantTorqueAgainstTheRelativeSpinCappedAtOneStepStop) {
-  // M = -mu_r F_crit R* w_r/|w_r|, |M| <= I_red |w_r| / dt (docs/physics.md §1).
+TEST(RollingCdtRelative, LimitMuRFloadRstarAppliedAsAnImpulseThatStopsButNeverReverses) {
+  // M = -mu_r F_load R* w_r/|w_r| (docs/physics.md §1), applied after the kick as an angular
+  // impulse of at most h |M|: the whole relative spin is stopped when that takes less.
   const PairParams p = pairFor("jkr", "hertz_mindlin", "mindlin", "cdt_relative");
-  const double fcrit = 3.7e-7, dt = 1e-10;
+  const double load = 3.7e-7, h = 1e-10;
+  const double limit = cdtRelativeLimit(p, load);
+  EXPECT_LT(relErr(limit, 1.2 * load * p.Rs), 1e-14);
   const double Ired = p.Ii * p.Ij / (p.Ii + p.Ij);
-  Vec3 m;
-  // Fast spin: the constant torque.
-  const Vec3 fast{1e6, 0, 0};
-  ASSERT_TRUE(cdtRelativeTorque(p, fast, fcrit, dt, m));
-  EXPECT_LT(relErr(m.x, -1.2 * fcrit * p.Rs), 1e-14);
-  EXPECT_EQ(m.y, 0.0);
-  // Slow spin: capped at the torque that stops it in one step.
-  const Vec3 slow{0, 1e-3, 0};
-  ASSERT_TRUE(cdtRelativeTorque(p, slow, fcrit, dt, m));
-  EXPECT_LT(Ired * 1e-3 / dt, 1.2 * fcrit * p.Rs) << "the test must be in the capped regime";
-  EXPECT_LT(relErr(m.y, -Ired * 1e-3 / dt), 1e-14);
-  // A fixed partner: the body's own inertia.
-  const PairParams pf = pairFor("jkr", "hertz_mindlin", "mindlin", "cdt_relative", true);
-  ASSERT_TRUE(cdtRelativeTorque(pf, slow, fcrit, dt, m));
-  EXPECT_LT(relErr(m.y, -pf.Ii * 1e-3 / dt), 1e-14);
-  EXPECT_FALSE(cdtRelativeTorque(p, Vec3{}, fcrit, dt, m)) << "no spin, no torque";
+  // Fast relative spin: the constant torque for the whole kick.
+  EXPECT_LT(relErr(cdtRelativeImpulse(limit, Ired, 1e6, h, 0.0), h * limit), 1e-14);
+  // Slow spin: exactly what stops it, no more (no reversal).
+  const double slow = 0.5 * h * limit / Ired;
+  EXPECT_LT(relErr(cdtRelativeImpulse(limit, Ired, slow, h, 0.0), Ired * slow), 1e-14);
+  // A spin the limit would bring below the rest threshold is stopped.
+  const double wn = 2.0 * h * limit / Ired;
+  EXPECT_LT(relErr(cdtRelativeImpulse(limit, Ired, wn, h, 0.0), h * limit), 1e-14);
+  EXPECT_LT(relErr(cdtRelativeImpulse(limit, Ired, wn, h, 1.01 * h * limit / Ired), Ired * wn), 1e-14);
   // Only the spin in the tangent plane counts.
   EXPECT_EQ(norm(relativeRollingSpin({0, 0, 5}, {0, 0, 1}, {0, 0, 1})), 0.0);
 }
@@ -287,6 +283,8 @@ TEST(LoadMeasure, EveryRollingModelAndTheCoulombCapUseTheirChosenLoad) {
         EXPECT_LT(relErr(std::fabs(e.out.force.z), 2.0 * slideLoad), 1e-9) << what;
         if (std::string(rolling) == "cdt") {
           EXPECT_LT(relErr(e.out.rollI, 1.2 * rollLoad * e.di), 1e-12) << what;
+        } else if (std::string(rolling) == "cdt_relative") {
+          EXPECT_LT(relErr(e.out.rollLimit, 1.2 * rollLoad * e.p.Rs), 1e-12) << what;
         } else {
           // Torque on i: the friction torque d_i n x F_t plus the rolling torque along -y.
           const Vec3 friction = cross(e.di * Vec3{1, 0, 0}, Vec3{0, 0, e.out.force.z});
