@@ -4,16 +4,22 @@
 # one_way_frozen: spin-up until the field is steady, pseudo-time, not simulated time; the
 # spin-up's steps and wall time are in the log) and the DEM then runs in that frozen field
 # (the fluid only samples it at the particles each window: no particle feedback on the flow,
-# no fluid step). 600 particles inserted at the inlet plane at 2e7 per second, 1.2e-4 s
-# simulated. For mu_r scans: configs/deposition_fast_sweep.yaml. The coupled study at
-# reduced size is configs/study_quick.yaml.
+# no fluid step). 300 particles inserted at the inlet plane at 2e6 per second inside the
+# grain's shadow, 2.8e-4 s simulated (the last one passes the grain by about 2.1e-4 s and
+# leaves by about 2.7e-4 s).
+# The insertion must stay dilute: the solids fraction of the inserted stream is
+# rate * V_p / (A * u), 3.3 % here (A = 8 x 8 um, u = 0.5 m/s); at 2e7 per second (33 %) the
+# particles touch in flight and reach the grain as one agglomerate, whose packing, not the
+# rolling law, sets the coordination number (the study's own stream: 0.13 %).
+# For mu_r scans: configs/deposition_fast_sweep.yaml. The coupled study at reduced size:
+# configs/study_quick.yaml, and its mu_r sweep configs/study_sweep_quick.yaml.
 #   orchestrator run configs/deposition_fast.yaml --out runs/deposition_fast
 # Why one-way rather than a prescribed-flow mock: the particles see the real clean-bed
 # field of the grain (stagnation point, throat acceleration, wake) from the same solver as
 # the coupled runs, so only the feedback of the deposit on the flow is left out.
 run:
   name: deposition_fast
-  end_time: 1.2e-4          # s
+  end_time: 2.8e-4          # s
   seed: 20240601
 time:
   dt_fluid: 1.0e-8          # s, window (the frozen field is sampled once per window)
@@ -34,7 +40,7 @@ output:
   diagnostics_every_windows: 100
   snapshot_every_windows: 4000
   progress_interval: 5
-  picture_times: [6.0e-5, 1.2e-4]
+  picture_times: [1.2e-4, 2.8e-4]
   # What counts as a contact in Q, the histogram and the pm share: interacting (every live
   # contact, EDEM's notion: with EDEM's JKR a pair within delta_c is a contact) or touching
   # (overlap >= 0). Deposited follows the live contact network either way.
@@ -76,9 +82,9 @@ dem:
   insertion:
     plane_z: 1.0e-6         # the inlet plane
     margin: 6.0e-6          # inside the grain's shadow (8 um square in front of the 10 um grain)
-    rate: 2.0e7             # particles per second
-    total: 600
+    rate: 2.0e6             # particles per second (inserted stream: 3.3 % solids, see the header)
+    total: 300
     start_time: 0.0
-    end_time: 3.0e-5
+    end_time: 1.5e-4
     velocity: [0.0, 0.0, 0.5]
   threads: 1

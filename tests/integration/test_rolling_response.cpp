@@ -3,8 +3,8 @@
 // in the friction and rolling limits"), the rolling limit used F_crit = |F_JKR + 2 F_pulloff|,
 // 100-1000x any torque the flow applies, and every mu_r_pp gave the same deposit (Q equal to
 // three digits over 0.6-3.0 in configs/deposition_fast_sweep.yaml). With EDEM's choices (rolling
-// load `net`) the fast one-way case at reduced size must give a different mean coordination
-// number at mu_r_pp = 0.1 and 3.0.
+// load `net`) the fast one-way case at reduced size (its dilute insertion rate, 100 particles)
+// must give a different mean coordination number at mu_r_pp = 0.1 and 3.0.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,9 +27,9 @@ Deposit runWith(const test::TempDir& dir, const std::string& muR) {
   const std::string cfg = dir / ("case_" + muR + ".yaml");
   test::writeCase(test::sourceDir() + "/configs/deposition_fast.yaml",
                   {{"dem.particle_particle.rolling_friction", muR},
-                   {"dem.insertion.total", "200"},
-                   {"dem.insertion.end_time", "1.0e-5"},
-                   {"run.end_time", "6.0e-5"},
+                   {"dem.insertion.total", "100"},
+                   {"dem.insertion.end_time", "5.0e-5"},
+                   {"run.end_time", "1.3e-4"},
                    {"output.plots", "false"}},
                   cfg);
   const std::string out = dir / ("run_" + muR);
@@ -49,6 +49,10 @@ TEST(RollingResponse, DepositDiffersBetweenSmallAndLargeRollingFriction) {
               hi.deposited, hi.q);
   ASSERT_GT(lo.deposited, 10.0);
   ASSERT_GT(hi.deposited, 10.0);
-  // Inert rolling friction gave Q equal to 1e-3 relative; require a 2 % difference.
+  // Inert rolling friction gave Q equal to 1e-3 relative (same seed, same trajectories when
+  // mu_r does nothing); require a 2 % difference. Only the difference is asserted: this
+  // reduced deposit (about 20 particles) is a monolayer, where a small mu_r lets particles
+  // roll off the grain's front. In the full case (300 particles, several layers) Q falls
+  // with mu_r as in the study (3.7 at 0.1, 2.5 at 3.0): compact agglomerates against dendrites.
   EXPECT_GT(std::fabs(lo.q - hi.q), 0.02 * std::max(lo.q, hi.q));
 }
