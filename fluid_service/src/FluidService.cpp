@@ -220,7 +220,7 @@ void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
                          ps.radius().data());
   } else {
     s.setParticles(static_cast<size_t>(n), ps.id().data(), ps.position().data(), ps.velocity().data(),
-                   ps.radius().data(), ps.mean_drag_size() ? ps.mean_drag().data() : nullptr);
+                   ps.radius().data(), ps.mean_drag_size() ? ps.mean_drag().data() : nullptr, a.dt());
     st = s.step(a.dt());
   }
   const auto force = s.sourceForce();

@@ -90,9 +90,14 @@ class FluidSolver {
   /// particles that appeared (inserted) or vanished (left through the outlet) since the last
   /// call: their volume is taken as present in eps^n too, so that appearing in or leaving the
   /// grid does not act as a volume source in the continuity equation (the volume came in
-  /// with, or leaves with, the flow).
+  /// with, or leaves with, the flow). An appearing particle is placed in eps^n where it was
+  /// one step before, x - v dtComing (the coming step's dt; 0 places it at x): it came in
+  /// with the flow, so eps^{n+1} - eps^n is its advection, which the unchanged u^n carries.
+  /// Placing it at x instead leaves eps^n u^n out of balance around it: the first corrector
+  /// projects that away with a pressure impulse, +65 Pa on the pressure drop at the insertion
+  /// window and -52 Pa at the next on the study_quick grid (issue 10).
   void setParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r,
-                    const double* meanDrag);
+                    const double* meanDrag, double dtComing = 0.0);
   /// One time step of dt.
   StepStats step(double dt);
   /// The clean-bed flow for the one-way frozen mode: steps of dt without particles until the
@@ -154,6 +159,7 @@ class FluidSolver {
     bool per[3] = {false, false, false};
     std::vector<uint8_t> kind;
     std::vector<double> fixed;                 // value of Fixed unknowns
+    std::vector<uint8_t> inflow;               // 1 on the inlet face: particle-free fluid enters
     std::vector<double> u, uOld, flux;         // velocity, previous-step velocity, eps A u
     std::vector<double> epsF;                  // face void fraction (new), old
     std::vector<double> epsFOld;

@@ -11,7 +11,10 @@ void FluidSolver::computeFaceEps(const std::vector<double>& eps, int d, std::vec
   const Comp& C = comp_[d];
   for (size_t c = 0; c < C.size(); ++c) {
     const int32_t lo = C.cellLo[c], hi = C.cellHi[c];
-    out[c] = lo >= 0 && hi >= 0 ? 0.5 * (eps[lo] + eps[hi]) : eps[lo >= 0 ? lo : hi];
+    // The inlet prescribes the superficial velocity of particle-free fluid (docs/physics.md §3):
+    // eps = 1 there, whatever particle the first cell holds (its eps would throttle the inflow).
+    if (C.inflow[c]) out[c] = 1.0;
+    else out[c] = lo >= 0 && hi >= 0 ? 0.5 * (eps[lo] + eps[hi]) : eps[lo >= 0 ? lo : hi];
   }
 }
 

@@ -23,7 +23,7 @@ void FluidSolver::storeParticles(size_t n, const uint64_t* ids, const double* x,
 }
 
 void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r,
-                               const double* meanDrag) {
+                               const double* meanDrag, double dtComing) {
   storeParticles(n, ids, x, v, r);
   // eps = 1 - sum_p V_p w_pc / V_c, floored (docs/physics.md §4).
   std::vector<double> solidVol(grid_.cells(), 0.0);
@@ -45,10 +45,20 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
     std::sort(prevSorted.begin(), prevSorted.end());
     std::sort(curSorted.begin(), curSorted.end());
     auto present = [](const std::vector<uint64_t>& list, uint64_t id) { return std::binary_search(list.begin(), list.end(), id); };
+    // Appearing particles, in eps^n one step upstream of x (docs/physics.md §4; setParticles doc).
+    std::vector<double> came, cameR;
     for (size_t p = 0; p < n; ++p) {
       if (!kernel_.mapped(p) || present(prevSorted, pid_[p])) continue;
-      const double vp = 4.0 / 3.0 * kPi * r[p] * r[p] * r[p];
-      kernel_.forEach(p, [&](size_t cell, double w) { epsOld_[cell] -= vp * w / grid_.cellVolume(cell); });
+      came.insert(came.end(), {x[3 * p] - v[3 * p] * dtComing, x[3 * p + 1] - v[3 * p + 1] * dtComing,
+                               x[3 * p + 2] - v[3 * p + 2] * dtComing});
+      cameR.push_back(r[p]);
+    }
+    if (!cameR.empty()) {
+      scratchKernel_.map(cameR.size(), came.data());
+      for (size_t q = 0; q < cameR.size(); ++q) {
+        const double vp = 4.0 / 3.0 * kPi * cameR[q] * cameR[q] * cameR[q];
+        scratchKernel_.forEach(q, [&](size_t cell, double w) { epsOld_[cell] -= vp * w / grid_.cellVolume(cell); });
+      }
     }
     std::vector<double> gone;
     std::vector<double> goneR;

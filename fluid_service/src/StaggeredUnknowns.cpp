@@ -24,6 +24,7 @@ void FluidSolver::buildComponent(int d) {
   const size_t n = static_cast<size_t>(C.n[0]) * C.n[1] * C.n[2];
   C.kind.assign(n, Free);
   C.fixed.assign(n, 0.0);
+  C.inflow.assign(n, 0);
   for (auto* v : {&C.u, &C.uOld, &C.flux, &C.epsF, &C.epsFOld, &C.src, &C.kimp, &C.hbya, &C.rAU, &C.bNoP}) v->assign(n, 0.0);
   for (int a = 0; a < 3; ++a) {
     const Axis& A = grid_.ax[a];
@@ -78,6 +79,7 @@ void FluidSolver::buildComponent(int d) {
             } else {
               C.kind[c] = Fixed;
               C.fixed[c] = (f == Face::Inlet && d == 2) ? prm_.inletVelocity : 0.0;
+              C.inflow[c] = f == Face::Inlet && d == 2 ? 1 : 0;
             }
           }
         }
