@@ -358,3 +358,88 @@ TEST(FluidPhysics, DriftingParticleGivesSmoothPressureHistory) {
   EXPECT_LT(wide.roughness, 1e-3);
   EXPECT_GT(narrow.roughness, 10 * wide.roughness);
 }
+
+// Issue 10: particles that move with the fluid, inserted on a plane downstream of the inlet,
+// change the pressure drop only by their drag: by the
+// momentum balance of the box (docs/physics.md §3) dp - dp_clean = sum_p F_z,p / A, F the
+// drag on the particles (here ~0: each moves with the velocity sampled at it). The clean bed
+// is the same solver without particles, stepped in lockstep from the same spun-up flow (the
+// study_quick grid and grain). Before the fix the inlet face took the first cell's eps (a
+// particle there throttled the inflow) and an appearing particle entered eps^n at its own
+// position (a momentum impulse): -1000 Pa at each insertion, +77 Pa while particles were
+// near the inlet, +65/-52 Pa at the insertion window and the next. The plane lies beyond the
+// kernel's reach (3 sigma) from the inlet face; a particle whose kernel straddles the inlet or
+// the outlet face still disturbs the pressure drop by about 12-16 Pa (2-3 %) when it appears or
+// leaves there (open in issue 10).
+TEST(FluidPhysics, InsertedParticlesChangeThePressureDropOnlyByTheirDrag) {
+  const double zIns = 4e-6;
+  FluidSolver s = studyBox(16, 16, 48, 1e-6);
+  const SpinUpStats su = s.spinUp(2e-7, 1e-7, 20000);
+  ASSERT_TRUE(su.converged);
+  FluidSolver clean = s;
+  const double dt = 1e-8, A = 20e-6 * 20e-6, r = 0.5e-6;
+  std::vector<uint64_t> id;
+  std::vector<double> x, v, rad;
+  uint64_t next = 1;
+  auto add = [&](double px, double py, double pz) {
+    id.push_back(next++);
+    x.insert(x.end(), {px, py, pz});
+    v.insert(v.end(), {0, 0, 0});
+    rad.push_back(r);
+  };
+  std::vector<double> us, gs, es, beta, drag;
+  double worst = 0, worstPhys = 0, dpClean0 = 0;
+  int inserted = 0, left = 0;
+  const int steps = 420;
+  for (int n = 0; n < steps; ++n) {
+    if (n % 20 == 0 && inserted < 20) {  // one every 20 steps, spread over the plane z = zIns
+      add(2e-6 + 0.83e-6 * inserted, 17e-6 - 0.71e-6 * inserted, zIns);
+      ++inserted;
+    }
+    // The velocity of the fluid at each particle (sampled before this step), drag beta (u - v).
+    s.setParticlesFrozen(id.size(), id.data(), x.data(), v.data(), rad.data());
+    s.sample(us, gs, es, beta);
+    drag.assign(3 * id.size(), 0.0);
+    double fz = 0;
+    for (size_t p = 0; p < id.size(); ++p) {
+      for (int q = 0; q < 3; ++q) {
+        v[3 * p + q] = us[3 * p + q];
+        drag[3 * p + q] = beta[p] * (us[3 * p + q] - v[3 * p + q]);
+      }
+      fz += drag[3 * p + 2];
+    }
+    s.setParticles(id.size(), id.data(), x.data(), v.data(), rad.data(), drag.data(), dt);
+    s.step(dt);
+    clean.step(dt);
+    const double dp = s.pressureDrop(), dpClean = clean.pressureDrop();
+    if (n == 0) dpClean0 = dpClean;
+    worst = std::max(worst, std::fabs(dp - dpClean - fz / A) / dpClean);
+    worstPhys = std::max(worstPhys, std::fabs(fz / A) / dpClean);
+    // Move with the fluid; remove what crossed the outlet.
+    size_t w = 0;
+    for (size_t p = 0; p < id.size(); ++p) {
+      for (int q = 0; q < 3; ++q) x[3 * p + q] += v[3 * p + q] * dt;
+      if (x[3 * p + 2] > 60e-6) {
+        ++left;
+        continue;
+      }
+      id[w] = id[p];
+      rad[w] = rad[p];
+      for (int q = 0; q < 3; ++q) {
+        x[3 * w + q] = x[3 * p + q];
+        v[3 * w + q] = v[3 * p + q];
+      }
+      ++w;
+    }
+    id.resize(w);
+    rad.resize(w);
+    x.resize(3 * w);
+    v.resize(3 * w);
+  }
+  std::printf("inserted %d at z = %g m; clean bed %.2f Pa; largest |dp - dp_clean - sum F_z/A| "
+              "%.3e of the clean bed (physical part sum F_z/A at most %.3e of it)\n",
+              inserted, zIns, dpClean0, worst, worstPhys);
+  EXPECT_EQ(inserted, 20);
+  EXPECT_EQ(left, 0);
+  EXPECT_LT(worst, 0.01);
+}
