@@ -50,6 +50,10 @@ fluid:
   viscosity: 1.467e-3       # Pa s, likelier value (see the header)
   inlet_velocity: 0.5
   outlet_pressure: 0.0
+  # The particle phase starts in the developed clean-bed flow: the fluid solves it at
+  # configure (pseudo-time steps of dt until max|du|/max|u| per step < tolerance; not
+  # simulated time; steps, wall time and pressure drop in the run's log).
+  spinup: {tolerance: 1.0e-7, max_steps: 20000, dt: 2.0e-7}
   grid: {nx: 24, ny: 24, nz: 80}   # 46,080 cells (the study: 46,400), 0.83 x 0.83 x 0.75 um
   solver: {algorithm: piso, correctors: 2, pressure_tolerance: 1.0e-6, pressure_rel_tolerance: 0.05,
            momentum_tolerance: 1.0e-5}

@@ -51,6 +51,10 @@ fluid:
   viscosity: 1.467e-3       # Pa s, likelier value (see the header)
   inlet_velocity: 0.5
   outlet_pressure: 0.0
+  # The particle phase starts in the developed clean-bed flow: the fluid solves it at
+  # configure (pseudo-time steps of dt until max|du|/max|u| per step < tolerance; not
+  # simulated time; steps, wall time and pressure drop in the run's log).
+  spinup: {tolerance: 1.0e-7, max_steps: 20000, dt: 2.0e-7}
   grid: {nx: 16, ny: 16, nz: 48}   # 12,288 cells, 1.25 um
   solver: {algorithm: piso, correctors: 2, pressure_tolerance: 1.0e-6, pressure_rel_tolerance: 0.05,
            momentum_tolerance: 1.0e-5}

@@ -162,30 +162,33 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
   done.add_warnings(strformat("fluid_service: %dx%dx%d cells (%zu inside grains), drag law %s, kernel sigma %s m",
                               grid.nx(), grid.ny(), grid.nz(), solid, prm.dragLaw.c_str(),
                               formatDouble(prm.kernelSigma).c_str()));
-  // One-way frozen: the clean-bed flow, spun up here (pseudo-time, not simulated time); the
-  // windows then only sample it. A restart reads the frozen field from the checkpoint.
+  // The clean-bed flow spun up here (pseudo-time, not simulated time), when asked for: one-way
+  // frozen always (the windows then only sample it), two-way with fluid.spinup (the coupled
+  // run starts from it). A restart reads the fluid state from the checkpoint instead.
   const pb::FluidSetup& f = request.fluid();
   frozen_ = f.coupling_mode() == "one_way_frozen";
   spin_ = SpinUpStats{};
-  if (frozen_ && spinUp) {
+  if (spinUp && f.spinup_max_steps() > 0) {
     spin_ = solver_->spinUp(f.spinup_dt(), f.spinup_tolerance(), static_cast<int>(f.spinup_max_steps()));
     if (!std::isfinite(spin_.change) || !std::isfinite(solver_->pressureDrop()))
-      throw ServiceError(pb::ERROR_CODE_PHYSICS, strformat("fluid.coupling_mode one_way_frozen: the clean-bed spin-up "
-                                                           "diverged after %d steps of %s s", spin_.steps,
+      throw ServiceError(pb::ERROR_CODE_PHYSICS, strformat("fluid.spinup: the clean-bed spin-up diverged after %d "
+                                                           "steps of %s s (fluid.spinup.dt)", spin_.steps,
                                                            formatDouble(f.spinup_dt()).c_str()));
     done.add_warnings(strformat(
-        "fluid_service: one_way_frozen: clean-bed spin-up %s after %d steps of %s s (pseudo-time %s s, not simulated "
-        "time): max|du|/max|u| = %s %s tolerance %s; pressure drop %s Pa; %.2f s wall. The windows sample this "
-        "frozen field: no particle feedback, no fluid step",
-        spin_.converged ? "steady" : "NOT steady (step limit fluid.spinup.max_steps reached)", spin_.steps,
+        "fluid_service: %s: clean-bed spin-up %s after %d steps of %s s (pseudo-time %s s, not simulated "
+        "time): max|du|/max|u| = %s %s tolerance %s; pressure drop %s Pa; %.2f s wall. %s",
+        frozen_ ? "one_way_frozen" : "two_way", spin_.converged ? "steady" : "NOT steady (step limit fluid.spinup.max_steps reached)", spin_.steps,
         formatDouble(f.spinup_dt()).c_str(), formatDouble(spin_.steps * f.spinup_dt()).c_str(),
         formatDouble(spin_.change).c_str(), spin_.converged ? "<" : ">=", formatDouble(f.spinup_tolerance()).c_str(),
-        formatDouble(solver_->pressureDrop()).c_str(), spin_.seconds));
+        formatDouble(solver_->pressureDrop()).c_str(), spin_.seconds,
+        frozen_ ? "The windows sample this frozen field: no particle feedback, no fluid step"
+                : "The coupled run starts at t = 0 from this developed flow"));
     auto* d = done.mutable_diagnostics();
     protocol::addScalar(*d, "spinup_steps", spin_.steps);
     protocol::addScalar(*d, "spinup_change", spin_.change);
     protocol::addScalar(*d, "spinup_seconds", spin_.seconds);
     protocol::addScalar(*d, "spinup_converged", spin_.converged ? 1.0 : 0.0);
+    protocol::addScalar(*d, "spinup_pressure_drop", solver_->pressureDrop());
   }
 }
 

@@ -92,13 +92,12 @@ void readFluidSetup(ConfigNode& f, double particleDiameter, double dtFluid, pb::
   // only samples that frozen field at the particles: no particle feedback, no fluid step.
   fl.set_coupling_mode(f.choice("coupling_mode", "two_way", {"two_way", "one_way_frozen"}));
   const bool frozen = fl.coupling_mode() == "one_way_frozen";
-  if (!frozen) {
-    // (An unknown coupling_mode is reported by choice() already; spinup is not blamed for it.)
-    if (f.has("spinup") && f.text("coupling_mode", "two_way") == "two_way") {
-      f.problem("spinup", "is taken only with fluid.coupling_mode one_way_frozen (coupling_mode is '" +
-                              fl.coupling_mode() + "')");
-    }
-    f.markUsed("spinup");
+  // The spin-up: the clean-bed flow solved at configure, before t = 0, in pseudo-time (not
+  // simulated time). one_way_frozen always takes it (the field it freezes); two_way takes it
+  // when fluid.spinup is given, so that the particle phase starts in the developed flow
+  // instead of one started impulsively from the uniform inlet velocity (issue 10), and
+  // otherwise none (spinup_max_steps 0 on the wire).
+  if (!frozen && !f.has("spinup")) {
     fl.set_spinup_tolerance(0.0);
     fl.set_spinup_max_steps(0);
     fl.set_spinup_dt(0.0);

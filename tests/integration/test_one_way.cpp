@@ -188,3 +188,38 @@ TEST(OneWayFrozen, RealServicesCarryParticlesInsertedAtRestOntoTheGrain) {
   EXPECT_EQ(a.read<double>("/velocity"), b.read<double>("/velocity")) << snaps.front() << " vs " << snaps.back();
   EXPECT_EQ(a.read<double>("/pressure"), b.read<double>("/pressure"));
 }
+
+// Issue 10, item 2: with fluid.spinup in a two-way run, the fluid solves the clean-bed flow
+// at configure (pseudo-time, before t = 0) and the coupled run starts from it: the first
+// window's pressure drop is the developed clean-bed value within 1 %. Without it the flow
+// starts impulsively from the uniform inlet velocity (window 1: ~1e5 Pa against ~5e2 Pa).
+TEST(TwoWaySpinUp, TheCoupledRunStartsFromTheDevelopedCleanBedFlow) {
+  test::TempDir dir("two-way-spinup");
+  auto firstWindow = [&](bool spin, double& steady) {
+    const std::string cfg = dir / (spin ? "spin.yaml" : "plain.yaml");
+    if (spin) test::writeCase(tinyCase(), {{"fluid.spinup", "{tolerance: 1.0e-7, dt: 1.0e-7}"}}, cfg);
+    else test::writeCase(tinyCase(), {}, cfg);
+    const auto rc = orch::loadRunConfig(cfg);
+    EXPECT_EQ(rc.fluidConfigure.fluid().coupling_mode(), "two_way");
+    fluid::FluidService svc;
+    protocol::pb::ConfigureDone done;
+    svc.configure(rc.fluidConfigure, done);
+    EXPECT_FALSE(svc.frozen());
+    bool logged = false;
+    for (const auto& w : done.warnings())
+      logged = logged || w.find("two_way: clean-bed spin-up steady after") != std::string::npos;
+    EXPECT_EQ(logged, spin) << "the spin-up is written to the log when it runs";
+    fluid::FluidSolver& s = *svc.solver();
+    steady = s.pressureDrop();
+    s.setParticles(0, nullptr, nullptr, nullptr, nullptr, nullptr);
+    s.step(rc.fluidConfigure.dt_fluid());
+    return s.pressureDrop();
+  };
+  double steady = 0, unused = 0;
+  const double spun = firstWindow(true, steady), plain = firstWindow(false, unused);
+  std::printf("window 1: %.3f Pa after the spin-up (its steady clean bed %.3f Pa); %.1f Pa without it\n", spun,
+              steady, plain);
+  EXPECT_GT(steady, 0.0);
+  EXPECT_LT(std::fabs(spun - steady), 0.01 * steady);
+  EXPECT_GT(std::fabs(plain - steady), 0.5 * steady) << "the check must be able to fail";
+}
