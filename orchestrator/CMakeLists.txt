@@ -12,6 +12,7 @@ target_link_libraries(cfddem_config PUBLIC protocol cfddem_common yaml-cpp PRIVA
 # The run-directory format (what a run leaves on disk): diagnostics series, snapshot index
 # and XDMF descriptors, summary.json keys and writing, the directory layout.
 add_library(cfddem_rundir
+  rundir/AtomicFile.cpp
   rundir/DiagnosticsSeries.cpp
   rundir/Summary.cpp
   rundir/Xdmf.cpp)
@@ -42,6 +43,8 @@ add_library(orchestrator_core
   src/CheckpointManifest.cpp
   src/ExchangeStateFile.cpp
   src/RunDirectory.cpp
+  src/RunLock.cpp
+  src/DiskSpace.cpp
   src/Signals.cpp
   src/SnapshotSchedule.cpp
   src/Orchestrator.cpp)

@@ -187,11 +187,16 @@ Packing readParticleSnapshot(const std::string& file) {
   namespace P = protocol::schema::particles;
   Hdf5File f(file, Hdf5File::Mode::ReadOnly);
   const auto missing = protocol::schema::missingDatasets(f, P::kForDeposit);
-  if (!missing.empty())
+  if (!missing.empty()) {
+    const bool networkOnly = std::all_of(missing.begin(), missing.end(), [](const std::string& m) {
+      return m.rfind("/contacts/", 0) == 0 || m.rfind("/statics/", 0) == 0;
+    });
     throw MissingSnapshotData(file + " lacks " + join(missing, ", ") +
-                              ", which the deposit analysis reads (protocol/SCHEMA.md; a DEM service that writes the "
-                              "contact network advertises the '" + protocol::schema::kCapabilityContacts +
-                              "' capability)");
+                                  ", which the deposit analysis reads (protocol/SCHEMA.md; a DEM service that writes "
+                                  "the contact network advertises the '" + protocol::schema::kCapabilityContacts +
+                                  "' capability)",
+                              networkOnly);
+  }
   Packing p;
   const auto ids = f.read<uint64_t>(P::kId.path);
   const size_t n = ids.size();

@@ -82,7 +82,14 @@ DepositStats analyseDeposit(const Packing& p, const DepositOptions& o);
 /// A snapshot that lacks what the analysis needs (protocol/SCHEMA.md); names the datasets.
 class MissingSnapshotData : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  MissingSnapshotData(const std::string& what, bool contactNetworkOnly)
+      : std::runtime_error(what), contactNetworkOnly_(contactNetworkOnly) {}
+  /// True when only the contact network and statics are missing (/contacts/*, /statics/*):
+  /// what a DEM service without the 'contacts' capability writes.
+  bool contactNetworkOnly() const { return contactNetworkOnly_; }
+
+ private:
+  bool contactNetworkOnly_;
 };
 
 /// Reads a particle snapshot written to the data schema (protocol/DataSchema.hpp:

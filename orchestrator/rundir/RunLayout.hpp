@@ -15,6 +15,7 @@ inline constexpr const char* kFinal = "final";
 inline constexpr const char* kLogs = "logs";
 inline constexpr const char* kSnapshots = "snapshots";
 inline constexpr const char* kPlots = "plots";
+inline constexpr const char* kLock = "run.lock";  // flock of the session that owns DIR (RunLock.hpp)
 
 inline std::string path(const std::string& runDir, const char* entry) { return runDir + "/" + entry; }
 /// snapshots/<service>_index.json ("dem" or "fluid").

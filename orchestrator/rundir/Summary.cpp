@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "AtomicFile.hpp"
 #include "RunLayout.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -19,7 +20,7 @@ nlohmann::json read(const std::string& runDir, bool tolerant) {
 }
 
 void write(const std::string& runDir, const nlohmann::json& j) {
-  writeFile(layout::path(runDir, layout::kSummary), j.dump(2) + "\n");
+  writeFileAtomically(layout::path(runDir, layout::kSummary), j.dump(2) + "\n");
 }
 
 void merge(const std::string& runDir, const nlohmann::json& fields) {

@@ -9,7 +9,12 @@
 namespace cfddem::orch::summary {
 
 // Run control.
-inline constexpr const char* kStatus = "status";  // complete | interrupted | failed
+inline constexpr const char* kStatus = "status";  // complete | stopped | failed
+inline constexpr const char* kReason = "reason";  // why a run stopped or failed
+inline constexpr const char* kWindows = "windows";              // windows completed
+inline constexpr const char* kSimulatedTime = "simulated_time";  // s, time reached
+inline constexpr const char* kWindowsPlanned = "windows_planned";
+inline constexpr const char* kSimulatedTimePlanned = "simulated_time_planned";
 inline constexpr const char* kConfigHash = "config_hash";
 inline constexpr const char* kFinalDiagnostics = "final_diagnostics";  // "fluid/<key>", "dem/<key>"
 // The report (docs/case.md "What the user reads out of a run").
@@ -28,7 +33,8 @@ inline constexpr const char* kPressureDropFinal = "pressure_drop_final";
 /// The summary in `runDir`, or an empty object when there is none. With `tolerant`, an
 /// unparsable file also reads as empty (the run control rewrites it); otherwise it throws.
 nlohmann::json read(const std::string& runDir, bool tolerant);
-/// Writes `j` as the summary of `runDir` (two-space indented, newline-terminated).
+/// Writes `j` as the summary of `runDir` (two-space indented, newline-terminated), through
+/// a temporary and a rename: the old summary or the new one, never an empty file.
 void write(const std::string& runDir, const nlohmann::json& j);
 /// Sets every key of `fields` in the summary of `runDir`, keeping the others.
 void merge(const std::string& runDir, const nlohmann::json& fields);

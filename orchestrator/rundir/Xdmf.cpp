@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "AtomicFile.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::orch {
@@ -72,7 +73,7 @@ void writeXdmfSeries(const std::string& path, const std::string& name, const std
     x << "   </Grid>\n";
   }
   x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-  writeFile(path, x.str());
+  writeFileAtomically(path, x.str());
 }
 
 void saveSnapshotIndex(const std::string& path, const std::vector<SnapshotRecord>& records) {
@@ -95,7 +96,7 @@ void saveSnapshotIndex(const std::string& path, const std::vector<SnapshotRecord
     e["datasets"] = ds;
     j.push_back(e);
   }
-  writeFile(path, j.dump(1) + "\n");
+  writeFileAtomically(path, j.dump(1) + "\n");
 }
 
 std::vector<SnapshotRecord> loadSnapshotIndex(const std::string& path) {

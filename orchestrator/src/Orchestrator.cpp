@@ -1,13 +1,18 @@
 #include "Orchestrator.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 
+#include "AtomicFile.hpp"
 #include "CheckpointManifest.hpp"
+#include "DiskSpace.hpp"
 #include "ExchangeStateFile.hpp"
 #include "RunLayout.hpp"
 #include "StateRequests.hpp"
@@ -26,6 +31,9 @@ using protocol::makeEnvelope;
 namespace {
 
 constexpr const char* kStateFile = "orchestrator.h5";  // the orchestrator's own state in a checkpoint
+// A copy of DIR/diagnostics.h5 as of the checkpoint's window: a resume rebuilds the series
+// from it instead of trusting the file a crashed (or disk-full) session was writing.
+constexpr const char* kDiagnosticsCopy = "diagnostics.h5";
 
 double nowSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -53,12 +61,38 @@ Orchestrator::Orchestrator(RunConfig config, RunOptions options)
 Orchestrator::~Orchestrator() { killServices(); }
 
 void Orchestrator::prepareOutput() {
+  fs::create_directories(opts_.outDir);
+  lock_ = std::make_unique<RunLock>(opts_.outDir);  // before anything else in DIR is read or written
   prepareRunDirectory(opts_.outDir, opts_.start, cfg_.yamlText);
   store_ = std::make_unique<CheckpointStore>(layout::path(opts_.outDir, layout::kCheckpoints));
   store_->removeTemps();
-  series_ = std::make_unique<DiagnosticsSeries>(layout::path(opts_.outDir, layout::kDiagnostics));
   snapshots_.load(opts_.outDir);
   sockets_ = std::make_unique<SocketDirectory>();
+}
+
+void Orchestrator::openDiagnostics(const std::optional<CheckpointInfo>& from) {
+  const std::string path = layout::path(opts_.outDir, layout::kDiagnostics);
+  writing_ = path;
+  if (from && from->manifest.at("files").contains(kDiagnosticsCopy)) {
+    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+    fs::copy_file(from->path + "/" + kDiagnosticsCopy, tmp, fs::copy_options::overwrite_existing);
+    fs::rename(tmp, path);
+    log::info(strformat("%s rebuilt from the checkpoint at window %llu", path.c_str(),
+                        static_cast<unsigned long long>(from->window)));
+  } else if (from && fs::exists(path)) {
+    // A checkpoint of an older format, without a copy: keep the rows if the file is readable.
+    try {
+      DiagnosticsSeries probe(path);
+    } catch (const std::exception& e) {
+      log::warn(strformat("%s is unreadable (%s); its rows up to window %llu are lost, the series restarts there",
+                          path.c_str(), e.what(), static_cast<unsigned long long>(from->window)));
+      fs::remove(path);
+    }
+  } else {
+    fs::remove(path);  // window 0: whatever an earlier session left is not trusted
+  }
+  series_ = std::make_unique<DiagnosticsSeries>(path);
+  writing_.clear();
 }
 
 std::optional<CheckpointInfo> Orchestrator::startingCheckpoint() {
@@ -74,19 +108,32 @@ std::optional<CheckpointInfo> Orchestrator::startingCheckpoint() {
     return info;
   }
   std::vector<std::string> warnings;
+  auto info = olderCheckpoint(UINT64_MAX, warnings);
+  for (auto& w : warnings) log::warn(w);
+  if (info) return info;
+  if (!hasCompleteCheckpoint(opts_.outDir)) {
+    log::info("--resume: no complete checkpoint in '" + store_->root() +
+              "' (the run ended before its first one); starting again from window 0");
+    return std::nullopt;
+  }
+  throw RunError("--resume: no usable checkpoint in '" + store_->root() +
+                 "' (the warnings above say why); pass --force to accept one written with another configuration, "
+                 "or remove that directory to start again from window 0");
+}
+
+std::optional<CheckpointInfo> Orchestrator::olderCheckpoint(uint64_t below, std::vector<std::string>& warnings) const {
   auto ws = store_->windows();
   for (auto it = ws.rbegin(); it != ws.rend(); ++it) {
+    if (*it >= below) continue;
     try {
       auto info = CheckpointStore::verify(store_->pathFor(*it));
       checkManifest(info, cfg_, opts_.force, false);
-      for (auto& w : warnings) log::warn(w);
       return info;
     } catch (const CheckpointError& e) {
       warnings.push_back(std::string("skipping checkpoint: ") + e.what());
     }
   }
-  for (auto& w : warnings) log::warn(w);
-  throw RunError("--resume: no usable checkpoint in '" + store_->root() + "'");
+  return std::nullopt;
 }
 
 void Orchestrator::launchAndConfigure(int attempt) {
@@ -140,6 +187,7 @@ void Orchestrator::restore(const CheckpointInfo& info) {
 }
 
 std::string Orchestrator::writeState(uint64_t window, const std::string& finalDir) {
+  writing_ = strformat("the checkpoint at window %llu", static_cast<unsigned long long>(window));
   const std::string tmp = store_->beginTemp(window);
   nlohmann::json manifest = newManifest(cfg_, window);
   std::vector<std::string> files;
@@ -156,6 +204,11 @@ std::string Orchestrator::writeState(uint64_t window, const std::string& finalDi
   }
   writeExchangeState(tmp + "/" + kStateFile, window, scheme_->name(), cfg_.configHash, exchange_);
   files.push_back(kStateFile);
+  if (finalDir.empty()) {
+    series_->flush();
+    fs::copy_file(layout::path(opts_.outDir, layout::kDiagnostics), tmp + "/" + kDiagnosticsCopy);
+    files.push_back(kDiagnosticsCopy);
+  }
   manifest["services"] = services;
   manifest["orchestrator"] = {{"file", kStateFile},
                               {"scheme", scheme_->name()},
@@ -165,6 +218,7 @@ std::string Orchestrator::writeState(uint64_t window, const std::string& finalDi
   store_->commit(tmp, target, manifest, files);
   if (finalDir.empty()) store_->prune(cfg_.checkpointKeep);
   log::info(strformat("wrote %s (window %llu)", target.c_str(), static_cast<unsigned long long>(window)));
+  writing_.clear();
   return target;
 }
 
@@ -174,11 +228,15 @@ void Orchestrator::afterWindow(uint64_t window, const WindowResult& result, cons
   demCompute_ += protocol::scalar(result.dem, protocol::schema::kComputeSeconds, 0.0);
   fluidCompute_ += protocol::scalar(result.fluid, protocol::schema::kComputeSeconds, 0.0);
   if (window % cfg_.diagnosticsEvery == 0 || window == cfg_.windows) {
+    writing_ = layout::path(opts_.outDir, layout::kDiagnostics);
     series_->append(window, cfg_.timeOf(window), wallBase_ + (nowSeconds() - wallStart_), result.fluid, result.dem);
     for (const auto& w : result.dem.warnings()) log::warn("dem service: " + w);
     for (const auto& w : result.fluid.warnings()) log::warn("fluid service: " + w);
   }
+  writing_ = strformat("the snapshot at window %llu in %s", static_cast<unsigned long long>(window),
+                       layout::path(opts_.outDir, layout::kSnapshots).c_str());
   if (snapshots_.due(window)) snapshots_.take(window, opts_.outDir, *dem_, *fluid_);
+  writing_.clear();
 }
 
 void Orchestrator::progress(uint64_t window, const WindowResult& result, bool force) {
@@ -186,7 +244,9 @@ void Orchestrator::progress(uint64_t window, const WindowResult& result, bool fo
   if (!force && now - lastProgress_ < cfg_.progressInterval) return;
   lastProgress_ = now;
   const double wall = now - wallStart_;
-  const double done = static_cast<double>(window - startWindow_);
+  // The rate of this process: windows advanced since it started (re-done ones after a
+  // relaunch included) over its wall time; not the windows since the last restore.
+  const double done = static_cast<double>(windowsThisSession_);
   const double left = static_cast<double>(cfg_.windows - window);
   const double eta = done > 0 ? wall / done * left : NAN;
   const std::string line = strformat(
@@ -201,14 +261,19 @@ void Orchestrator::progress(uint64_t window, const WindowResult& result, bool fo
   log::debug(line);
 }
 
-void Orchestrator::writeSummary(const std::string& status) {
-  nlohmann::json j = summary::read(opts_.outDir, true);
+void Orchestrator::writeSummary(const std::string& status, const std::string& reason) {
+  // Rebuilt by this session, not merged into what an earlier (perhaps crashed) one left;
+  // the report merges its read-out after a complete run.
+  nlohmann::json j = nlohmann::json::object();
   j[summary::kStatus] = status;
+  if (!reason.empty()) j[summary::kReason] = reason;
   j["run"] = cfg_.name;
   j[summary::kConfigHash] = cfg_.configHash;
   j["coupling_scheme"] = cfg_.scheme;
-  j["windows"] = cfg_.windows;
-  j["simulated_time"] = cfg_.timeOf(cfg_.windows);
+  j[summary::kWindows] = windowReached_;
+  j[summary::kSimulatedTime] = cfg_.timeOf(windowReached_);
+  j[summary::kWindowsPlanned] = cfg_.windows;
+  j[summary::kSimulatedTimePlanned] = cfg_.timeOf(cfg_.windows);
   j["wall_seconds"] = wallBase_ + (nowSeconds() - wallStart_);
   j["recoveries"] = recoveries_;
   j["fluid_implementation"] = fluid_ ? fluid_->implementation() : "";
@@ -222,7 +287,40 @@ void Orchestrator::writeSummary(const std::string& status) {
   for (const auto& s : lastResult_.fluid.scalars()) fin["fluid/" + s.name()] = s.value();
   for (const auto& s : lastResult_.dem.scalars()) fin["dem/" + s.name()] = s.value();
   j[summary::kFinalDiagnostics] = fin;
-  summary::write(opts_.outDir, j);
+  try {
+    summary::write(opts_.outDir, j);
+  } catch (const WriteError& e) {
+    // Absent rather than stale or empty: an earlier session's summary would tell another story.
+    std::error_code ec;
+    fs::remove(layout::path(opts_.outDir, layout::kSummary), ec);
+    log::warn(std::string("summary.json not written: ") + e.what());
+  }
+}
+
+int Orchestrator::stopForDiskFull(const std::string& what, const std::string& detail) {
+  const std::string msg =
+      strformat("No space left on device: cannot write %s (the filesystem of '%s' has %s): %s", writing_.c_str(),
+                opts_.outDir.c_str(), detail.c_str(), what.c_str());
+  log::error(msg);
+  log::error("a full disk is not a service failure: the services are not relaunched");
+  stopServices("the disk of the run directory is full");
+  killServices();
+  std::error_code ec;
+  if (store_) {
+    try {
+      store_->removeTemps();  // the partial checkpoint: frees what it took
+    } catch (const std::exception&) {
+    }
+  }
+  series_.reset();  // closed here, while the process still runs, not by HDF5 at exit
+  writeSummary("failed", msg);
+  const bool haveCheckpoint = hasCompleteCheckpoint(opts_.outDir);
+  std::fprintf(stderr,
+               "orchestrator: stopped at window %llu: the disk of '%s' is full (%s).\n"
+               "free space there, then continue with: orchestrator run %s --out %s --resume%s\n",
+               static_cast<unsigned long long>(windowReached_), opts_.outDir.c_str(), detail.c_str(), cfg_.file.c_str(),
+               opts_.outDir.c_str(), haveCheckpoint ? "" : " (no checkpoint yet: it starts again from window 0)");
+  return kExitDiskFull;
 }
 
 void Orchestrator::stopServices(const std::string& reason) {
@@ -237,8 +335,22 @@ void Orchestrator::killServices() {
 
 int Orchestrator::run() {
   wallStart_ = nowSeconds();
-  prepareOutput();
-  std::optional<CheckpointInfo> from = startingCheckpoint();
+  std::optional<CheckpointInfo> from;
+  try {
+    prepareOutput();
+    from = startingCheckpoint();
+    openDiagnostics(from);
+  } catch (const RunError&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::string detail;
+    if (lock_ && outOfSpace(opts_.outDir, &detail)) {
+      if (writing_.empty()) writing_ = "the run directory";
+      return stopForDiskFull(e.what(), detail);
+    }
+    throw;
+  }
+  windowReached_ = from ? from->window : 0;
   log::info(strformat("run '%s': %llu windows of %s s, %u DEM sub-steps each, %s coupling, config hash %s",
                       cfg_.name.c_str(), static_cast<unsigned long long>(cfg_.windows),
                       formatDouble(cfg_.dtFluid).c_str(), cfg_.substeps, cfg_.scheme.c_str(),
@@ -247,21 +359,47 @@ int Orchestrator::run() {
   uint32_t failures = 0;
   uint64_t failureWindow = 0;
   uint64_t window = 0;
+  std::set<uint64_t> unrestorable;  // checkpoints that verified but did not restore
   while (true) {
+    bool restoring = false;
+    // A checkpoint whose checksums match but that the services (or we) cannot restore is
+    // skipped like a corrupt one: the next older one, else window 0. Returns false when
+    // there is nothing to fall back to (a --restart checkpoint of the user's choice).
+    auto fallBack = [&](const std::string& why) {
+      log::warn(strformat("checkpoint '%s' verified but did not restore: %s", from->path.c_str(), why.c_str()));
+      for (auto* svc : {fluid_.get(), dem_.get()})
+        if (svc) svc->stop("restore failed", std::min(1.0, cfg_.shutdownGrace));
+      killServices();
+      if (fs::path(from->path).parent_path() != fs::path(store_->root())) return false;
+      unrestorable.insert(from->window);
+      std::vector<std::string> warnings;
+      const uint64_t below = from->window;
+      from = olderCheckpoint(below, warnings);
+      while (from && unrestorable.count(from->window)) from = olderCheckpoint(from->window, warnings);
+      for (auto& w : warnings) log::warn(w);
+      log::warn("falling back to " + (from ? "the older checkpoint at window " + std::to_string(from->window)
+                                           : std::string("window 0 (no older checkpoint)")));
+      ++attempt;
+      return true;
+    };
     try {
       launchAndConfigure(attempt);
       if (from) {
+        restoring = true;
         restore(*from);
+        restoring = false;
       } else {
         resetFresh();
         if (snapshots_.due(0)) snapshots_.take(0, opts_.outDir, *dem_, *fluid_);
       }
       window = startWindow_;
+      windowReached_ = window;
       while (window < cfg_.windows) {
         WindowTiming timing;
         WindowResult result = scheme_->advance(window, *fluid_, *dem_, exchange_, timing);
         ++window;
         ++windowsThisSession_;
+        windowReached_ = window;
         if (failures > 0 && window > failureWindow) failures = 0;
         afterWindow(window, result, timing);
         lastResult_ = std::move(result);
@@ -274,7 +412,7 @@ int Orchestrator::run() {
         }
         if (stopRequested() && window < cfg_.windows) {
           stopServices("interrupted");
-          writeSummary("interrupted");
+          writeSummary("stopped", "interrupted by a signal");
           std::printf("stopped at window %llu (t = %s s) with a checkpoint in %s\nresume with: orchestrator run %s --out %s --resume\n",
                       static_cast<unsigned long long>(window), formatDouble(cfg_.timeOf(window)).c_str(),
                       store_->pathFor(window).c_str(), cfg_.file.c_str(), opts_.outDir.c_str());
@@ -284,7 +422,9 @@ int Orchestrator::run() {
         }
       }
       writeState(cfg_.windows, layout::path(opts_.outDir, layout::kFinal));
+      writing_ = layout::path(opts_.outDir, layout::kDiagnostics);
       series_->flush();
+      writing_.clear();
       stopServices("run complete");
       writeSummary("complete");
       series_.reset();  // close diagnostics.h5 before the report reads it
@@ -300,31 +440,41 @@ int Orchestrator::run() {
                           formatDuration(nowSeconds() - wallStart_).c_str()));
       return 0;
     } catch (const ServiceFailure& f) {
+      if (restoring) {
+        if (fallBack(f.what())) continue;
+        writeSummary("failed", f.what());
+        log::error("the checkpoint given to --restart cannot be restored; stopping");
+        return 1;
+      }
+      std::string detail;
+      if (!writing_.empty() && outOfSpace(opts_.outDir, &detail)) return stopForDiskFull(f.what(), detail);
       log::error(f.what());
       // Let live peers log the error we sent them and exit; a hung one is killed after 1 s.
       for (auto* svc : {fluid_.get(), dem_.get()})
         if (svc) svc->stop("failure: " + f.service() + " service", std::min(1.0, cfg_.shutdownGrace));
       killServices();
       if (!f.retryable()) {
-        writeSummary("failed");
+        writeSummary("failed", f.what());
         log::error("this failure cannot be cured by a relaunch; stopping");
         return 1;
       }
       ++failures;
       failureWindow = std::max(failureWindow, window);
       if (failures >= cfg_.maxFailures) {
-        writeSummary("failed");
+        writeSummary("failed", f.what());
         log::error(strformat("stopping after %u consecutive failures; the last: %s", failures, f.what()));
         return 1;
       }
       std::vector<std::string> warnings;
-      from = store_->newestValid(warnings);
+      from = olderCheckpoint(UINT64_MAX, warnings);
+      while (from && unrestorable.count(from->window)) from = olderCheckpoint(from->window, warnings);
       for (auto& w : warnings) log::warn(w);
       if (from) {
         try {
           checkManifest(*from, cfg_, opts_.force, true);
         } catch (const std::exception& e) {
           log::error(e.what());
+          writeSummary("failed", e.what());
           return 1;
         }
       }
@@ -335,9 +485,22 @@ int Orchestrator::run() {
                           from ? ("the checkpoint at window " + std::to_string(from->window)).c_str() : "window 0"));
       if (stopRequested()) {
         log::info("interrupt received during recovery; stopping");
-        writeSummary("interrupted");
+        writeSummary("stopped", "interrupted by a signal during a recovery");
         return 0;
       }
+    } catch (const std::exception& e) {
+      // Our own reading or writing: the orchestrator state of a checkpoint (restore), the
+      // diagnostics, a checkpoint's files, the snapshot index.
+      if (restoring) {
+        if (fallBack(e.what())) continue;
+        writeSummary("failed", e.what());
+        log::error("the checkpoint given to --restart cannot be restored; stopping");
+        return 1;
+      }
+      std::string detail;
+      if (!writing_.empty() && outOfSpace(opts_.outDir, &detail)) return stopForDiskFull(e.what(), detail);
+      writeSummary("failed", e.what());
+      throw;
     }
   }
 }

@@ -14,6 +14,7 @@
 #include "RunConfig.hpp"
 #include "RunDirectory.hpp"
 #include "RunError.hpp"
+#include "RunLock.hpp"
 #include "ServiceClient.hpp"
 #include "Signals.hpp"
 #include "SnapshotSchedule.hpp"
@@ -37,24 +38,31 @@ class Orchestrator {
  public:
   Orchestrator(RunConfig config, RunOptions options);
   ~Orchestrator();
-  /// Runs to the end; returns the process exit code (0 done or stopped with a checkpoint).
+  /// Runs to the end; returns the process exit code (0 done or stopped with a checkpoint,
+  /// 1 failed, kExitDiskFull when the disk filled up).
   int run();
+  /// Exit code of a run stopped by a full disk (resumable once space is freed).
+  static constexpr int kExitDiskFull = 3;
 
  private:
   void prepareOutput();
   std::optional<CheckpointInfo> startingCheckpoint();
+  std::optional<CheckpointInfo> olderCheckpoint(uint64_t below, std::vector<std::string>& warnings) const;
+  void openDiagnostics(const std::optional<CheckpointInfo>& from);
+  int stopForDiskFull(const std::string& what, const std::string& detail);
   void launchAndConfigure(int attempt);
   void restore(const CheckpointInfo& info);
   void resetFresh();
   std::string writeState(uint64_t window, const std::string& finalDir);
   void afterWindow(uint64_t window, const WindowResult& result, const WindowTiming& timing);
   void progress(uint64_t window, const WindowResult& result, bool force);
-  void writeSummary(const std::string& status);
+  void writeSummary(const std::string& status, const std::string& reason = "");
   void stopServices(const std::string& reason);
   void killServices();
 
   RunConfig cfg_;
   RunOptions opts_;
+  std::unique_ptr<RunLock> lock_;  // first taken, last released
   SnapshotSchedule snapshots_;
   std::unique_ptr<SocketDirectory> sockets_;
   std::unique_ptr<ServiceClient> fluid_;
@@ -65,6 +73,8 @@ class Orchestrator {
   ExchangeState exchange_;
   WindowResult lastResult_;
   uint64_t startWindow_ = 0;
+  uint64_t windowReached_ = 0;  // windows completed (what summary.json reports)
+  std::string writing_;         // the output being written, for a disk-full message
   uint64_t windowsThisSession_ = 0;
   double wallStart_ = 0;
   double wallBase_ = 0;  // wall seconds of earlier sessions of this run

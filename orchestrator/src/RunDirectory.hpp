@@ -7,8 +7,17 @@ namespace cfddem::orch {
 
 enum class StartMode { Fresh, Resume, Restart };
 
-/// Prepares `outDir`: refuses a fresh start over an existing run and a resume without
-/// checkpoints (RunError, nothing changed), creates logs/ and snapshots/, sends the log to
+/// What is wrong with `outDir` as a run's output directory (a file, not creatable, not
+/// writable), or empty when it is usable; creates it when missing. main turns a problem
+/// into a usage error.
+std::string outputDirectoryProblem(const std::string& outDir);
+
+/// True when DIR/checkpoints holds a checkpoint directory with a manifest (not verified).
+bool hasCompleteCheckpoint(const std::string& outDir);
+
+/// Prepares `outDir` (the caller holds its RunLock): refuses a fresh start over an existing
+/// run, naming --resume (RunError, nothing changed), and a resume of a directory that holds
+/// no run; creates logs/ and snapshots/, sends the log to
 /// orchestrator.log, and keeps the configuration: config.yaml on a fresh start,
 /// config.resumed.yaml when a continuation runs another text.
 void prepareRunDirectory(const std::string& outDir, StartMode start, const std::string& yamlText);

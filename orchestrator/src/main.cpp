@@ -1,4 +1,5 @@
 // orchestrator: the one command a user runs (docs/architecture.md, "Processes").
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,6 +11,8 @@
 #include "Orchestrator.hpp"
 #include "DepositAnalysis.hpp"
 #include "Report.hpp"
+#include "RunDirectory.hpp"
+#include "RunLock.hpp"
 #include "RunConfig.hpp"
 #include "Sweep.hpp"
 #include "cfddem/common/Allocator.hpp"
@@ -49,6 +52,10 @@ int usage(const std::string& msg) {
 int main(int argc, char** argv) {
   using namespace cfddem;
   log::setComponent("orchestrator");
+  // Every HDF5 file is closed before main returns. A close that cannot flush (a full disk)
+  // leaves the file in HDF5's table, and the library's own exit-time sweep then crashes on
+  // it (SIGSEGV in H5F__close_cb): no sweep at exit, the kernel closes what is left.
+  H5dont_atexit();
   tuneAllocatorForMessages();
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "-h" || args[0] == "--help") return usage(args.empty() ? "missing command" : "");
@@ -59,6 +66,7 @@ int main(int argc, char** argv) {
     if (args.size() != 2) return usage("report takes one run directory");
     const std::string dir = args[1];
     try {
+      const orch::RunLock lock(dir, "report");  // the report writes summary.json and plots/
       const orch::RunConfig cfg = orch::loadRunConfig(dir + "/config.yaml");
       const auto r = orch::writeReport(dir, cfg);
       std::printf("%s: %s deposited, %s penetrated, %s suspended of %s generated; plots in %s/plots\n", dir.c_str(),
@@ -142,12 +150,19 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (!haveOut) opts.outDir = "runs/" + cfg.name;
+  if (const std::string problem = orch::outputDirectoryProblem(opts.outDir); !problem.empty()) {
+    std::fprintf(stderr, "orchestrator: %s (nothing was started)\n", problem.c_str());
+    return 2;
+  }
   opts.afterComplete = [](const std::string& outDir, const orch::RunConfig& c) {
     nlohmann::json rep;
     try {
       rep = orch::writeReport(outDir, c);
     } catch (const orch::MissingSnapshotData& e) {
-      log::warn(std::string("report: no deposit analysis: ") + e.what());
+      // Expected of a DEM service without the 'contacts' capability (warned at launch);
+      // anything else missing is a schema violation.
+      if (e.contactNetworkOnly()) log::info(std::string("report: no deposit analysis: ") + e.what());
+      else log::warn(std::string("report: no deposit analysis: ") + e.what());
       return;
     }
     log::info(strformat("deposit: %s deposited, %s penetrated of %s generated; plots in %s/plots",

@@ -142,8 +142,8 @@ class MockDem final : public protocol::ServiceHandler {
   }
 
   void writeSnapshot(const pb::Snapshot& s, pb::SnapshotDone& done) override {
-    // The schema's kinematics only (protocol/SCHEMA.md): no radii, no contact network,
-    // hence no "contacts" capability and no deposit analysis in the report.
+    // The schema's per-particle kinematics and radii (protocol/SCHEMA.md), no contact
+    // network: hence no "contacts" capability and no deposit analysis in the report.
     namespace P = protocol::schema::particles;
     const std::string file = s.stem() + ".h5";
     protocol::schema::Extents e;
@@ -152,6 +152,7 @@ class MockDem final : public protocol::ServiceHandler {
     protocol::schema::writeDataset(f, P::kPosition, x_, e, done, file);
     protocol::schema::writeDataset(f, P::kVelocity, v_, e, done, file);
     protocol::schema::writeDataset(f, P::kId, ids_, e, done, file);
+    protocol::schema::writeDataset(f, P::kRadius, std::vector<double>(ids_.size(), radius_), e, done, file);
     done.add_files(file);
     done.set_topology(P::kTopology);
   }
