@@ -1,6 +1,7 @@
 #include "StateRequests.hpp"
 
 #include <filesystem>
+#include <optional>
 
 #include "cfddem/protocol/Codec.hpp"
 #include "cfddem/protocol/Messages.hpp"
@@ -18,20 +19,29 @@ std::vector<std::vector<std::string>> requestCheckpoint(const std::vector<Coupli
     env.mutable_checkpoint()->set_directory(directory);
     pending.push_back(peer->send(std::move(env)));
   }
+  // Every reply is collected before the first failure is thrown, so that no answer is left
+  // pending on a channel (the shutdown that follows would read it as out of order).
   std::vector<std::vector<std::string>> files;
+  std::optional<ServiceFailure> first;
   for (size_t i = 0; i < peers.size(); ++i) {
     CouplingPeer& peer = *peers[i];
-    auto rep = peer.await(pending[i], "checkpoint at window " + std::to_string(window));
-    if (!rep.has_checkpoint_done())
-      throw ServiceFailure(peer.name(), ServiceFailure::Kind::Protocol,
-                           peer.name() + " service answered checkpoint with " + protocol::bodyName(rep), true);
-    std::vector<std::string> sf(rep.checkpoint_done().files().begin(), rep.checkpoint_done().files().end());
-    for (const auto& f : sf)
-      if (f.find('/') != std::string::npos || !fs::exists(directory + "/" + f))
+    try {
+      auto rep = peer.await(pending[i], "checkpoint at window " + std::to_string(window));
+      if (!rep.has_checkpoint_done())
         throw ServiceFailure(peer.name(), ServiceFailure::Kind::Protocol,
-                             peer.name() + " service reported a state file it did not write: '" + f + "'", true);
-    files.push_back(std::move(sf));
+                             peer.name() + " service answered checkpoint with " + protocol::bodyName(rep), true);
+      std::vector<std::string> sf(rep.checkpoint_done().files().begin(), rep.checkpoint_done().files().end());
+      for (const auto& f : sf)
+        if (f.find('/') != std::string::npos || !fs::exists(directory + "/" + f))
+          throw ServiceFailure(peer.name(), ServiceFailure::Kind::Protocol,
+                               peer.name() + " service reported a state file it did not write: '" + f + "'", true);
+      files.push_back(std::move(sf));
+    } catch (const ServiceFailure& f) {
+      if (!first) first = f;
+      files.emplace_back();
+    }
   }
+  if (first) throw *first;
   return files;
 }
 

@@ -112,7 +112,13 @@ TEST(Backbone, InterruptedAndResumedRunIsBitIdentical) {
   ASSERT_EQ(res.exitCode, 0) << res.output;
   ASSERT_TRUE(test::contains(res.output, "resume with: orchestrator run")) << res.output;
   EXPECT_FALSE(fs::exists(out + "/final/dem.h5")) << "the run finished before the interrupt reached it";
-  EXPECT_EQ(summaryOf(out)["status"], "interrupted");
+  // What was done, not the planned length (issue 13 item 8).
+  const auto stopped = summaryOf(out);
+  EXPECT_EQ(stopped["status"], "stopped");
+  EXPECT_LT(stopped["windows"].get<int>(), 600);
+  EXPECT_GE(stopped["windows"].get<int>(), 200);
+  EXPECT_DOUBLE_EQ(stopped["simulated_time"].get<double>(), stopped["windows"].get<double>() * 1.0e-8);
+  EXPECT_EQ(stopped["windows_planned"], 600);
   RunOutcome resumed = runOrchestrator(file, out, {"--resume"});
   ASSERT_EQ(resumed.result.exitCode, 0) << resumed.result.output;
   expectSameFinalState(ref.out, out);

@@ -1,0 +1,312 @@
+// Run-directory reliability (issue 13): a full disk, early failures, the directory lock, a
+// checkpoint that verifies but does not restore, what summary.json reports, bad --out.
+// The real orchestrator with the mock peers, each test in its own temporary directory;
+// case: cases/mock_base.yaml (600 windows, checkpoints every 200) with overrides.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "TestSupport.hpp"
+#include "cfddem/common/Sha256.hpp"
+
+using namespace cfddem;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
+namespace {
+
+std::string baseCase() { return test::sourceDir() + "/tests/integration/cases/mock_base.yaml"; }
+
+std::string writeCaseIn(const test::TempDir& dir, const Overrides& o, const std::string& name = "case.yaml") {
+  const std::string file = dir / name;
+  test::writeCase(baseCase(), o, file);
+  return file;
+}
+
+test::ProcessResult runOrchestrator(const std::string& caseFile, const std::string& out,
+                                    std::vector<std::string> extra = {}, bool quiet = true) {
+  std::vector<std::string> argv{test::bin("orchestrator"), "run", caseFile, "--out", out};
+  if (quiet) argv.push_back("--quiet");
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return test::runProcess(argv, 90s);
+}
+
+std::string logOf(const std::string& out) { return test::slurp(out + "/orchestrator.log"); }
+
+/// An uninterrupted run of the base case with these overrides, in its own directory.
+struct Reference {
+  explicit Reference(const Overrides& o) : dir("rundir-reference") {
+    const std::string file = writeCaseIn(dir, o);
+    result = runOrchestrator(file, dir / "out");
+  }
+  std::string out() const { return dir / "out"; }
+  test::TempDir dir;
+  test::ProcessResult result;
+};
+
+void expectSameFinalState(const std::string& outA, const std::string& outB) {
+  for (const char* f : {"dem.h5", "fluid.h5", "orchestrator.h5"}) {
+    const std::string a = outA + "/final/" + f, b = outB + "/final/" + f;
+    ASSERT_TRUE(fs::exists(a)) << a;
+    ASSERT_TRUE(fs::exists(b)) << b;
+    EXPECT_EQ(sha256File(a), sha256File(b)) << f << " bytes differ";
+  }
+}
+
+nlohmann::json summaryOf(const std::string& out) { return nlohmann::json::parse(test::slurp(out + "/summary.json")); }
+
+/// A tmpfs mounted on `dir` for the test's lifetime (root only; `error` says why not).
+class TmpfsMount {
+ public:
+  TmpfsMount(const std::string& dir, const std::string& options) : dir_(dir) {
+    fs::create_directories(dir);
+    if (::mount("tmpfs", dir.c_str(), "tmpfs", options.find("ro") == 0 ? MS_RDONLY : 0, options.c_str()) == 0)
+      mounted_ = true;
+    else
+      error_ = std::strerror(errno);
+  }
+  ~TmpfsMount() {
+    if (mounted_) ::umount2(dir_.c_str(), MNT_DETACH);
+  }
+  bool mounted() const { return mounted_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  std::string dir_;
+  bool mounted_ = false;
+  std::string error_;
+};
+
+/// Fills the filesystem of `dir` with `file` until only about `leaveBytes` are free.
+void fillLeaving(const std::string& file, uintmax_t leaveBytes) {
+  const auto space = fs::space(fs::path(file).parent_path());
+  const uintmax_t n = space.available > leaveBytes ? space.available - leaveBytes : 0;
+  std::ofstream f(file, std::ios::binary);
+  const std::string block(4096, 'x');
+  for (uintmax_t w = 0; w + block.size() <= n; w += block.size()) f << block;
+}
+
+}  // namespace
+
+TEST(RunDirectory, FullDiskIsNamedNotRelaunchedAndTheRunResumesOnceSpaceIsFree) {
+  const Reference ref({});
+  ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
+  test::TempDir dir("diskfull");
+  const std::string file = writeCaseIn(dir, {});
+  const std::string mnt = dir / "M";
+  TmpfsMount m(mnt, "size=3m");
+  if (!m.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (" << m.error() << "); the full-disk test needs root";
+  fillLeaving(mnt + "/filler", 100 * 1024);
+  const std::string out = mnt + "/run";
+  const auto full = runOrchestrator(file, out);
+  EXPECT_EQ(full.signal, 0) << full.output;
+  EXPECT_EQ(full.exitCode, 3) << full.output;
+  EXPECT_TRUE(test::contains(full.output, "No space left on device: cannot write ")) << full.output;
+  EXPECT_TRUE(test::contains(full.output, "--resume")) << full.output;
+  EXPECT_FALSE(test::contains(full.output, "relaunching")) << full.output;
+  // summary.json: written (and then whole) or absent, never empty.
+  if (fs::exists(out + "/summary.json")) {
+    const auto s = summaryOf(out);
+    EXPECT_EQ(s["status"], "failed");
+    EXPECT_LT(s["windows"].get<int>(), 600);
+  }
+  fs::remove(mnt + "/filler");
+  const auto resumed = runOrchestrator(file, out, {"--resume"});
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
+  expectSameFinalState(ref.out(), out);
+  EXPECT_EQ(summaryOf(out)["status"], "complete");
+  EXPECT_EQ(summaryOf(out)["windows"], 600);
+}
+
+TEST(RunDirectory, KilledBeforeTheFirstCheckpointResumesFromWindowZero) {
+  const Reference ref({});
+  ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
+  test::TempDir dir("early-kill");
+  // The fluid hangs at window 100, long before the first checkpoint (200).
+  const std::string hanging = writeCaseIn(
+      dir, {{"services.fluid.command", "[mock_fluid, --hang-at-window, 100]"}, {"supervision.reply_timeout", "60"}},
+      "hang.yaml");
+  const std::string file = writeCaseIn(dir, {});
+  const std::string out = dir / "out";
+  {
+    test::BackgroundProcess p({test::bin("orchestrator"), "run", hanging, "--out", out, "--quiet"},
+                              dir / "first.txt");
+    ASSERT_TRUE(test::waitFor([&] { return test::contains(logOf(out), "dem service is"); }, 30s));
+    p.signal(SIGKILL);
+    p.wait(30s);
+  }
+  ASSERT_FALSE(fs::exists(out + "/checkpoints/200"));
+  const auto fresh = runOrchestrator(file, out);
+  EXPECT_EQ(fresh.exitCode, 1);
+  EXPECT_TRUE(test::contains(fresh.output, "ended before its first complete checkpoint; continue it with --resume"))
+      << fresh.output;
+  const auto resumed = runOrchestrator(file, out, {"--resume"});
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
+  EXPECT_TRUE(test::contains(logOf(out), "no complete checkpoint")) << logOf(out);
+  EXPECT_TRUE(test::contains(logOf(out), "starting again from window 0")) << logOf(out);
+  expectSameFinalState(ref.out(), out);
+}
+
+TEST(RunDirectory, MissingServiceCommandLeavesADirectoryThatResumes) {
+  const Reference ref({});
+  ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
+  test::TempDir dir("bad-command");
+  const std::string bad = writeCaseIn(dir, {{"services.dem.command", "[no_such_dem_service_cfddem]"}}, "bad.yaml");
+  const std::string file = writeCaseIn(dir, {});
+  const std::string out = dir / "out";
+  const auto failed = runOrchestrator(bad, out);
+  ASSERT_EQ(failed.exitCode, 1) << failed.output;
+  EXPECT_EQ(summaryOf(out)["status"], "failed");
+  EXPECT_EQ(summaryOf(out)["windows"], 0);
+  const auto fresh = runOrchestrator(file, out);
+  EXPECT_EQ(fresh.exitCode, 1);
+  EXPECT_TRUE(test::contains(fresh.output, "continue it with --resume (it starts again from window 0)"))
+      << fresh.output;
+  const auto resumed = runOrchestrator(file, out, {"--resume"});
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
+  expectSameFinalState(ref.out(), out);
+  // The mock's snapshots lack only the contact network it announced at launch: no
+  // warning from the report (issue 13 item 9).
+  EXPECT_FALSE(test::contains(logOf(out), "warning: report")) << logOf(out);
+  EXPECT_FALSE(test::contains(logOf(out), "lacks /radius")) << logOf(out);
+}
+
+TEST(RunDirectory, SecondRunOnALockedDirectoryIsRefusedAndAKilledHolderDoesNotBlock) {
+  const Reference ref({});
+  ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
+  test::TempDir dir("lock");
+  const std::string hanging = writeCaseIn(
+      dir, {{"services.fluid.command", "[mock_fluid, --hang-at-window, 300]"}, {"supervision.reply_timeout", "60"}},
+      "hang.yaml");
+  const std::string file = writeCaseIn(dir, {});
+  const std::string out = dir / "out";
+  // HDF5's own locking is what NFS/Lustre users switch off; the run lock must not rely on it.
+  ::setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
+  test::BackgroundProcess holder({test::bin("orchestrator"), "run", hanging, "--out", out, "--quiet"},
+                                 dir / "holder.txt");
+  const std::string pid = std::to_string(holder.pid());
+  ASSERT_TRUE(test::waitFor([&] { return fs::exists(out + "/checkpoints/200/manifest.json"); }, 30s));
+  EXPECT_EQ(test::slurp(out + "/run.lock"), pid + "\n");
+  const std::string diagBefore = sha256File(out + "/checkpoints/200/diagnostics.h5");
+  const auto second = runOrchestrator(file, out, {"--resume"});
+  EXPECT_EQ(second.exitCode, 1) << second.output;
+  EXPECT_TRUE(test::contains(second.output, "is in use by another orchestrator (pid " + pid)) << second.output;
+  const auto report = test::runProcess({test::bin("orchestrator"), "report", out}, 30s);
+  EXPECT_EQ(report.exitCode, 1) << report.output;
+  EXPECT_TRUE(test::contains(report.output, "(pid " + pid)) << report.output;
+  EXPECT_EQ(sha256File(out + "/checkpoints/200/diagnostics.h5"), diagBefore);
+  holder.signal(SIGKILL);
+  holder.wait(30s);
+  ::unsetenv("HDF5_USE_FILE_LOCKING");
+  // The stale lock file (the dead holder's PID inside) does not block.
+  ASSERT_EQ(test::slurp(out + "/run.lock"), pid + "\n");
+  const auto resumed = runOrchestrator(file, out, {"--resume"});
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
+  expectSameFinalState(ref.out(), out);
+}
+
+TEST(RunDirectory, CheckpointThatVerifiesButDoesNotRestoreFallsBackToAnOlderOne) {
+  const Overrides o{{"checkpoint.every_windows", "100"}, {"checkpoint.keep", "5"}};
+  const Reference ref(o);
+  ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
+  test::TempDir dir("unrestorable");
+  const std::string file = writeCaseIn(dir, o);
+  Overrides shortRun = o;
+  shortRun.push_back({"run.end_time", "4.1e-6"});
+  const std::string shortCase = writeCaseIn(dir, shortRun, "short.yaml");
+  const std::string out = dir / "out";
+  const auto first = runOrchestrator(shortCase, out);
+  ASSERT_EQ(first.exitCode, 0) << first.output;
+  fs::remove_all(out + "/final");
+  // 400: the manifest's window edited (the files stay at 400; checksums still match).
+  {
+    const std::string mp = out + "/checkpoints/400/manifest.json";
+    auto m = nlohmann::json::parse(test::slurp(mp));
+    m["window"] = 399;
+    std::ofstream(mp) << m.dump(2);
+  }
+  // 300: dem.h5 truncated and its checksum rewritten to match.
+  {
+    const std::string dp = out + "/checkpoints/300/dem.h5";
+    fs::resize_file(dp, fs::file_size(dp) / 2);
+    const std::string mp = out + "/checkpoints/300/manifest.json";
+    auto m = nlohmann::json::parse(test::slurp(mp));
+    m["files"]["dem.h5"] = sha256File(dp);
+    std::ofstream(mp) << m.dump(2);
+  }
+  const auto resumed = runOrchestrator(file, out, {"--resume"});
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
+  EXPECT_TRUE(test::contains(resumed.output, "checkpoint '" + out + "/checkpoints/400' verified but did not restore"))
+      << resumed.output;
+  EXPECT_TRUE(test::contains(resumed.output, "checkpoint '" + out + "/checkpoints/300' verified but did not restore"))
+      << resumed.output;
+  EXPECT_TRUE(test::contains(logOf(out), "restored both services from " + out + "/checkpoints/200")) << logOf(out);
+  EXPECT_FALSE(test::contains(logOf(out), "consecutive failures")) << logOf(out);
+  expectSameFinalState(ref.out(), out);
+}
+
+TEST(RunDirectory, SummaryOfAFailedRunReportsWhatWasDone) {
+  test::TempDir dir("failed-summary");
+  const std::string file = writeCaseIn(
+      dir, {{"services.dem.command", "[mock_dem, --crash-at-window, 300]"}, {"supervision.max_consecutive_failures", "1"}});
+  const std::string out = dir / "out";
+  const auto r = runOrchestrator(file, out);
+  ASSERT_EQ(r.exitCode, 1) << r.output;
+  const auto s = summaryOf(out);
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_EQ(s["windows"], 300);  // windows 0..299 advanced; the one of index 300 crashed
+  EXPECT_DOUBLE_EQ(s["simulated_time"].get<double>(), 300 * 1.0e-8);
+  EXPECT_EQ(s["windows_planned"], 600);
+  EXPECT_TRUE(test::contains(s.value("reason", ""), "killed by signal 9")) << s.dump(2);
+}
+
+TEST(RunDirectory, EtaAfterARelaunchUsesThisProcessRate) {
+  test::TempDir dir("eta");
+  const std::string file = writeCaseIn(dir, {{"services.dem.command", "[mock_dem, --crash-at-window, 390]"},
+                                             {"output.progress_interval", "0.001"}});
+  const std::string out = dir / "out";
+  const auto r = runOrchestrator(file, out, {}, false);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const size_t restart = r.output.find("restarting from the checkpoint at window 200");
+  ASSERT_NE(restart, std::string::npos) << r.output;
+  // The run takes seconds: every ETA after the relaunch must say seconds, not hours.
+  const std::string after = r.output.substr(restart);
+  std::regex eta("window (\\d+)/600 .* ETA ([^|]*)\\|");
+  size_t lines = 0;
+  for (auto it = std::sregex_iterator(after.begin(), after.end(), eta); it != std::sregex_iterator(); ++it) {
+    ++lines;
+    const std::string e = (*it)[2];
+    EXPECT_FALSE(test::contains(e, " h ") || test::contains(e, "min")) << "window " << (*it)[1] << ": ETA " << e;
+  }
+  EXPECT_GT(lines, 0u) << r.output;
+}
+
+TEST(RunDirectory, OutOnAFileOrAReadOnlyFilesystemIsAUsageError) {
+  test::TempDir dir("bad-out");
+  const std::string file = writeCaseIn(dir, {});
+  const std::string plain = dir / "plain-file";
+  std::ofstream(plain) << "not a directory\n";
+  const auto onFile = runOrchestrator(file, plain);
+  EXPECT_EQ(onFile.exitCode, 2) << onFile.output;
+  EXPECT_TRUE(test::contains(onFile.output, "--out '" + plain + "' is a file, not a directory")) << onFile.output;
+  EXPECT_FALSE(test::contains(onFile.output, "unexpected error")) << onFile.output;
+  const std::string below = plain + "/run";
+  const auto belowFile = runOrchestrator(file, below);
+  EXPECT_EQ(belowFile.exitCode, 2) << belowFile.output;
+  EXPECT_TRUE(test::contains(belowFile.output, "cannot create the directory")) << belowFile.output;
+  const std::string mnt = dir / "RO";
+  TmpfsMount m(mnt, "ro,size=1m");
+  if (!m.mounted()) GTEST_SKIP() << "cannot mount a read-only tmpfs here (" << m.error() << "); needs root";
+  const auto ro = runOrchestrator(file, mnt + "/run");
+  EXPECT_EQ(ro.exitCode, 2) << ro.output;
+  EXPECT_TRUE(test::contains(ro.output, "Read-only file system")) << ro.output;
+  EXPECT_FALSE(test::contains(ro.output, "unexpected error")) << ro.output;
+}
