@@ -14,6 +14,7 @@
 #include <regex>
 
 #include "TestSupport.hpp"
+#include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Sha256.hpp"
 
 using namespace cfddem;
@@ -59,6 +60,14 @@ void expectSameFinalState(const std::string& outA, const std::string& outB) {
     ASSERT_TRUE(fs::exists(b)) << b;
     EXPECT_EQ(sha256File(a), sha256File(b)) << f << " bytes differ";
   }
+}
+
+/// The diagnostics series of a complete base-case run: windows 10, 20, ..., 600, each once.
+void expectWholeDiagnosticsSeries(const std::string& out) {
+  Hdf5File f(out + "/diagnostics.h5", Hdf5File::Mode::ReadOnly);
+  const auto w = f.read<double>("/window");
+  ASSERT_EQ(w.size(), 60u);
+  for (size_t i = 0; i < w.size(); ++i) EXPECT_EQ(w[i], 10.0 * static_cast<double>(i + 1)) << "row " << i;
 }
 
 nlohmann::json summaryOf(const std::string& out) { return nlohmann::json::parse(test::slurp(out + "/summary.json")); }
@@ -124,6 +133,7 @@ TEST(RunDirectory, FullDiskIsNamedNotRelaunchedAndTheRunResumesOnceSpaceIsFree) 
   expectSameFinalState(ref.out(), out);
   EXPECT_EQ(summaryOf(out)["status"], "complete");
   EXPECT_EQ(summaryOf(out)["windows"], 600);
+  expectWholeDiagnosticsSeries(out);
 }
 
 TEST(RunDirectory, KilledBeforeTheFirstCheckpointResumesFromWindowZero) {
@@ -153,6 +163,7 @@ TEST(RunDirectory, KilledBeforeTheFirstCheckpointResumesFromWindowZero) {
   EXPECT_TRUE(test::contains(logOf(out), "no complete checkpoint")) << logOf(out);
   EXPECT_TRUE(test::contains(logOf(out), "starting again from window 0")) << logOf(out);
   expectSameFinalState(ref.out(), out);
+  expectWholeDiagnosticsSeries(out);
 }
 
 TEST(RunDirectory, MissingServiceCommandLeavesADirectoryThatResumes) {
@@ -206,11 +217,15 @@ TEST(RunDirectory, SecondRunOnALockedDirectoryIsRefusedAndAKilledHolderDoesNotBl
   holder.signal(SIGKILL);
   holder.wait(30s);
   ::unsetenv("HDF5_USE_FILE_LOCKING");
-  // The stale lock file (the dead holder's PID inside) does not block.
+  // The stale lock file (the dead holder's PID inside) does not block; the diagnostics the
+  // killed writer left are not trusted (here: garbage), the series is rebuilt from the
+  // checkpoint's copy.
   ASSERT_EQ(test::slurp(out + "/run.lock"), pid + "\n");
+  std::ofstream(out + "/diagnostics.h5", std::ios::trunc) << "a crashed writer's half-written file";
   const auto resumed = runOrchestrator(file, out, {"--resume"});
   ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
   expectSameFinalState(ref.out(), out);
+  expectWholeDiagnosticsSeries(out);
 }
 
 TEST(RunDirectory, CheckpointThatVerifiesButDoesNotRestoreFallsBackToAnOlderOne) {
