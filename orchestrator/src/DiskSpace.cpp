@@ -2,6 +2,9 @@
 
 #include <sys/statvfs.h>
 
+#include <cerrno>
+#include <cstring>
+
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::orch {
@@ -15,6 +18,12 @@ bool outOfSpace(const std::string& dir, std::string* detail) {
     *detail = noInodes ? std::string("no free inodes")
                        : strformat("%llu KiB free", freeBytes / 1024);
   return freeBytes < kDiskFullMargin || noInodes;
+}
+
+bool namesFullDisk(const std::string& what) {
+  for (int e : {ENOSPC, EDQUOT})
+    if (what.find(std::strerror(e)) != std::string::npos) return true;
+  return false;
 }
 
 }  // namespace cfddem::orch

@@ -15,4 +15,8 @@ inline constexpr unsigned long long kDiskFullMargin = 1ull << 20;
 /// inodes left for an unprivileged writer; `detail` gets e.g. "96 KiB free".
 bool outOfSpace(const std::string& dir, std::string* detail = nullptr);
 
+/// True when an error text names ENOSPC or EDQUOT (strerror's words), e.g. a quota hit
+/// while the filesystem itself still has room.
+bool namesFullDisk(const std::string& what);
+
 }  // namespace cfddem::orch

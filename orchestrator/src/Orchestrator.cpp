@@ -344,7 +344,7 @@ int Orchestrator::run() {
     throw;
   } catch (const std::exception& e) {
     std::string detail;
-    if (lock_ && outOfSpace(opts_.outDir, &detail)) {
+    if (lock_ && (outOfSpace(opts_.outDir, &detail) || namesFullDisk(e.what()))) {
       if (writing_.empty()) writing_ = "the run directory";
       return stopForDiskFull(e.what(), detail);
     }
@@ -447,7 +447,8 @@ int Orchestrator::run() {
         return 1;
       }
       std::string detail;
-      if (!writing_.empty() && outOfSpace(opts_.outDir, &detail)) return stopForDiskFull(f.what(), detail);
+      if (!writing_.empty() && (outOfSpace(opts_.outDir, &detail) || namesFullDisk(f.what())))
+        return stopForDiskFull(f.what(), detail);
       log::error(f.what());
       // Let live peers log the error we sent them and exit; a hung one is killed after 1 s.
       for (auto* svc : {fluid_.get(), dem_.get()})
@@ -498,7 +499,8 @@ int Orchestrator::run() {
         return 1;
       }
       std::string detail;
-      if (!writing_.empty() && outOfSpace(opts_.outDir, &detail)) return stopForDiskFull(e.what(), detail);
+      if (!writing_.empty() && (outOfSpace(opts_.outDir, &detail) || namesFullDisk(e.what())))
+        return stopForDiskFull(e.what(), detail);
       writeSummary("failed", e.what());
       throw;
     }

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "RunLayout.hpp"
+#include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
 #include "cfddem/protocol/Messages.hpp"
@@ -28,8 +29,19 @@ SnapshotSchedule::SnapshotSchedule(const RunConfig& cfg) : cfg_(cfg) {
 bool SnapshotSchedule::due(uint64_t window) const { return std::binary_search(windows_.begin(), windows_.end(), window); }
 
 void SnapshotSchedule::load(const std::string& runDir) {
-  dem_ = loadSnapshotIndex(layout::snapshotIndex(runDir, "dem"));
-  fluid_ = loadSnapshotIndex(layout::snapshotIndex(runDir, "fluid"));
+  // An index is written through a rename, but one left by an older build or damaged by
+  // hand must not stop a resume: the snapshots after the restored window are rewritten.
+  auto loadOrEmpty = [&](const std::string& service) {
+    const std::string p = layout::snapshotIndex(runDir, service);
+    try {
+      return loadSnapshotIndex(p);
+    } catch (const std::exception& e) {
+      log::warn(p + " is unreadable (" + e.what() + "); the snapshot index starts again");
+      return std::vector<SnapshotRecord>{};
+    }
+  };
+  dem_ = loadOrEmpty("dem");
+  fluid_ = loadOrEmpty("fluid");
 }
 
 void SnapshotSchedule::dropAfter(uint64_t window) {
