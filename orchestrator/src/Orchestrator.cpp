@@ -261,7 +261,7 @@ void Orchestrator::progress(uint64_t window, const WindowResult& result, bool fo
   log::debug(line);
 }
 
-void Orchestrator::writeSummary(const std::string& status, const std::string& reason) {
+bool Orchestrator::writeSummary(const std::string& status, const std::string& reason) {
   // Rebuilt by this session, not merged into what an earlier (perhaps crashed) one left;
   // the report merges its read-out after a complete run.
   nlohmann::json j = nlohmann::json::object();
@@ -294,7 +294,10 @@ void Orchestrator::writeSummary(const std::string& status, const std::string& re
     std::error_code ec;
     fs::remove(layout::path(opts_.outDir, layout::kSummary), ec);
     log::warn(std::string("summary.json not written: ") + e.what());
+    summaryError_ = e.what();
+    return false;
   }
+  return true;
 }
 
 int Orchestrator::stopForDiskFull(const std::string& what, const std::string& detail) {
@@ -426,7 +429,24 @@ int Orchestrator::run() {
       series_->flush();
       writing_.clear();
       stopServices("run complete");
-      writeSummary("complete");
+      writing_ = layout::path(opts_.outDir, layout::kSummary);
+      if (!writeSummary("complete")) {
+        std::string detail;
+        series_.reset();
+        if (outOfSpace(opts_.outDir, &detail) || namesFullDisk(summaryError_)) {
+          log::error(strformat("No space left on device: the run is complete (final/ written) but %s could not be "
+                               "written (the filesystem of '%s' has %s)",
+                               writing_.c_str(), opts_.outDir.c_str(), detail.c_str()));
+          std::fprintf(stderr,
+                       "orchestrator: free space, then write the summary again with: orchestrator run %s --out %s "
+                       "--resume (it redoes the windows after the last checkpoint)\n",
+                       cfg_.file.c_str(), opts_.outDir.c_str());
+          return kExitDiskFull;
+        }
+        log::error("the run is complete (final/ written) but its summary is not: " + summaryError_);
+        return 1;
+      }
+      writing_.clear();
       series_.reset();  // close diagnostics.h5 before the report reads it
       if (opts_.afterComplete) {
         try {

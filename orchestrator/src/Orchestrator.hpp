@@ -56,7 +56,8 @@ class Orchestrator {
   std::string writeState(uint64_t window, const std::string& finalDir);
   void afterWindow(uint64_t window, const WindowResult& result, const WindowTiming& timing);
   void progress(uint64_t window, const WindowResult& result, bool force);
-  void writeSummary(const std::string& status, const std::string& reason = "");
+  /// False when summary.json could not be written (then it is absent, never empty).
+  bool writeSummary(const std::string& status, const std::string& reason = "");
   void stopServices(const std::string& reason);
   void killServices();
 
@@ -75,6 +76,7 @@ class Orchestrator {
   uint64_t startWindow_ = 0;
   uint64_t windowReached_ = 0;  // windows completed (what summary.json reports)
   std::string writing_;         // the output being written, for a disk-full message
+  std::string summaryError_;    // why the last summary write failed
   uint64_t windowsThisSession_ = 0;
   double wallStart_ = 0;
   double wallBase_ = 0;  // wall seconds of earlier sessions of this run

@@ -108,32 +108,37 @@ void fillLeaving(const std::string& file, uintmax_t leaveBytes) {
 TEST(RunDirectory, FullDiskIsNamedNotRelaunchedAndTheRunResumesOnceSpaceIsFree) {
   const Reference ref({});
   ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
-  test::TempDir dir("diskfull");
-  const std::string file = writeCaseIn(dir, {});
-  const std::string mnt = dir / "M";
-  TmpfsMount m(mnt, "size=3m");
-  if (!m.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (" << m.error() << "); the full-disk test needs root";
-  fillLeaving(mnt + "/filler", 100 * 1024);
-  const std::string out = mnt + "/run";
-  const auto full = runOrchestrator(file, out);
-  EXPECT_EQ(full.signal, 0) << full.output;
-  EXPECT_EQ(full.exitCode, 3) << full.output;
-  EXPECT_TRUE(test::contains(full.output, "No space left on device: cannot write ")) << full.output;
-  EXPECT_TRUE(test::contains(full.output, "--resume")) << full.output;
-  EXPECT_FALSE(test::contains(full.output, "relaunching")) << full.output;
-  // summary.json: written (and then whole) or absent, never empty.
-  if (fs::exists(out + "/summary.json")) {
-    const auto s = summaryOf(out);
-    EXPECT_EQ(s["status"], "failed");
-    EXPECT_LT(s["windows"].get<int>(), 600);
+  // ~100 KB left: the disk fills before the first checkpoint (diagnostics, a snapshot);
+  // ~250 KB: during a later checkpoint, which a service reports as an HDF5 error.
+  for (const uintmax_t leave : {100u * 1024u, 250u * 1024u}) {
+    SCOPED_TRACE("free space left: " + std::to_string(leave / 1024) + " KiB");
+    test::TempDir dir("diskfull");
+    const std::string file = writeCaseIn(dir, {});
+    const std::string mnt = dir / "M";
+    TmpfsMount m(mnt, "size=3m");
+    if (!m.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (" << m.error() << "); the full-disk test needs root";
+    fillLeaving(mnt + "/filler", leave);
+    const std::string out = mnt + "/run";
+    const auto full = runOrchestrator(file, out);
+    EXPECT_EQ(full.signal, 0) << full.output;
+    EXPECT_EQ(full.exitCode, 3) << full.output;
+    EXPECT_TRUE(test::contains(full.output, "No space left on device: ")) << full.output;
+    EXPECT_TRUE(test::contains(full.output, "--resume")) << full.output;
+    EXPECT_FALSE(test::contains(full.output, "relaunching")) << full.output;
+    // summary.json: written (and then whole) or absent, never empty.
+    if (fs::exists(out + "/summary.json")) {
+      const auto s = summaryOf(out);
+      EXPECT_EQ(s["status"], "failed");
+      EXPECT_LT(s["windows"].get<int>(), 600);
+    }
+    fs::remove(mnt + "/filler");
+    const auto resumed = runOrchestrator(file, out, {"--resume"});
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
+    expectSameFinalState(ref.out(), out);
+    EXPECT_EQ(summaryOf(out)["status"], "complete");
+    EXPECT_EQ(summaryOf(out)["windows"], 600);
+    expectWholeDiagnosticsSeries(out);
   }
-  fs::remove(mnt + "/filler");
-  const auto resumed = runOrchestrator(file, out, {"--resume"});
-  ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
-  expectSameFinalState(ref.out(), out);
-  EXPECT_EQ(summaryOf(out)["status"], "complete");
-  EXPECT_EQ(summaryOf(out)["windows"], 600);
-  expectWholeDiagnosticsSeries(out);
 }
 
 TEST(RunDirectory, KilledBeforeTheFirstCheckpointResumesFromWindowZero) {
