@@ -233,9 +233,11 @@ void Orchestrator::afterWindow(uint64_t window, const WindowResult& result, cons
     for (const auto& w : result.dem.warnings()) log::warn("dem service: " + w);
     for (const auto& w : result.fluid.warnings()) log::warn("fluid service: " + w);
   }
-  writing_ = strformat("the snapshot at window %llu in %s", static_cast<unsigned long long>(window),
-                       layout::path(opts_.outDir, layout::kSnapshots).c_str());
-  if (snapshots_.due(window)) snapshots_.take(window, opts_.outDir, *dem_, *fluid_);
+  if (snapshots_.due(window)) {
+    writing_ = strformat("the snapshot at window %llu in %s", static_cast<unsigned long long>(window),
+                         layout::path(opts_.outDir, layout::kSnapshots).c_str());
+    snapshots_.take(window, opts_.outDir, *dem_, *fluid_);
+  }
   writing_.clear();
 }
 
