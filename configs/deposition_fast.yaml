@@ -24,7 +24,7 @@ services:
   fluid: {command: [fluid_service], endpoint: ipc}
   dem: {command: [dem_service], endpoint: ipc}
 checkpoint:
-  every_windows: 0          # a one-minute run: no checkpoints
+  every_windows: off        # a one-minute run: no checkpoints
   keep: 3
 supervision:
   reply_timeout: 120

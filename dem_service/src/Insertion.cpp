@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "InsertionRule.hpp"
+
 namespace cfddem::dem {
 
 Insertion::Insertion(const ::cfddem::v1::Insertion& setup, double dt, double radius, const Box& box, uint64_t seed)
@@ -15,15 +17,15 @@ Insertion::Insertion(const ::cfddem::v1::Insertion& setup, double dt, double rad
 }
 
 double Insertion::target(uint64_t step) const {
-  const double t = std::min(static_cast<double>(step + 1) * dt_, setup_.end_time());
-  if (t < setup_.start_time()) return 0;
-  return std::min(static_cast<double>(setup_.total()), std::floor(setup_.rate() * (t - setup_.start_time()) + 1e-9));
+  return insertionSchedule(setup_.rate(), setup_.start_time(), setup_.end_time(), static_cast<double>(setup_.total()),
+                           static_cast<double>(step + 1) * dt_);
 }
 
 bool Insertion::tryInsertOne(const std::vector<Vec3>& x, const std::vector<StaticPartner>& statics,
                              const std::function<void(const Vec3&, const Vec3&)>& add) {
-  const double margin = std::max(setup_.margin(), radius_);
-  const double minDist = 2.0 * radius_ + setup_.min_gap();
+  const InsertionRule rule = insertionRule(setup_.margin(), setup_.min_gap(), radius_);
+  const double margin = rule.margin;
+  const double minDist = rule.minDistance;
   const uint32_t attempts = setup_.max_attempts();
   for (uint32_t k = 0; k < attempts; ++k) {
     const Vec3 p{rng_.uniform(box_.lo.x + margin, box_.hi.x - margin), rng_.uniform(box_.lo.y + margin, box_.hi.y - margin),

@@ -1,7 +1,11 @@
 #include "ConfigNode.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <sstream>
 
 #include "cfddem/common/Strings.hpp"
 
@@ -86,6 +90,17 @@ std::string ConfigNode::keyPath(const std::string& key) const {
 void ConfigNode::problem(const std::string& key, const std::string& message) const {
   YAML::Node n = (!key.empty() && node_.IsMap() && node_[key]) ? node_[key] : node_;
   ctx_->problems.push_back(where(n) + keyPath(key) + ": " + message);
+}
+
+void ConfigNode::warning(const std::string& key, const std::string& message) const {
+  YAML::Node n = (!key.empty() && node_.IsMap() && node_[key]) ? node_[key] : node_;
+  ctx_->warnings.push_back(where(n) + keyPath(key) + ": " + message);
+}
+
+bool ConfigNode::isWord(const std::string& key, const std::string& value) const {
+  if (!node_.IsMap()) return false;
+  const YAML::Node n = node_[key];
+  return n.IsDefined() && n.IsScalar() && n.Scalar() == value;
 }
 
 bool ConfigNode::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
@@ -324,15 +339,133 @@ void ConfigNode::finish() {
   }
 }
 
-YAML::Node loadYamlFile(const std::string& file) {
-  try {
-    return YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError({file + ": cannot open the file"});
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({strformat("%s:%d:%d: YAML syntax error: %s", file.c_str(), e.mark.line + 1, e.mark.column + 1,
-                                 e.msg.c_str())});
+namespace {
+
+/// Follows the parser's events with a stack of open collections; in a mapping, events
+/// alternate key, value, and each scalar key is remembered with its mark.
+class DuplicateKeyFinder : public YAML::EventHandler {
+ public:
+  explicit DuplicateKeyFinder(std::string file) : file_(std::move(file)) {}
+  std::vector<std::string> problems;
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { leaf(m, "~", true); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { leaf(m, "", false); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string& value) override {
+    leaf(m, value, true);
   }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Frame {
+    bool map = false;
+    bool isKey = false;     // this collection is itself a (complex) key of its parent
+    bool atKey = true;      // in a mapping: the next node is a key
+    size_t index = 0;       // in a sequence: the next item's index
+    std::string path;       // of this collection
+    std::string key;        // in a mapping: the key whose value comes next
+    std::map<std::string, YAML::Mark> seen;
+  };
+
+  std::string where(const YAML::Mark& m) const {
+    return strformat("%s:%d:%d", file_.c_str(), m.line + 1, m.column + 1);
+  }
+  std::string childPath() const {
+    const Frame& f = stack_.back();
+    if (!f.map) return f.path + strformat("[%zu]", f.index);
+    return f.path.empty() ? f.key : f.path + "." + f.key;
+  }
+  /// The node just ended was a value (or a sequence item): the parent moves on.
+  void valueDone() {
+    if (stack_.empty()) return;
+    Frame& f = stack_.back();
+    if (f.map) f.atKey = true;
+    else ++f.index;
+  }
+  void leaf(const YAML::Mark& m, const std::string& text, bool comparable) {
+    if (stack_.empty()) return;
+    Frame& f = stack_.back();
+    if (!(f.map && f.atKey)) {
+      valueDone();
+      return;
+    }
+    f.atKey = false;
+    f.key = comparable ? text : std::string("*alias");
+    if (!comparable) return;
+    const auto [it, fresh] = f.seen.emplace(text, m);
+    if (!fresh)
+      problems.push_back(strformat("%s: %s: duplicate key '%s'; it is first given at %s (a key may appear once in a "
+                                   "mapping; remove one of the two)",
+                                   where(m).c_str(), childPath().c_str(), text.c_str(), where(it->second).c_str()));
+  }
+  void open(bool map) {
+    Frame f;
+    f.map = map;
+    if (!stack_.empty()) {
+      Frame& parent = stack_.back();
+      if (parent.map && parent.atKey) {
+        parent.atKey = false;
+        parent.key = "(complex key)";
+        f.isKey = true;
+      }
+      f.path = f.isKey ? (parent.path.empty() ? parent.key : parent.path + "." + parent.key) : childPath();
+    }
+    stack_.push_back(std::move(f));
+  }
+  void close() {
+    if (stack_.empty()) return;
+    const bool wasKey = stack_.back().isKey;
+    stack_.pop_back();
+    if (!wasKey) valueDone();
+  }
+
+  std::string file_;
+  std::vector<Frame> stack_;
+};
+
+ConfigError syntaxError(const std::string& file, const YAML::ParserException& e) {
+  return ConfigError({strformat("%s:%d:%d: YAML syntax error: %s", file.c_str(), e.mark.line + 1, e.mark.column + 1,
+                                e.msg.c_str())});
+}
+
+}  // namespace
+
+std::vector<std::string> duplicateKeys(const std::string& yamlText, const std::string& file) {
+  std::istringstream in(yamlText);
+  DuplicateKeyFinder finder(file);
+  YAML::Parser parser(in);
+  parser.HandleNextDocument(finder);  // YAML::Load reads the first document only
+  return std::move(finder.problems);
+}
+
+YAML::Node loadYamlText(const std::string& yamlText, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yamlText);
+    auto dups = duplicateKeys(yamlText, file);
+    if (!dups.empty()) throw ConfigError(dups);
+  } catch (const YAML::ParserException& e) {
+    throw syntaxError(file, e);
+  }
+  return root;
+}
+
+YAML::Node loadYamlFile(const std::string& file) {
+  std::string text;
+  try {
+    text = readFile(file);
+  } catch (const std::exception&) {
+    throw ConfigError({file + ": cannot open the file"});
+  }
+  return loadYamlText(text, file);
 }
 
 }  // namespace cfddem::orch

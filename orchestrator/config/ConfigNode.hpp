@@ -43,6 +43,8 @@ struct Range {
 struct ConfigContext {
   std::string file;
   std::vector<std::string> problems;
+  /// Accepted but probably not meant (the run starts; check and run print them).
+  std::vector<std::string> warnings;
 };
 
 class ConfigNode {
@@ -84,6 +86,10 @@ class ConfigNode {
 
   /// Reports a problem at this node's key `key` (or at the node itself when empty).
   void problem(const std::string& key, const std::string& message) const;
+  /// Reports a warning at this node's key `key`, in the same form as a problem.
+  void warning(const std::string& key, const std::string& message) const;
+  /// The value at `key` is the scalar `value` (e.g. a keyword beside a number).
+  bool isWord(const std::string& key, const std::string& value) const;
   /// Reports every key of this mapping that nobody read. Called by the destructor too.
   void finish();
 
@@ -102,7 +108,17 @@ class ConfigNode {
   bool finished_ = false;
 };
 
-/// Parses a YAML file; syntax errors become ConfigError naming file and line.
+/// Parses a YAML file; syntax errors and duplicate keys become ConfigError naming file and line.
 YAML::Node loadYamlFile(const std::string& file);
+
+/// Parses YAML text (`file` names it in messages); syntax errors become ConfigError.
+/// Keys given twice in one mapping are refused too (see duplicateKeys).
+YAML::Node loadYamlText(const std::string& yamlText, const std::string& file);
+
+/// Every key given twice in one mapping of the first document, one message each naming
+/// the key path and both places (file:line:col). yaml-cpp keeps the first of two equal
+/// keys and drops the other silently, so this is a pre-pass over the parser's events
+/// (aliases are not expanded there: linear in the text, whatever the anchors).
+std::vector<std::string> duplicateKeys(const std::string& yamlText, const std::string& file);
 
 }  // namespace cfddem::orch

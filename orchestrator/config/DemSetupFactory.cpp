@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "ContactRegistry.hpp"
+#include "InsertionRule.hpp"
 #include "SetupFields.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -142,6 +143,26 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
   if (in->plane_z() - 0.5 * dem.particle_diameter() < lo[2] || in->plane_z() + 0.5 * dem.particle_diameter() > hi[2])
     ins.problem("plane_z", strformat("%s: particles inserted there would not lie inside the domain along z",
                                      formatDouble(in->plane_z()).c_str()));
+
+  {
+    // total far above what the insertion places is accepted (the run ends with fewer), but
+    // said: the schedule and the plane's capacity under the placement rule (InsertionRule).
+    const double scheduled = dem::insertionSchedule(in->rate(), in->start_time(), in->end_time(),
+                                                    static_cast<double>(in->total()), in->end_time());
+    if (static_cast<double>(in->total()) > scheduled) {
+      const auto rule = dem::insertionRule(in->margin(), in->min_gap(), 0.5 * dem.particle_diameter());
+      const uint64_t plane = dem::insertionPlaneCapacity(rule, hi[0] - lo[0], hi[1] - lo[1]);
+      ins.warning("total", strformat("%s particles can never be inserted: rate * (end_time - start_time) = %s * %s s "
+                                     "schedules %s; the plane holds at most %llu at a time (centres %s m apart, %s m "
+                                     "inside the side faces); the run ends with at most %s",
+                                     formatDouble(static_cast<double>(in->total())).c_str(),
+                                     formatDouble(in->rate()).c_str(),
+                                     formatDouble(in->end_time() - in->start_time()).c_str(),
+                                     formatDouble(scheduled).c_str(), static_cast<unsigned long long>(plane),
+                                     formatDouble(rule.minDistance).c_str(), formatDouble(rule.margin).c_str(),
+                                     formatDouble(scheduled).c_str()));
+    }
+  }
 
   dem.set_neighbor_skin(d.number("neighbor_skin", 0.1 * dem.particle_diameter(), Range::positive()));
   dem.set_threads(static_cast<uint32_t>(d.integer("threads", 1, 1, kMaxThreads)));

@@ -23,6 +23,15 @@ uint64_t integerRatio(double a, double b) {
   return static_cast<uint64_t>(n);
 }
 
+/// tcp://HOST:PORT with HOST a loopback address (127.0.0.0/8, ::1, localhost).
+bool isLoopbackTcp(const std::string& endpoint) {
+  std::string host = endpoint.substr(6);
+  const size_t colon = host.rfind(':');
+  if (colon != std::string::npos) host = host.substr(0, colon);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
 struct Geometry {
   std::array<double, 3> lo{}, hi{};
   std::string fluidSides, particleSides;
@@ -114,13 +123,7 @@ std::string hashInputs(const RunConfig& rc) {
 }  // namespace
 
 RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
-  YAML::Node rootYaml;
-  try {
-    rootYaml = YAML::Load(yamlText);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({strformat("%s:%d:%d: YAML syntax error: %s", file.c_str(), e.mark.line + 1, e.mark.column + 1,
-                                 e.msg.c_str())});
-  }
+  const YAML::Node rootYaml = loadYamlText(yamlText, file);
   auto ctx = std::make_shared<ConfigContext>();
   ctx->file = file;
   RunConfig rc;
@@ -149,7 +152,12 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
                                            "divide dt_fluid exactly (docs/physics.md §5)",
                                            formatDouble(rc.dtFluid).c_str(), formatDouble(rc.dtDem).c_str(),
                                            formatDouble(rc.dtFluid / rc.dtDem).c_str()));
-        if (endTime > 0) {
+        if (endTime > 0 && endTime / rc.dtFluid > static_cast<double>(kMaxInt)) {
+          run.problem("end_time", strformat("%s s is %s fluid steps of %s s: the window count overflows; expected at "
+                                            "most 2^53 = %lld windows",
+                                            formatDouble(endTime).c_str(), formatDouble(endTime / rc.dtFluid).c_str(),
+                                            formatDouble(rc.dtFluid).c_str(), static_cast<long long>(kMaxInt)));
+        } else if (endTime > 0) {
           rc.windows = integerRatio(endTime, rc.dtFluid);
           if (rc.windows == 0)
             run.problem("end_time", strformat("%s is not a whole number of fluid steps of %s s",
@@ -175,12 +183,24 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
         if (l.endpoint != "ipc" && l.endpoint != "tcp" && l.endpoint.rfind("ipc://", 0) != 0 &&
             l.endpoint.rfind("tcp://", 0) != 0)
           s.problem("endpoint", "unknown '" + l.endpoint + "'; expected ipc|tcp|ipc://PATH|tcp://HOST:PORT");
+        else if (l.endpoint.rfind("tcp://", 0) == 0 && !isLoopbackTcp(l.endpoint))
+          s.warning("endpoint", "'" + l.endpoint + "' listens beyond loopback: other hosts can reach the port (CURVE "
+                                "keeps them from talking to the service); 'tcp' binds 127.0.0.1 only");
       }
     }
 
     {
       ConfigNode cp = root.childOrEmpty("checkpoint");
-      rc.checkpointEvery = static_cast<uint64_t>(cp.integer("every_windows", 0, 0, kMaxInt));
+      // No checkpoints only when asked for in words: 0 used to mean that, silently.
+      if (cp.isWord("every_windows", "off")) {
+        cp.markUsed("every_windows");
+        rc.checkpointEvery = 0;
+      } else {
+        rc.checkpointEvery = static_cast<uint64_t>(cp.integer("every_windows", 0, 0, kMaxInt));
+        if (cp.has("every_windows") && rc.checkpointEvery == 0)
+          cp.problem("every_windows", "0 is out of range; expected a number of windows >= 1, or 'off' for a run "
+                                      "without periodic checkpoints");
+      }
       rc.checkpointKeep = static_cast<uint32_t>(cp.integer("keep", 3, 1, 1000));
     }
     {
@@ -267,6 +287,7 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
     dem.set_seed(rc.seed);
   }  // every ConfigNode reports its unknown keys here
   if (!ctx->problems.empty()) throw ConfigError(ctx->problems);
+  rc.warnings = ctx->warnings;
 
   for (pb::Configure* c : {&rc.fluidConfigure, &rc.demConfigure}) {
     c->set_dt_fluid(rc.dtFluid);

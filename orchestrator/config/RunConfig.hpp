@@ -33,7 +33,7 @@ struct RunConfig {
   ServiceLaunch fluid;
   ServiceLaunch dem;
 
-  uint64_t checkpointEvery = 0;
+  uint64_t checkpointEvery = 0;  // 0: no periodic checkpoints (every_windows: off)
   uint32_t checkpointKeep = 3;
 
   double replyTimeout = 120;
@@ -54,6 +54,10 @@ struct RunConfig {
   // What counts as a contact in the coordination number, histograms and pm share:
   // "interacting" (every live contact) or "touching" (overlap >= 0); DepositAnalysis.hpp.
   std::string contactDefinition;
+
+  /// Accepted settings that are probably not meant ("file:line:col: key: why"); `check`
+  /// prints them, `run` logs them.
+  std::vector<std::string> warnings;
 
   pb::Configure fluidConfigure;
   pb::Configure demConfigure;

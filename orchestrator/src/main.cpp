@@ -135,6 +135,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "nothing was started.\n");
     return 2;
   }
+  for (const auto& w : cfg.warnings) log::warn(w);
   if (cmd == "check") {
     std::printf("%s: valid; %llu windows, %u DEM sub-steps per window, %s coupling, config hash %s\n",
                 configPath.c_str(), static_cast<unsigned long long>(cfg.windows), cfg.substeps, cfg.scheme.c_str(),

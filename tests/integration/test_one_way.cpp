@@ -158,7 +158,7 @@ TEST(OneWayFrozen, RealServicesCarryParticlesInsertedAtRestOntoTheGrain) {
                    {"output.snapshot_every_windows", "1000"},
                    {"output.plots", "false"},
                    {"output.picture_times", "<delete>"},
-                   {"checkpoint.every_windows", "0"}},
+                   {"checkpoint.every_windows", "off"}},
                   cfg);
   const std::string out = dir / "run";
   auto r = test::runProcess({test::bin("orchestrator"), "run", cfg, "--out", out, "--quiet"}, 600s);

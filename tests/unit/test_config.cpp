@@ -7,6 +7,7 @@
 #include "ConfigNode.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
+#include "cfddem/common/Strings.hpp"
 
 using namespace cfddem;
 using namespace cfddem::orch;
@@ -42,6 +43,10 @@ const std::vector<BadCase>& badCases() {
       {"missing_end_time", {{"run.end_time", "<delete>"}}, {"run.end_time: missing (required)"}},
       {"negative_end_time", {{"run.end_time", "-1.0"}}, {"run.end_time: -1 is out of range", "> 0"}},
       {"end_time_not_whole_windows", {{"run.end_time", "1.5e-8"}}, {"run.end_time", "not a whole number of fluid steps"}},
+      {"end_time_overflows", {{"run.end_time", "1e12"}},
+       {"run.end_time: 1e+12 s is 1e+20 fluid steps of 1e-08 s: the window count overflows"}},
+      {"checkpoint_every_zero", {{"checkpoint.every_windows", "0"}},
+       {"checkpoint.every_windows: 0 is out of range", "or 'off' for a run without periodic checkpoints"}},
       {"dt_ratio_not_integer", {{"time.dt_dem", "3.0e-10"}}, {"time.dt_dem", "is not an integer", "33.3"}},
       {"dt_fluid_not_number", {{"time.dt_fluid", "abc"}}, {"time.dt_fluid: got 'abc'", "expected a number > 0"}},
       {"unknown_scheme", {{"coupling.scheme", "seriall"}}, {"coupling.scheme: unknown 'seriall'; expected serial|parallel"}},
@@ -263,4 +268,112 @@ TEST(Config, DragParametersAreSentByNameInRegistryOrder) {
   EXPECT_EQ(drag.parameters(2).value(), 0.7);
   test::writeCase(baseCase(), {{"fluid.drag", "{law: stokes}"}}, file);
   EXPECT_EQ(loadRunConfig(file).fluidConfigure.fluid().drag().parameters_size(), 0);
+}
+
+namespace {
+
+/// The base case's text with `insert` placed after the first line that starts with `after`.
+std::string baseWithLine(const std::string& after, const std::string& insert) {
+  std::string text = readFile(baseCase());
+  const size_t at = text.find("\n" + after);
+  EXPECT_NE(at, std::string::npos) << after;
+  const size_t eol = text.find('\n', at + 1);
+  text.insert(eol + 1, insert);
+  return text;
+}
+
+std::string errorForText(const std::string& text) {
+  try {
+    parseRunConfig(text, "case.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// yaml-cpp keeps the first of two equal keys silently (issue 13, item 3): the loader
+// refuses them, naming the key path and both places.
+TEST(Config, DuplicateKeyInOneMappingIsRefusedWithBothLines) {
+  // time: is at line 7 of mock_base.yaml, dt_fluid at 8:3; the copy goes in at line 10.
+  const std::string msg = errorForText(baseWithLine("  dt_dem:", "  dt_fluid: 2.0e-8\n"));
+  ASSERT_FALSE(msg.empty()) << "a duplicate dt_fluid was accepted";
+  EXPECT_NE(msg.find("case.yaml:10:3: time.dt_fluid: duplicate key 'dt_fluid'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("first given at case.yaml:8:3"), std::string::npos) << msg;
+}
+
+TEST(Config, DuplicateSectionIsRefusedWithBothLines) {
+  const std::string msg = errorForText(readFile(baseCase()) + "time:\n  dt_fluid: 2.0e-8\n  dt_dem: 1.0e-10\n");
+  ASSERT_FALSE(msg.empty()) << "a second time: section was accepted";
+  EXPECT_NE(msg.find(": time: duplicate key 'time'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("first given at case.yaml:7:1"), std::string::npos) << msg;
+}
+
+TEST(Config, DuplicateKeysAreFoundInFlowMappingsAndLists) {
+  const auto d = duplicateKeys("a: {x: 1, y: 2, x: 3}\nb:\n  - {k: 1}\n  - {k: 1, k: 2}\nc: [1, 1]\nk: 1\n", "f.yaml");
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NE(d[0].find("f.yaml:1:17: a.x: duplicate key 'x'; it is first given at f.yaml:1:5"), std::string::npos) << d[0];
+  EXPECT_NE(d[1].find("f.yaml:4:12: b[1].k: duplicate key 'k'"), std::string::npos) << d[1];
+  // Equal keys in different mappings, equal list items and anchors used twice are fine.
+  EXPECT_TRUE(duplicateKeys("a: &m {x: 1}\nb: *m\nc: *m\nd: {? [1, 2] : 1, ? [1, 2] : 2}\n", "f.yaml").empty());
+}
+
+TEST(Config, DuplicateKeyInASweepFileIsRefused) {
+  test::TempDir dir("config-dup-sweep");
+  const std::string file = dir / "sweep.yaml";
+  {
+    std::ofstream out(file);
+    out << "sweep:\n  base: " << baseCase() << "\n  mu_r_pp: [0.1]\n  mu_r_pm: [0.1]\n  mu_r_pp: [3.0]\n";
+  }
+  try {
+    loadYamlFile(file);
+    FAIL() << "a duplicate mu_r_pp was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(file + ":5:3: sweep.mu_r_pp: duplicate key 'mu_r_pp'"), std::string::npos)
+        << e.what();
+  }
+}
+
+// checkpoint.every_windows: 0 used to disable checkpoints silently (issue 13, item 9): it
+// is refused (BadConfig.checkpoint_every_zero) and `off` says so in words.
+TEST(Config, CheckpointsOffIsExplicit) {
+  test::TempDir dir("config-cp-off");
+  test::writeCase(baseCase(), {{"checkpoint.every_windows", "off"}}, dir / "off.yaml");
+  EXPECT_EQ(loadRunConfig(dir / "off.yaml").checkpointEvery, 0u);
+  EXPECT_EQ(loadRunConfig(baseCase()).checkpointEvery, 200u);
+  EXPECT_EQ(loadRunConfig(test::sourceDir() + "/configs/deposition_fast.yaml").checkpointEvery, 0u);
+  const std::string msg = errorFor({{"checkpoint.every_windows", "never"}}, "cp-never");
+  EXPECT_NE(msg.find("checkpoint.every_windows: got 'never'"), std::string::npos) << msg;
+}
+
+// dem.insertion.total far above what the insertion places (issue 13, item 9): accepted,
+// with a warning naming the key and the bound from the insertion's own schedule and rule.
+TEST(Config, InsertionTotalAboveTheScheduleWarns) {
+  EXPECT_TRUE(loadRunConfig(baseCase()).warnings.empty()) << "total 200 = rate 5e7 * 4e-6 s: no warning";
+  test::TempDir dir("config-total");
+  test::writeCase(baseCase(), {{"dem.insertion.total", "1e12"}}, dir / "many.yaml");
+  const RunConfig rc = loadRunConfig(dir / "many.yaml");
+  ASSERT_EQ(rc.warnings.size(), 1u);
+  const std::string& w = rc.warnings[0];
+  EXPECT_NE(w.find("many.yaml:"), std::string::npos) << w;
+  EXPECT_NE(w.find("dem.insertion.total: 1e+12 particles can never be inserted"), std::string::npos) << w;
+  EXPECT_NE(w.find("schedules 200"), std::string::npos) << w;
+  // 19 um square of centres 1.1 um apart: at most (20.1 um)^2 * 2 / (sqrt 3 * (1.1 um)^2) = 385.
+  EXPECT_NE(w.find("at most 385 at a time"), std::string::npos) << w;
+  EXPECT_EQ(rc.demConfigure.dem().insertion().total(), 1000000000000u) << "still accepted as given";
+}
+
+// tcp endpoints bound beyond loopback are accepted with a warning (issue 13, item 5).
+TEST(Config, TcpBeyondLoopbackWarns) {
+  test::TempDir dir("config-tcp");
+  test::writeCase(baseCase(), {{"services.fluid.endpoint", "tcp://0.0.0.0:5555"},
+                               {"services.dem.endpoint", "tcp://127.0.0.1:5556"}}, dir / "tcp.yaml");
+  const RunConfig rc = loadRunConfig(dir / "tcp.yaml");
+  ASSERT_EQ(rc.warnings.size(), 1u);
+  EXPECT_NE(rc.warnings[0].find("services.fluid.endpoint: 'tcp://0.0.0.0:5555' listens beyond loopback"),
+            std::string::npos) << rc.warnings[0];
+  test::writeCase(baseCase(), {{"services.fluid.endpoint", "tcp"}, {"services.dem.endpoint", "tcp://[::1]:7000"}},
+                  dir / "local.yaml");
+  EXPECT_TRUE(loadRunConfig(dir / "local.yaml").warnings.empty());
 }
