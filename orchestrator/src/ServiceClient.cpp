@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "cfddem/common/Log.hpp"
@@ -48,8 +49,33 @@ void ServiceClient::start(int attempt) {
   if (child_) kill();
   nextSequence_ = 1;
   const std::string bindAt = endpointFor(attempt);
+  // Over tcp, any local process can reach the port: CURVE with keys made for this launch
+  // lets only the launched service in (the keys go to it in a 0600 file in the private
+  // socket directory). ipc sockets sit in that 0700 directory already.
+  std::optional<protocol::CurveKeys> curve;
+  std::string keyFile;
+  if (bindAt.rfind("tcp://", 0) == 0) {
+    if (protocol::CurveKeys::available()) {
+      try {
+        curve = protocol::CurveKeys::generate();
+        keyFile = socketDir_ + "/" + name_ + "-" + std::to_string(attempt) + ".keys";
+        curve->writeServiceFile(keyFile);
+      } catch (const ProtocolError& e) {
+        fail(ServiceFailure::Kind::Launch, e.what(), false);
+      }
+    } else if (attempt == 0) {
+      log::warn(strformat("%s service: this libzmq has no CURVE security; its tcp endpoint accepts any local "
+                          "process (use endpoint: ipc)",
+                          name_.c_str()));
+    }
+  }
   try {
-    channel_ = std::make_unique<protocol::Channel>(protocol::Channel::Mode::Bind, bindAt);
+    // Sends are bounded by the reply timeout too; the watch installed below ends them early
+    // when the process has died (a dead peer leaves a send nothing to hand the message to).
+    channel_ = std::make_unique<protocol::Channel>(
+        protocol::Channel::Mode::Bind, bindAt,
+        std::chrono::milliseconds(static_cast<long long>(std::ceil(settings_.replyTimeout * 1000.0))),
+        curve ? &*curve : nullptr);
   } catch (const ProtocolError& e) {
     fail(ServiceFailure::Kind::Launch, e.what(), false);
   }
@@ -72,13 +98,20 @@ void ServiceClient::start(int attempt) {
   }
   child_ = std::make_unique<ChildProcess>();
   try {
-    child_->start(argv, {"CFDDEM_LAUNCH=" + std::to_string(attempt), "CFDDEM_SERVICE=" + name_}, outPath,
-                  stderrPath_);
+    std::vector<std::string> env{"CFDDEM_LAUNCH=" + std::to_string(attempt), "CFDDEM_SERVICE=" + name_};
+    if (curve) env.push_back("CFDDEM_CURVE_KEYS=" + keyFile);
+    child_->start(argv, env, outPath, stderrPath_);
   } catch (const std::exception& e) {
     child_.reset();
     fail(ServiceFailure::Kind::Launch, std::string("cannot start: ") + e.what(), false);
   }
   log::info(strformat("started %s service (pid %d): %s", name_.c_str(), child_->pid(), join(argv, " ").c_str()));
+  channel_->watchSends([this] {
+    if (auto st = child_->exitDescription())
+      fail(ServiceFailure::Kind::Died, strformat("died during %s, while the orchestrator sent it the request (%s); last "
+                                                 "lines of its stderr:\n%s",
+                                                 sending_.c_str(), st->c_str(), stderrTail().c_str()));
+  });
 
   // Handshake: the service speaks first.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(settings_.startupTimeout);
@@ -130,10 +163,17 @@ bool ServiceClient::hasCapability(const std::string& c) const {
 uint64_t ServiceClient::send(protocol::pb::Envelope env) {
   const uint64_t seq = nextSequence_++;
   env.set_sequence(seq);
+  sending_ = env.has_advance() ? "advance of window " + std::to_string(env.advance().window()) : protocol::bodyName(env);
   try {
     channel_->send(env);
   } catch (const ProtocolError& e) {
-    fail(ServiceFailure::Kind::Protocol, e.what());
+    if (auto st = child_->exitDescription())
+      fail(ServiceFailure::Kind::Died, strformat("died during %s (%s); last lines of its stderr:\n%s", sending_.c_str(),
+                                                 st->c_str(), stderrTail().c_str()));
+    fail(ServiceFailure::Kind::Timeout,
+         strformat("did not take %s within the reply timeout of %s s (pid %d is %s): %s", sending_.c_str(),
+                   formatDouble(settings_.replyTimeout).c_str(), child_->pid(),
+                   child_->running() ? "still running: not reading?" : "gone", e.what()));
   }
   return seq;
 }

@@ -65,6 +65,7 @@ class ServiceClient final : public CouplingPeer {
   std::string implementation_;
   std::vector<std::string> capabilities_;
   std::string stderrPath_;
+  std::string sending_;  // what send() is sending, for the watch's message
 };
 
 }  // namespace cfddem::orch

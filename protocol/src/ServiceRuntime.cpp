@@ -26,7 +26,7 @@ enum class Phase { Unconfigured, Ready, Failed };
 class Loop {
  public:
   Loop(ServiceHandler& h, const ServiceOptions& o, FaultInjector* f)
-      : handler_(h), options_(o), faults_(f), channel_(Channel::Mode::Connect, o.endpoint) {}
+      : handler_(h), options_(o), faults_(f), channel_(Channel::Mode::Connect, o.endpoint, o.handshakeTimeout, o.curve ? &*o.curve : nullptr) {}
 
   int run() {
     if (!handshake()) return 3;
@@ -277,6 +277,14 @@ ServiceOptions parseServiceOptions(int argc, char** argv, std::vector<std::strin
     }
   }
   if (o.endpoint.empty()) throw std::invalid_argument("--endpoint ADDRESS is required");
+  if (const char* keys = std::getenv("CFDDEM_CURVE_KEYS"); keys && *keys) {
+    try {
+      o.curve = CurveKeys::readServiceFile(keys);
+    } catch (const ProtocolError& e) {
+      throw std::invalid_argument(std::string("CFDDEM_CURVE_KEYS: ") + e.what());
+    }
+    ::unlink(keys);  // the secret now lives in this process only
+  }
   return o;
 }
 

@@ -2,12 +2,19 @@
 // processes, each test in its own temporary directory with its own endpoints, waiting on
 // conditions rather than sleeping. Case: cases/mock_base.yaml (600 windows, checkpoints
 // every 200), with overrides per test.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
+#include <regex>
+#include <set>
 
 #include "TestSupport.hpp"
 #include "XdmfCheck.hpp"
@@ -145,6 +152,114 @@ TEST(Backbone, CrashedServiceIsRelaunchedAndTheRunEndsIdentical) {
   expectSameFinalState(ref.out, r.out);
 }
 
+// A service that dies while the orchestrator sends to it (issue 13, item 4): the fluid
+// mock dies right after its reply of window 300, and the DEM replies to window 301 late,
+// so the orchestrator's request of window 301 to the fluid finds no peer. The send waits
+// in slices watching the process: the death is named, well within the reply timeout (it
+// used to take a fixed 30 s and be called a timed-out send), and the run recovers.
+TEST(Backbone, ServiceDyingDuringASendIsNamedAtOnceAndTheRunRecovers) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  test::TempDir dir("die-during-send");
+  const std::string file = writeCaseIn(dir, {{"services.fluid.command", "[mock_fluid, --die-after-reply-at-window, 300]"},
+                                             {"services.dem.command", "[mock_dem, --slow-at-window, 301]"},
+                                             {"supervision.reply_timeout", "20"}});
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
+  const std::string log = r.log();
+  EXPECT_TRUE(test::contains(log, "fluid service: died during advance of window 301")) << log;
+  EXPECT_TRUE(test::contains(log, "killed by signal 9")) << log;
+  EXPECT_FALSE(test::contains(log, "timed out")) << log;
+  EXPECT_TRUE(test::contains(log, "restarting from the checkpoint at window 200")) << log;
+  EXPECT_EQ(summaryOf(r.out)["recoveries"], 1);
+  // Noticed within a poll slice, not after the 20 s reply timeout: the whole run costs
+  // the relaunch and 100 windows again, a few seconds at most.
+  EXPECT_LT(r.result.seconds, ref.result.seconds + 8.0) << "reference " << ref.result.seconds << " s";
+  expectSameFinalState(ref.out, r.out);
+}
+
+namespace {
+
+/// Connects to 127.0.0.1:port, writes `n` random bytes, closes.
+void sendRandomBytes(int port, std::mt19937& rng, size_t n) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) {
+    std::string junk(n, '\0');
+    for (auto& c : junk) c = static_cast<char>(rng());
+    (void)!::write(fd, junk.data(), junk.size());
+  }
+  ::close(fd);
+}
+
+/// The ports of the tcp endpoints the orchestrator has handed to its services so far.
+std::set<int> servicePorts(const std::string& log) {
+  std::set<int> ports;
+  static const std::regex re("--endpoint tcp://127\\.0\\.0\\.1:([0-9]+)");
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), re); it != std::sregex_iterator(); ++it)
+    ports.insert(std::stoi((*it)[1]));
+  return ports;
+}
+
+}  // namespace
+
+// tcp endpoints let only the launched service talk (issue 13, item 5): while a tcp run goes
+// on, every service port it opens is hit with random bytes and by a stranger speaking ZMTP
+// (a DEALER that sends a hello and garbage and waits for requests). CURVE with keys made
+// per launch drops both before the protocol sees a byte: the run completes without a
+// failure, the stranger receives nothing, and the final state equals an unattacked run.
+TEST(Backbone, TcpRunUnderAttackCompletesIdentically) {
+  const Overrides tcp{{"services.fluid.endpoint", "tcp"}, {"services.dem.endpoint", "tcp"}};
+  const RunOutcome& ref = referenceRun("tcp", tcp);
+  ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
+  test::TempDir dir("tcp-attack");
+  const std::string file = writeCaseIn(dir, tcp);
+  const std::string out = dir / "out";
+  test::BackgroundProcess p({test::bin("orchestrator"), "run", file, "--out", out, "--quiet"}, dir / "stdout.txt");
+  std::mt19937 rng(13);
+  std::set<int> attacked;
+  std::vector<std::unique_ptr<protocol::Channel>> strangers;
+  uint64_t received = 0;
+  int rounds = 0;
+  auto hello = protocol::makeEnvelope(1);
+  hello.mutable_hello()->set_kind(v1::SERVICE_KIND_FLUID);
+  hello.mutable_hello()->set_implementation("stranger");
+  while (p.running()) {
+    for (int port : servicePorts(test::slurp(out + "/orchestrator.log"))) {
+      sendRandomBytes(port, rng, 64 + rng() % 2048);
+      if (attacked.insert(port).second) {
+        strangers.push_back(std::make_unique<protocol::Channel>(protocol::Channel::Mode::Connect,
+                                                                "tcp://127.0.0.1:" + std::to_string(port), 1s));
+        strangers.back()->send(hello);
+        strangers.back()->sendBytes(std::string("\x08\x01garbage", 9));
+      }
+    }
+    for (auto& s : strangers) {
+      try {
+        if (s->receive(1ms)) ++received;
+      } catch (const protocol::ProtocolError&) {
+        ++received;
+      }
+    }
+    ++rounds;
+  }
+  auto res = p.wait(60s);
+  ASSERT_FALSE(res.timedOut);
+  ASSERT_EQ(res.exitCode, 0) << res.output << test::slurp(out + "/orchestrator.log");
+  EXPECT_GE(attacked.size(), 2u) << "both service ports were attacked";
+  EXPECT_GT(rounds, 10);
+  EXPECT_EQ(received, 0u) << "a stranger was handed a message";
+  const std::string log = test::slurp(out + "/orchestrator.log");
+  EXPECT_TRUE(test::contains(log, "that failed the CURVE handshake")) << log;
+  EXPECT_FALSE(test::contains(log, "malformed")) << log;
+  EXPECT_EQ(summaryOf(out)["recoveries"], 0);
+  expectSameFinalState(ref.out, out);
+}
+
 TEST(Backbone, HungServiceIsDetectedWithinTheTimeout) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);
@@ -205,7 +320,7 @@ TEST(Backbone, WrongProtocolVersionIsRefusedNamingBothVersions) {
 TEST(Backbone, ServiceAnswersGarbageAndBadRequestsWithTypedErrors) {
   // The test plays the orchestrator against a real mock_dem process.
   test::TempDir dir("service-side");
-  protocol::Channel ch(protocol::Channel::Mode::Bind, "ipc://" + dir.path() + "/s.sock");
+  protocol::Channel ch(protocol::Channel::Mode::Bind, "ipc://" + dir.path() + "/s.sock", 10s);
   test::BackgroundProcess svc({test::bin("mock_dem"), "--endpoint", ch.endpoint()}, dir / "svc.txt");
   auto hello = ch.receive(10s);
   ASSERT_TRUE(hello && hello->has_hello());

@@ -3,8 +3,10 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <stdexcept>
+#include <thread>
 
 #include "cfddem/common/Log.hpp"
 #include "cfddem/protocol/Messages.hpp"
@@ -33,6 +35,8 @@ void MockFaults::parse(std::vector<std::string>& args) {
     else if (a == "--garbage-at-window") garbageAt_ = parseWindow(a, next());
     else if (a == "--out-of-order-at-window") outOfOrderAt_ = parseWindow(a, next());
     else if (a == "--error-at-window") errorAt_ = parseWindow(a, next());
+    else if (a == "--die-after-reply-at-window") dieAfterReplyAt_ = parseWindow(a, next());
+    else if (a == "--slow-at-window") slowAt_ = parseWindow(a, next());
     else if (a == "--wrong-version") wrongVersion_ = true;
     else if (a == "--fault-always") always_ = true;
     else rest.push_back(a);
@@ -64,6 +68,17 @@ bool MockFaults::interceptReply(const protocol::pb::Envelope& request, protocol:
   if (w == hangAt_) {
     log::warn("fault injection: hanging at window " + std::to_string(w));
     while (true) ::pause();
+  }
+  if (w == slowAt_) {
+    log::warn("fault injection: replying 0.3 s late at window " + std::to_string(w));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  if (w == dieAfterReplyAt_) {
+    log::warn("fault injection: dying after the reply at window " + std::to_string(w));
+    channel.send(reply);
+    // Linger until the reply has left (a killed process takes its queue with it), then die.
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ::kill(::getpid(), SIGKILL);
   }
   if (w == garbageAt_) {
     log::warn("fault injection: sending garbage at window " + std::to_string(w));

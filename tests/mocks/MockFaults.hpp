@@ -1,6 +1,8 @@
 #pragma once
 // Fault injection for the mock peers (style.md lesson 10): crash, hang, garbage bytes,
-// out-of-order reply at a chosen window, or a wrong protocol version at the handshake.
+// out-of-order reply at a chosen window, or a wrong protocol version at the handshake;
+// death right after a reply (the orchestrator's next request then goes to a dead peer) and
+// a slow reply (to give it time to notice before it sends to that peer).
 // Faults fire on the first launch only unless --fault-always is given, so a supervised
 // run can be seen to recover.
 #include <string>
@@ -21,6 +23,7 @@ class MockFaults : public protocol::FaultInjector {
  private:
   bool armed() const;
   long crashAt_ = -1, hangAt_ = -1, garbageAt_ = -1, outOfOrderAt_ = -1, errorAt_ = -1;
+  long dieAfterReplyAt_ = -1, slowAt_ = -1;
   bool wrongVersion_ = false;
   bool always_ = false;
 };

@@ -159,8 +159,8 @@ TEST(Codec, InconsistentArrayLengthsAreMalformed) {
 }
 
 TEST(Channel, SendReceiveAndTimeout) {
-  Channel server(Channel::Mode::Bind, "inproc://test-channel-1");
-  Channel client(Channel::Mode::Connect, "inproc://test-channel-1");
+  Channel server(Channel::Mode::Bind, "inproc://test-channel-1", 5s);
+  Channel client(Channel::Mode::Connect, "inproc://test-channel-1", 5s);
   EXPECT_FALSE(server.receive(10ms).has_value());
   client.send(sampleAdvanceDone(3));
   auto got = server.receive(1000ms);
@@ -176,18 +176,49 @@ TEST(Channel, SendReceiveAndTimeout) {
 }
 
 TEST(Channel, TcpWildcardPortResolves) {
-  Channel server(Channel::Mode::Bind, "tcp://127.0.0.1:*");
+  Channel server(Channel::Mode::Bind, "tcp://127.0.0.1:*", 5s);
   const std::string ep = server.endpoint();
   EXPECT_EQ(ep.rfind("tcp://127.0.0.1:", 0), 0u) << ep;
   EXPECT_EQ(ep.find('*'), std::string::npos);
-  Channel client(Channel::Mode::Connect, ep);
+  Channel client(Channel::Mode::Connect, ep, 5s);
   client.send(sampleAdvanceDone(2));
   auto got = server.receive(2000ms);
   ASSERT_TRUE(got.has_value());
 }
 
+// A send with no peer to take it (the peer died) waits in slices: it gives up after the
+// channel's send timeout, and a watch that throws ends it within a slice (issue 13, item 4).
+TEST(Channel, SendWithoutPeerIsBoundedAndWatched) {
+  Channel lonely(Channel::Mode::Bind, "inproc://test-channel-lonely", 300ms);
+  auto t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(lonely.send(sampleAdvanceDone(1)), ProtocolError);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(waited, 0.29);
+  EXPECT_LT(waited, 3.0);
+  struct PeerGone {};
+  int calls = 0;
+  Channel watched(Channel::Mode::Bind, "inproc://test-channel-watched", 60s);
+  watched.watchSends([&] {
+    if (++calls == 3) throw PeerGone{};
+  });
+  t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(watched.send(sampleAdvanceDone(1)), PeerGone);
+  EXPECT_EQ(calls, 3);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10 * 0.02 + 2.0);
+  // With a peer the watch is not needed: the send goes through at once.
+  Channel peer(Channel::Mode::Connect, "inproc://test-channel-watched", 5s);
+  calls = 0;
+  ASSERT_TRUE(peer.receive(10ms) == std::nullopt);
+  watched.watchSends([&] { ++calls; });
+  // inproc connects synchronously, so the pipe exists now.
+  watched.send(sampleAdvanceDone(2));
+  auto got = peer.receive(2000ms);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->advance_done().particles().id_size(), 2);
+}
+
 TEST(Channel, BadEndpointIsATypedError) {
-  EXPECT_THROW(Channel(Channel::Mode::Bind, "nonsense://x"), ProtocolError);
+  EXPECT_THROW(Channel(Channel::Mode::Bind, "nonsense://x", 5s), ProtocolError);
 }
 
 // ------------------------------------------------------------- service runtime
@@ -213,7 +244,7 @@ class RuntimeFixture : public ::testing::Test {
   void SetUp() override {
     static int counter = 0;
     endpoint_ = "inproc://runtime-" + std::to_string(++counter);
-    orch_ = std::make_unique<Channel>(Channel::Mode::Bind, endpoint_);
+    orch_ = std::make_unique<Channel>(Channel::Mode::Bind, endpoint_, 5s);
     ServiceOptions o;
     o.endpoint = endpoint_;
     o.handshakeTimeout = 5000ms;

@@ -3,6 +3,7 @@
 // messages, typed errors for anything malformed or out of order. A service implements
 // ServiceHandler and calls serviceMain(); it never sees ZeroMQ.
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,7 +44,11 @@ class FaultInjector {
 
 struct ServiceOptions {
   std::string endpoint;
+  /// Also bounds each send (the orchestrator, its peer, lives as long as the service).
   std::chrono::milliseconds handshakeTimeout{30000};
+  /// CURVE keys of a tcp channel, from the file named by CFDDEM_CURVE_KEYS (written by the
+  /// orchestrator, removed once read).
+  std::optional<CurveKeys> curve;
   /// Exit when the orchestrator has been silent this long (it normally never is).
   std::chrono::milliseconds idleTimeout{std::chrono::hours(24)};
 };
