@@ -32,6 +32,8 @@ cfddem_test(test_config unit 60 unit/test_config.cpp)
 target_link_libraries(test_config PRIVATE cfddem_config)
 cfddem_test(test_checkpoint_store unit 60 unit/test_checkpoint_store.cpp)
 target_link_libraries(test_checkpoint_store PRIVATE orchestrator_core)
+cfddem_test(test_socket_directory unit 60 unit/test_socket_directory.cpp)
+target_link_libraries(test_socket_directory PRIVATE orchestrator_core)
 cfddem_test(test_diagnostics_series unit 60 unit/test_diagnostics_series.cpp)
 target_link_libraries(test_diagnostics_series PRIVATE cfddem_rundir)
 cfddem_test(test_sha256 unit 60 unit/test_sha256.cpp)
@@ -105,8 +107,17 @@ if(CFDDEM_BUILD_FUZZERS AND CFDDEM_CLANGXX)
                -DCMAKE_BUILD_TYPE=Release
     BUILD_ALWAYS ON
     INSTALL_COMMAND "")
+  # At least 1e6 inputs in all between the two targets (they run side by side under -j2).
   add_test(NAME fuzz_decode
     COMMAND ${CMAKE_COMMAND} -DFUZZ_BIN=${FUZZ_BIN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz-work
+            -DTARGET=fuzz_decode -DRUNS=800000 -DMAX_LEN=4096
             -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
   set_tests_properties(fuzz_decode PROPERTIES LABELS fuzz TIMEOUT 300)
+  # The config loader, seeded with the shipped configs, the test cases and hostile texts.
+  add_test(NAME fuzz_config
+    COMMAND ${CMAKE_COMMAND} -DFUZZ_BIN=${FUZZ_BIN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz-config-work
+            -DTARGET=fuzz_config -DRUNS=200000 -DMAX_LEN=8192
+            "-DSEED_DIRS=${PROJECT_SOURCE_DIR}/configs|${CMAKE_CURRENT_SOURCE_DIR}/integration/cases|${CMAKE_CURRENT_SOURCE_DIR}/physics/cases|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/config_seeds"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
+  set_tests_properties(fuzz_config PROPERTIES LABELS fuzz TIMEOUT 300)
 endif()

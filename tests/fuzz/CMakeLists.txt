@@ -28,3 +28,28 @@ target_link_libraries(fuzz_decode PRIVATE decoder)
 target_link_options(fuzz_decode PRIVATE -fsanitize=fuzzer)
 add_executable(make_seeds make_seeds.cpp)
 target_link_libraries(make_seeds PRIVATE decoder)
+
+# The config loader (YAML text -> validated RunConfig), with the factories and the model
+# registries it validates against; yaml-cpp is the system library (not instrumented).
+find_package(yaml-cpp REQUIRED)
+find_package(OpenSSL REQUIRED)
+add_library(config_loader STATIC
+  ${ROOT}/orchestrator/config/ConfigNode.cpp
+  ${ROOT}/orchestrator/config/RunConfig.cpp
+  ${ROOT}/orchestrator/config/DemSetupFactory.cpp
+  ${ROOT}/orchestrator/config/FluidSetupFactory.cpp
+  ${ROOT}/dem_service/models/ContactKernels.cpp
+  ${ROOT}/dem_service/models/ContactRegistry.cpp
+  ${ROOT}/fluid_service/src/drag/DragRegistry.cpp
+  ${ROOT}/fluid_service/src/drag/Stokes.cpp
+  ${ROOT}/fluid_service/src/drag/SchillerNaumann.cpp
+  ${ROOT}/fluid_service/src/drag/Gidaspow.cpp
+  ${ROOT}/fluid_service/src/drag/DiFelice.cpp
+  ${ROOT}/fluid_service/src/drag/Beetstra.cpp
+  ${ROOT}/common/src/Sha256.cpp)
+target_include_directories(config_loader PUBLIC ${ROOT}/orchestrator/config ${ROOT}/dem_service/models
+                           ${ROOT}/fluid_service/src/drag ${ROOT}/fluid_service/src)
+target_link_libraries(config_loader PUBLIC decoder yaml-cpp OpenSSL::Crypto)
+add_executable(fuzz_config fuzz_config.cpp)
+target_link_libraries(fuzz_config PRIVATE config_loader)
+target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
