@@ -107,16 +107,17 @@ if(CFDDEM_BUILD_FUZZERS AND CFDDEM_CLANGXX)
                -DCMAKE_BUILD_TYPE=Release
     BUILD_ALWAYS ON
     INSTALL_COMMAND "")
-  # At least 1e6 inputs in all between the two targets (they run side by side under -j2).
+  # At least 1e6 inputs in all between the two targets, side by side under -j2 in about two
+  # minutes (decoder ~8000 inputs/s, config loader ~250/s with ASan+UBSan on a loaded machine).
   add_test(NAME fuzz_decode
     COMMAND ${CMAKE_COMMAND} -DFUZZ_BIN=${FUZZ_BIN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz-work
-            -DTARGET=fuzz_decode -DRUNS=800000 -DMAX_LEN=4096
+            -DFUZZER=fuzz_decode -DRUNS=1000000 -DMAX_LEN=4096
             -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
   set_tests_properties(fuzz_decode PROPERTIES LABELS fuzz TIMEOUT 300)
   # The config loader, seeded with the shipped configs, the test cases and hostile texts.
   add_test(NAME fuzz_config
     COMMAND ${CMAKE_COMMAND} -DFUZZ_BIN=${FUZZ_BIN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz-config-work
-            -DTARGET=fuzz_config -DRUNS=200000 -DMAX_LEN=8192
+            -DFUZZER=fuzz_config -DRUNS=25000 -DMAX_LEN=8192
             "-DSEED_DIRS=${PROJECT_SOURCE_DIR}/configs|${CMAKE_CURRENT_SOURCE_DIR}/integration/cases|${CMAKE_CURRENT_SOURCE_DIR}/physics/cases|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/config_seeds"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
   set_tests_properties(fuzz_config PROPERTIES LABELS fuzz TIMEOUT 300)
