@@ -34,6 +34,8 @@ cfddem_test(test_checkpoint_store unit 60 unit/test_checkpoint_store.cpp)
 target_link_libraries(test_checkpoint_store PRIVATE orchestrator_core)
 cfddem_test(test_run_directory unit 60 unit/test_run_directory.cpp)
 target_link_libraries(test_run_directory PRIVATE orchestrator_core)
+cfddem_test(test_socket_directory unit 60 unit/test_socket_directory.cpp)
+target_link_libraries(test_socket_directory PRIVATE orchestrator_core)
 cfddem_test(test_diagnostics_series unit 60 unit/test_diagnostics_series.cpp)
 target_link_libraries(test_diagnostics_series PRIVATE cfddem_rundir)
 cfddem_test(test_sha256 unit 60 unit/test_sha256.cpp)
@@ -110,8 +112,18 @@ if(CFDDEM_BUILD_FUZZERS AND CFDDEM_CLANGXX)
                -DCMAKE_BUILD_TYPE=Release
     BUILD_ALWAYS ON
     INSTALL_COMMAND "")
+  # At least 1e6 inputs in all between the two targets, side by side under -j2 in about two
+  # minutes (decoder ~8000 inputs/s, config loader ~250/s with ASan+UBSan on a loaded machine).
   add_test(NAME fuzz_decode
     COMMAND ${CMAKE_COMMAND} -DFUZZ_BIN=${FUZZ_BIN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz-work
+            -DFUZZER=fuzz_decode -DRUNS=1000000 -DMAX_LEN=4096
             -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
   set_tests_properties(fuzz_decode PROPERTIES LABELS fuzz TIMEOUT 300)
+  # The config loader, seeded with the shipped configs, the test cases and hostile texts.
+  add_test(NAME fuzz_config
+    COMMAND ${CMAKE_COMMAND} -DFUZZ_BIN=${FUZZ_BIN} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz-config-work
+            -DFUZZER=fuzz_config -DRUNS=25000 -DMAX_LEN=8192
+            "-DSEED_DIRS=${PROJECT_SOURCE_DIR}/configs|${CMAKE_CURRENT_SOURCE_DIR}/integration/cases|${CMAKE_CURRENT_SOURCE_DIR}/physics/cases|${CMAKE_CURRENT_SOURCE_DIR}/fuzz/config_seeds"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
+  set_tests_properties(fuzz_config PROPERTIES LABELS fuzz TIMEOUT 300)
 endif()
