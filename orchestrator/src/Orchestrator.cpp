@@ -159,6 +159,17 @@ void Orchestrator::launchAndConfigure(int attempt) {
       throw ServiceFailure(svc->name(), ServiceFailure::Kind::Protocol,
                            svc->name() + " service answered configure with " + protocol::bodyName(rep), true);
     for (const auto& w : rep.configure_done().warnings()) log::warn(svc->name() + " service: " + w);
+    if (svc == fluid_.get()) {
+      // The fluid's clean-bed spin-up at configure (fluid.spinup), for summary.json.
+      nlohmann::json spin = nlohmann::json::object();
+      for (const auto& sc : rep.configure_done().diagnostics().scalars())
+        if (sc.name().rfind("spinup_", 0) == 0) spin[sc.name().substr(7)] = sc.value();
+      if (!spin.empty()) {
+        spin["meaning"] = "the clean-bed flow the fluid solved at configure, before t = 0, in pseudo-time steps of "
+                          "fluid.spinup.dt (not simulated time); a restore replaces it with the checkpoint's flow";
+        fluidSpinup_ = spin;
+      }
+    }
   }
 }
 
@@ -280,6 +291,7 @@ bool Orchestrator::writeSummary(const std::string& status, const std::string& re
   j["recoveries"] = recoveries_;
   j["fluid_implementation"] = fluid_ ? fluid_->implementation() : "";
   j["dem_implementation"] = dem_ ? dem_->implementation() : "";
+  if (!fluidSpinup_.is_null()) j["fluid_spinup"] = fluidSpinup_;
   j["time_split_this_session"] = {{"dem_wait_seconds", demWait_},
                                   {"fluid_wait_seconds", fluidWait_},
                                   {"dem_compute_seconds", demCompute_},

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "CheckpointStore.hpp"
 #include "CouplingScheme.hpp"
 #include "DiagnosticsSeries.hpp"
@@ -73,6 +75,7 @@ class Orchestrator {
   std::unique_ptr<DiagnosticsSeries> series_;
   ExchangeState exchange_;
   WindowResult lastResult_;
+  nlohmann::json fluidSpinup_;  // the fluid's spin-up at configure (null: none)
   uint64_t startWindow_ = 0;
   uint64_t windowReached_ = 0;  // windows completed (what summary.json reports)
   std::string writing_;         // the output being written, for a disk-full message

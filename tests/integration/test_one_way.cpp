@@ -74,6 +74,7 @@ TEST(OneWayFrozen, FieldIsTheSpunUpCleanBedAndDoesNotChangeBetweenWindows) {
   protocol::pb::Configure two = fc;
   two.set_dt_fluid(fc.fluid().spinup_dt());
   two.mutable_fluid()->set_coupling_mode("two_way");
+  two.mutable_fluid()->set_spinup_max_steps(0);  // no spin-up of its own: stepped below
   fluid::FluidService ref;
   protocol::pb::ConfigureDone refDone;
   ref.configure(two, refDone);
@@ -170,6 +171,11 @@ TEST(OneWayFrozen, RealServicesCarryParticlesInsertedAtRestOntoTheGrain) {
   EXPECT_EQ(gen, 40.0);
   EXPECT_GT(dep, 0.0) << "particles at rest reach the grain only through the fluid samples";
   EXPECT_GT(s["final_diagnostics"]["dem/kinetic_energy"].get<double>(), 0.0) << "particles move";
+  // The spin-up is in the summary (issue 10, item 2), with the frozen field's pressure drop.
+  ASSERT_TRUE(s.contains("fluid_spinup")) << s.dump(1);
+  EXPECT_EQ(s["fluid_spinup"]["converged"], 1.0);
+  EXPECT_GT(s["fluid_spinup"]["steps"].get<double>(), 10.0);
+  EXPECT_EQ(s["fluid_spinup"]["pressure_drop"].get<double>(), s["final_diagnostics"]["fluid/pressure_drop"].get<double>());
   // The pressure drop is the same in every stored window.
   Hdf5File diag(out + "/diagnostics.h5", Hdf5File::Mode::ReadOnly);
   const auto dp = diag.read<double>("/fluid/pressure_drop");
