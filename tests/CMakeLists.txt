@@ -82,7 +82,7 @@ target_link_libraries(test_rolling_response PRIVATE nlohmann_json::nlohmann_json
 add_dependencies(test_rolling_response orchestrator fluid_service dem_service)
 
 cfddem_test(test_study integration 900 integration/test_study.cpp)
-target_link_libraries(test_study PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(test_study PRIVATE nlohmann_json::nlohmann_json cfddem_sweep)
 add_dependencies(test_study orchestrator fluid_service dem_service)
 
 cfddem_test(test_schema_services integration 300 integration/test_schema_services.cpp)

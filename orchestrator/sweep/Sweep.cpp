@@ -64,6 +64,28 @@ volatile std::sig_atomic_t gSweepStop = 0;
 void onSweepSignal(int) { gSweepStop = 1; }
 }  // namespace
 
+std::string describeGridRuns(std::vector<double> grid, const std::vector<double>& ok) {
+  // Contiguous runs of the grid, so that a grid point between two passing ones that fails
+  // is never reported inside a range.
+  std::sort(grid.begin(), grid.end());
+  auto passes = [&](double v) { return std::find(ok.begin(), ok.end(), v) != ok.end(); };
+  std::vector<std::string> runs;
+  for (size_t i = 0; i < grid.size();) {
+    if (!passes(grid[i])) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j + 1 < grid.size() && passes(grid[j + 1])) ++j;
+    runs.push_back(i == j ? shortNumber(grid[i]) : "[" + shortNumber(grid[i]) + ", " + shortNumber(grid[j]) + "]");
+    i = j + 1;
+  }
+  std::string out;
+  for (size_t k = 0; k < runs.size(); ++k) out += (k ? (k + 1 == runs.size() ? " and " : ", ") : "") + runs[k];
+  if (runs.size() > 1) out += " (not one interval: the grid points between fail the criterion)";
+  return out;
+}
+
 std::string sweepCaseName(double pp, double pm) { return "pp" + shortNumber(pp) + "_pm" + shortNumber(pm); }
 
 SweepConfig loadSweepConfig(const std::string& file) {
@@ -332,7 +354,8 @@ void writeSweepReport(const SweepConfig& c, const std::string& outDir) {
     std::string line = "- mu_r_pm = " + shortNumber(pm) + ": ";
     if (ok.empty()) line += "no mu_r_pp in the grid satisfies the criterion";
     else {
-      line += "mu_r_pp in [" + shortNumber(ok.front()) + ", " + shortNumber(ok.back()) + "] (grid points:";
+      line += "mu_r_pp in " + describeGridRuns(c.muPP, ok);
+      line += " (grid points:";
       for (double v : ok) line += " " + shortNumber(v);
       line += ")";
     }

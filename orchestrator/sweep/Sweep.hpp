@@ -36,6 +36,9 @@ int runSweep(const SweepConfig& cfg, const SweepOptions& opts);
 void writeSweepReport(const SweepConfig& cfg, const std::string& outDir);
 
 /// Case name for a grid point, e.g. "pp0.6_pm2".
+/// The passing grid points `ok` of the sorted grid as contiguous runs, e.g. "[0.1, 0.6] and
+/// 1.8 (not one interval: ...)" when 1.2 between them fails.
+std::string describeGridRuns(std::vector<double> grid, const std::vector<double>& ok);
 std::string sweepCaseName(double pp, double pm);
 
 }  // namespace cfddem::orch

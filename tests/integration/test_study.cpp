@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "Sweep.hpp"
 #include "TestSupport.hpp"
 #include "XdmfCheck.hpp"
 #include "cfddem/common/Strings.hpp"
@@ -123,6 +124,16 @@ TEST(Study, SweepRunsTheGridResumesAndReports) {
   auto again = test::runProcess({test::bin("orchestrator"), "sweep", sweepFile, "--out", out, "--jobs", "2"}, 120s);
   ASSERT_EQ(again.exitCode, 0) << again.output;
   EXPECT_TRUE(test::contains(again.output, "2 of 2 cases already complete")) << again.output;
+}
+
+TEST(Study, CalibrationRangesAreContiguousRunsOfTheGrid) {
+  // A failing grid point between passing ones splits the range (the study_sweep_quick run:
+  // 0.1, 0.6 and 1.8 pass, 1.2 fails; it used to read "[0.1, 1.8]").
+  const std::vector<double> grid{0.1, 0.6, 1.2, 1.8, 2.4, 3.0};
+  EXPECT_EQ(orch::describeGridRuns(grid, {0.1, 0.6, 1.8}),
+            "[0.1, 0.6] and 1.8 (not one interval: the grid points between fail the criterion)");
+  EXPECT_EQ(orch::describeGridRuns(grid, {0.6, 1.2, 1.8}), "[0.6, 1.8]");
+  EXPECT_EQ(orch::describeGridRuns(grid, {3.0}), "3");
 }
 
 TEST(Study, BadSweepFileIsRefusedBeforeAnythingStarts) {

@@ -105,8 +105,8 @@ const std::vector<BadCase>& badCases() {
        {"output.contact_definition: unknown 'overlapping'; expected interacting|touching"}},
       {"unknown_coupling_mode", {{"fluid.coupling_mode", "one_way"}},
        {"fluid.coupling_mode: unknown 'one_way'; expected two_way|one_way_frozen"}},
-      {"spinup_with_two_way", {{"fluid.coupling_mode", "two_way"}, {"fluid.spinup", "{tolerance: 1.0e-6}"}},
-       {"fluid.spinup", "only with fluid.coupling_mode one_way_frozen"}},
+      {"spinup_two_way_bad_dt", {{"fluid.coupling_mode", "two_way"}, {"fluid.spinup", "{dt: -1.0e-7}"}},
+       {"fluid.spinup.dt: -1e-07 is out of range"}},
       {"spinup_tolerance_out_of_range", {{"fluid.coupling_mode", "one_way_frozen"}, {"fluid.spinup", "{tolerance: 0}"}},
        {"fluid.spinup.tolerance: 0 is out of range"}},
   };
