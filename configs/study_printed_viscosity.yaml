@@ -78,7 +78,9 @@ dem:
   particle_grain: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.0, surface_energy: 1.0}
   drag_integration: exponential
   insertion:
-    plane_z: 1.0e-6         # just downstream of the inlet
+    plane_z: 4.0e-6         # just downstream of the inlet, beyond the kernel's reach (3 sigma + r)
+                            # from the inlet face: a kernel that straddles it disturbs the
+                            # pressure drop (README, fluid)
     rate: 5.0e5             # particles per second
     total: 1000
     start_time: 0.0
