@@ -247,6 +247,13 @@ TEST(Config, StudyConfigsUseEdemsChoices) {
     EXPECT_EQ(c.rolling_load(), "net") << f;
     EXPECT_EQ(c.sliding_load(), "repulsive") << f;
     EXPECT_EQ(c.jkr_variant(), "edem") << f;
+    // Issue 10: the particle phase starts in the developed flow (a spin-up at configure), and
+    // the insertion plane lies beyond the kernel's reach from the inlet face.
+    EXPECT_GT(rc.fluidConfigure.fluid().spinup_max_steps(), 0u) << f;
+    const auto& k = rc.fluidConfigure.fluid().kernel();
+    EXPECT_GE(rc.demConfigure.dem().insertion().plane_z(),
+              k.cutoff_sigmas() * k.bandwidth() + 0.5 * rc.demConfigure.dem().particle_diameter())
+        << f;
   }
 }
 
