@@ -32,19 +32,11 @@ using Overrides = std::vector<std::pair<std::string, std::string>>;
 
 namespace {
 
-std::string baseCase() { return test::sourceDir() + "/tests/integration/cases/mock_base.yaml"; }
-
 struct RunOutcome {
   test::ProcessResult result;
   std::string out;
   std::string log() const { return test::slurp(out + "/orchestrator.log"); }
 };
-
-std::string writeCaseIn(const test::TempDir& dir, const Overrides& o, const std::string& name = "case.yaml") {
-  const std::string file = dir / name;
-  test::writeCase(baseCase(), o, file);
-  return file;
-}
 
 RunOutcome runOrchestrator(const std::string& caseFile, const std::string& out, std::vector<std::string> extra = {},
                     std::chrono::milliseconds timeout = 90s) {
@@ -62,7 +54,7 @@ const RunOutcome& referenceRun(const std::string& key, const Overrides& o) {
   auto it = cache.find(key);
   if (it == cache.end()) {
     auto dir = std::make_unique<test::TempDir>("reference-" + key);
-    const std::string file = writeCaseIn(*dir, o);
+    const std::string file = test::writeMockCase(*dir, o);
     RunOutcome r = runOrchestrator(file, *dir / "out");
     it = cache.emplace(key, std::make_pair(std::move(dir), std::move(r))).first;
   }
@@ -109,7 +101,7 @@ TEST(Backbone, InterruptedAndResumedRunIsBitIdentical) {
   ASSERT_EQ(ref.result.exitCode, 0);
   test::TempDir dir("interrupt");
   // A longer insertion keeps the run busy; the same overrides go to the reference.
-  const std::string file = writeCaseIn(dir, {});
+  const std::string file = test::writeMockCase(dir, {});
   const std::string out = dir / "out";
   test::BackgroundProcess p({test::bin("orchestrator"), "run", file, "--out", out, "--quiet"}, dir / "stdout.txt");
   ASSERT_TRUE(test::waitFor([&] { return fs::exists(out + "/checkpoints/200/manifest.json"); }, 60s));
@@ -138,7 +130,7 @@ TEST(Backbone, RestartFromAGivenCheckpointIsBitIdentical) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);
   test::TempDir dir("restart");
-  const std::string file = writeCaseIn(dir, {});
+  const std::string file = test::writeMockCase(dir, {});
   RunOutcome r = runOrchestrator(file, dir / "out", {"--restart", ref.out + "/checkpoints/200"});
   ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
   expectSameFinalState(ref.out, r.out);
@@ -148,7 +140,7 @@ TEST(Backbone, CrashedServiceIsRelaunchedAndTheRunEndsIdentical) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);
   test::TempDir dir("crash");
-  const std::string file = writeCaseIn(dir, {{"services.dem.command", "[mock_dem, --crash-at-window, 300]"}});
+  const std::string file = test::writeMockCase(dir, {{"services.dem.command", "[mock_dem, --crash-at-window, 300]"}});
   RunOutcome r = runOrchestrator(file, dir / "out");
   ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
   const std::string log = r.log();
@@ -167,7 +159,7 @@ TEST(Backbone, ServiceDyingDuringASendIsNamedAtOnceAndTheRunRecovers) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);
   test::TempDir dir("die-during-send");
-  const std::string file = writeCaseIn(dir, {{"services.fluid.command", "[mock_fluid, --die-after-reply-at-window, 300]"},
+  const std::string file = test::writeMockCase(dir, {{"services.fluid.command", "[mock_fluid, --die-after-reply-at-window, 300]"},
                                              {"services.dem.command", "[mock_dem, --slow-at-window, 301]"},
                                              {"supervision.reply_timeout", "20"}});
   RunOutcome r = runOrchestrator(file, dir / "out");
@@ -223,7 +215,7 @@ TEST(Backbone, TcpRunUnderAttackCompletesIdentically) {
   const RunOutcome& ref = referenceRun("tcp", tcp);
   ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
   test::TempDir dir("tcp-attack");
-  const std::string file = writeCaseIn(dir, tcp);
+  const std::string file = test::writeMockCase(dir, tcp);
   const std::string out = dir / "out";
   test::BackgroundProcess p({test::bin("orchestrator"), "run", file, "--out", out, "--quiet"}, dir / "stdout.txt");
   std::mt19937 rng(13);
@@ -270,7 +262,7 @@ TEST(Backbone, HungServiceIsDetectedWithinTheTimeout) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);
   test::TempDir dir("hang");
-  const std::string file = writeCaseIn(dir, {{"services.fluid.command", "[mock_fluid, --hang-at-window, 250]"},
+  const std::string file = test::writeMockCase(dir, {{"services.fluid.command", "[mock_fluid, --hang-at-window, 250]"},
                                              {"supervision.reply_timeout", "1.5"}});
   RunOutcome r = runOrchestrator(file, dir / "out");
   ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
@@ -282,7 +274,7 @@ TEST(Backbone, HungServiceIsDetectedWithinTheTimeout) {
 
 TEST(Backbone, PersistentGarbageEndsInACleanErrorOnBothSides) {
   test::TempDir dir("garbage");
-  const std::string file = writeCaseIn(dir, {{"services.dem.command", "[mock_dem, --garbage-at-window, 50, --fault-always]"},
+  const std::string file = test::writeMockCase(dir, {{"services.dem.command", "[mock_dem, --garbage-at-window, 50, --fault-always]"},
                                              {"supervision.max_consecutive_failures", "2"}});
   RunOutcome r = runOrchestrator(file, dir / "out");
   EXPECT_FALSE(r.result.timedOut);
@@ -298,7 +290,7 @@ TEST(Backbone, PersistentGarbageEndsInACleanErrorOnBothSides) {
 TEST(Backbone, OutOfOrderReplyEndsInACleanError) {
   test::TempDir dir("ooo");
   const std::string file =
-      writeCaseIn(dir, {{"services.fluid.command", "[mock_fluid, --out-of-order-at-window, 20, --fault-always]"},
+      test::writeMockCase(dir, {{"services.fluid.command", "[mock_fluid, --out-of-order-at-window, 20, --fault-always]"},
                         {"supervision.max_consecutive_failures", "1"}});
   RunOutcome r = runOrchestrator(file, dir / "out");
   EXPECT_FALSE(r.result.timedOut);
@@ -310,7 +302,7 @@ TEST(Backbone, OutOfOrderReplyEndsInACleanError) {
 
 TEST(Backbone, WrongProtocolVersionIsRefusedNamingBothVersions) {
   test::TempDir dir("version");
-  const std::string file = writeCaseIn(dir, {{"services.fluid.command", "[mock_fluid, --wrong-version]"}});
+  const std::string file = test::writeMockCase(dir, {{"services.fluid.command", "[mock_fluid, --wrong-version]"}});
   RunOutcome r = runOrchestrator(file, dir / "out");
   EXPECT_FALSE(r.result.timedOut);
   EXPECT_EQ(r.result.exitCode, 1);
@@ -366,7 +358,7 @@ TEST(Backbone, ServiceAnswersGarbageAndBadRequestsWithTypedErrors) {
 
 TEST(Backbone, BadConfigStartsNothing) {
   test::TempDir dir("badconfig");
-  const std::string file = writeCaseIn(dir, {{"coupling.scheme", "seriall"}, {"time.dt_dem", "3e-10"}});
+  const std::string file = test::writeMockCase(dir, {{"coupling.scheme", "seriall"}, {"time.dt_dem", "3e-10"}});
   RunOutcome r = runOrchestrator(file, dir / "out");
   EXPECT_EQ(r.result.exitCode, 2);
   EXPECT_TRUE(test::contains(r.result.output, "coupling.scheme: unknown 'seriall'; expected serial|parallel"));
@@ -387,10 +379,10 @@ TEST(Backbone, FreshRunRefusesToOverwriteAnExistingRun) {
 
 TEST(Backbone, ResumeWithDifferentPhysicsIsRefusedUnlessForced) {
   test::TempDir dir("hashcheck");
-  const std::string file = writeCaseIn(dir, {{"run.end_time", "3.0e-6"}});
+  const std::string file = test::writeMockCase(dir, {{"run.end_time", "3.0e-6"}});
   RunOutcome first = runOrchestrator(file, dir / "out");
   ASSERT_EQ(first.result.exitCode, 0) << first.result.output;
-  const std::string longer = writeCaseIn(dir, {{"fluid.viscosity", "1.467"}}, "other.yaml");
+  const std::string longer = test::writeMockCase(dir, {{"fluid.viscosity", "1.467"}}, "other.yaml");
   RunOutcome refused = runOrchestrator(longer, dir / "out", {"--resume"});
   EXPECT_EQ(refused.result.exitCode, 1);
   EXPECT_TRUE(test::contains(refused.result.output, "different configuration")) << refused.result.output;
@@ -400,10 +392,10 @@ TEST(Backbone, ResumeWithDifferentPhysicsIsRefusedUnlessForced) {
 
 TEST(Backbone, CorruptNewestCheckpointFallsBackToThePreviousOne) {
   test::TempDir dir("corrupt");
-  const std::string file = writeCaseIn(dir, {});
+  const std::string file = test::writeMockCase(dir, {});
   const std::string out = dir / "out";
   // RunOutcome to window 400, then stop (end_time overridden; same physics, same hash).
-  const std::string shortCase = writeCaseIn(dir, {{"run.end_time", "4.1e-6"}}, "short.yaml");
+  const std::string shortCase = test::writeMockCase(dir, {{"run.end_time", "4.1e-6"}}, "short.yaml");
   RunOutcome first = runOrchestrator(shortCase, out);
   ASSERT_EQ(first.result.exitCode, 0) << first.result.output;
   fs::remove_all(out + "/final");
@@ -423,7 +415,7 @@ TEST(Backbone, ParallelSchemeOverTcpResumesBitIdentically) {
   const RunOutcome& ref = referenceRun("parallel-tcp", o);
   ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
   test::TempDir dir("parallel");
-  const std::string file = writeCaseIn(dir, o);
+  const std::string file = test::writeMockCase(dir, o);
   RunOutcome r = runOrchestrator(file, dir / "out", {"--restart", ref.out + "/checkpoints/400"});
   ASSERT_EQ(r.result.exitCode, 0) << r.result.output;
   expectSameFinalState(ref.out, r.out);

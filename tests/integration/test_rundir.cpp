@@ -24,14 +24,6 @@ using Overrides = std::vector<std::pair<std::string, std::string>>;
 
 namespace {
 
-std::string baseCase() { return test::sourceDir() + "/tests/integration/cases/mock_base.yaml"; }
-
-std::string writeCaseIn(const test::TempDir& dir, const Overrides& o, const std::string& name = "case.yaml") {
-  const std::string file = dir / name;
-  test::writeCase(baseCase(), o, file);
-  return file;
-}
-
 test::ProcessResult runOrchestrator(const std::string& caseFile, const std::string& out,
                                     std::vector<std::string> extra = {}, bool quiet = true) {
   std::vector<std::string> argv{test::bin("orchestrator"), "run", caseFile, "--out", out};
@@ -45,7 +37,7 @@ std::string logOf(const std::string& out) { return test::slurp(out + "/orchestra
 /// An uninterrupted run of the base case with these overrides, in its own directory.
 struct Reference {
   explicit Reference(const Overrides& o) : dir("rundir-reference") {
-    const std::string file = writeCaseIn(dir, o);
+    const std::string file = test::writeMockCase(dir, o);
     result = runOrchestrator(file, dir / "out");
   }
   std::string out() const { return dir / "out"; }
@@ -113,7 +105,7 @@ TEST(RunDirectory, FullDiskIsNamedNotRelaunchedAndTheRunResumesOnceSpaceIsFree) 
   for (const uintmax_t leave : {100u * 1024u, 250u * 1024u}) {
     SCOPED_TRACE("free space left: " + std::to_string(leave / 1024) + " KiB");
     test::TempDir dir("diskfull");
-    const std::string file = writeCaseIn(dir, {});
+    const std::string file = test::writeMockCase(dir, {});
     const std::string mnt = dir / "M";
     TmpfsMount m(mnt, "size=3m");
     if (!m.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (" << m.error() << "); the full-disk test needs root";
@@ -146,10 +138,10 @@ TEST(RunDirectory, KilledBeforeTheFirstCheckpointResumesFromWindowZero) {
   ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
   test::TempDir dir("early-kill");
   // The fluid hangs at window 100, long before the first checkpoint (200).
-  const std::string hanging = writeCaseIn(
+  const std::string hanging = test::writeMockCase(
       dir, {{"services.fluid.command", "[mock_fluid, --hang-at-window, 100]"}, {"supervision.reply_timeout", "60"}},
       "hang.yaml");
-  const std::string file = writeCaseIn(dir, {});
+  const std::string file = test::writeMockCase(dir, {});
   const std::string out = dir / "out";
   {
     test::BackgroundProcess p({test::bin("orchestrator"), "run", hanging, "--out", out, "--quiet"},
@@ -175,8 +167,8 @@ TEST(RunDirectory, MissingServiceCommandLeavesADirectoryThatResumes) {
   const Reference ref({});
   ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
   test::TempDir dir("bad-command");
-  const std::string bad = writeCaseIn(dir, {{"services.dem.command", "[no_such_dem_service_cfddem]"}}, "bad.yaml");
-  const std::string file = writeCaseIn(dir, {});
+  const std::string bad = test::writeMockCase(dir, {{"services.dem.command", "[no_such_dem_service_cfddem]"}}, "bad.yaml");
+  const std::string file = test::writeMockCase(dir, {});
   const std::string out = dir / "out";
   const auto failed = runOrchestrator(bad, out);
   ASSERT_EQ(failed.exitCode, 1) << failed.output;
@@ -199,10 +191,10 @@ TEST(RunDirectory, SecondRunOnALockedDirectoryIsRefusedAndAKilledHolderDoesNotBl
   const Reference ref({});
   ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
   test::TempDir dir("lock");
-  const std::string hanging = writeCaseIn(
+  const std::string hanging = test::writeMockCase(
       dir, {{"services.fluid.command", "[mock_fluid, --hang-at-window, 300]"}, {"supervision.reply_timeout", "60"}},
       "hang.yaml");
-  const std::string file = writeCaseIn(dir, {});
+  const std::string file = test::writeMockCase(dir, {});
   const std::string out = dir / "out";
   // HDF5's own locking is what NFS/Lustre users switch off; the run lock must not rely on it.
   ::setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
@@ -238,10 +230,10 @@ TEST(RunDirectory, CheckpointThatVerifiesButDoesNotRestoreFallsBackToAnOlderOne)
   const Reference ref(o);
   ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
   test::TempDir dir("unrestorable");
-  const std::string file = writeCaseIn(dir, o);
+  const std::string file = test::writeMockCase(dir, o);
   Overrides shortRun = o;
   shortRun.push_back({"run.end_time", "4.1e-6"});
-  const std::string shortCase = writeCaseIn(dir, shortRun, "short.yaml");
+  const std::string shortCase = test::writeMockCase(dir, shortRun, "short.yaml");
   const std::string out = dir / "out";
   const auto first = runOrchestrator(shortCase, out);
   ASSERT_EQ(first.exitCode, 0) << first.output;
@@ -275,7 +267,7 @@ TEST(RunDirectory, CheckpointThatVerifiesButDoesNotRestoreFallsBackToAnOlderOne)
 
 TEST(RunDirectory, SummaryOfAFailedRunReportsWhatWasDone) {
   test::TempDir dir("failed-summary");
-  const std::string file = writeCaseIn(
+  const std::string file = test::writeMockCase(
       dir, {{"services.dem.command", "[mock_dem, --crash-at-window, 300]"}, {"supervision.max_consecutive_failures", "1"}});
   const std::string out = dir / "out";
   const auto r = runOrchestrator(file, out);
@@ -290,7 +282,7 @@ TEST(RunDirectory, SummaryOfAFailedRunReportsWhatWasDone) {
 
 TEST(RunDirectory, EtaAfterARelaunchUsesThisProcessRate) {
   test::TempDir dir("eta");
-  const std::string file = writeCaseIn(dir, {{"services.dem.command", "[mock_dem, --crash-at-window, 390]"},
+  const std::string file = test::writeMockCase(dir, {{"services.dem.command", "[mock_dem, --crash-at-window, 390]"},
                                              {"output.progress_interval", "0.001"}});
   const std::string out = dir / "out";
   const auto r = runOrchestrator(file, out, {}, false);
@@ -311,7 +303,7 @@ TEST(RunDirectory, EtaAfterARelaunchUsesThisProcessRate) {
 
 TEST(RunDirectory, OutOnAFileOrAReadOnlyFilesystemIsAUsageError) {
   test::TempDir dir("bad-out");
-  const std::string file = writeCaseIn(dir, {});
+  const std::string file = test::writeMockCase(dir, {});
   const std::string plain = dir / "plain-file";
   std::ofstream(plain) << "not a directory\n";
   const auto onFile = runOrchestrator(file, plain);

@@ -168,6 +168,15 @@ void writeCase(const std::string& baseFile, const std::vector<std::pair<std::str
   out << YAML::Dump(root) << "\n";
 }
 
+std::string mockBaseCase() { return sourceDir() + "/tests/integration/cases/mock_base.yaml"; }
+
+std::string writeMockCase(const TempDir& dir, const std::vector<std::pair<std::string, std::string>>& overrides,
+                          const std::string& name) {
+  const std::string file = dir / name;
+  writeCase(mockBaseCase(), overrides, file);
+  return file;
+}
+
 bool h5Identical(const std::string& a, const std::string& b, std::string* report) {
   auto r = runProcess({"/usr/bin/h5diff", "-r", a, b}, std::chrono::seconds(60));
   if (report) *report = r.output;

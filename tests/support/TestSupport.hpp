@@ -68,6 +68,12 @@ bool contains(const std::string& haystack, const std::string& needle);
 void writeCase(const std::string& baseFile, const std::vector<std::pair<std::string, std::string>>& overrides,
                const std::string& outFile);
 
+/// The mock integration case (tests/integration/cases/mock_base.yaml) with overrides, written
+/// as `name` in `dir`; returns its path.
+std::string mockBaseCase();
+std::string writeMockCase(const TempDir& dir, const std::vector<std::pair<std::string, std::string>>& overrides,
+                          const std::string& name = "case.yaml");
+
 /// True when every dataset of two HDF5 files is equal (h5diff exit status 0).
 bool h5Identical(const std::string& a, const std::string& b, std::string* report = nullptr);
 
