@@ -1,8 +1,9 @@
 // fluid_bench: time per fluid step at dt_fluid on the study's box with the default grain
 // (issue 4, item 7). Usage: fluid_bench [--nx N --ny N --nz N] [--warmup N] [--steps N]
-// [--config FILE]. Prints the phase split, a state fingerprint, `cpu_ms_per_step <value>`
+// [--config FILE] [--threads N]. Prints the phase split, a state fingerprint, `cpu_ms_per_step <value>`
 // (process CPU time) and, as its last two lines, `ms_per_step <value>` (wall) and
-// `linear_iterations_per_step <pressure> <momentum>`. One thread.
+// `linear_iterations_per_step <pressure> <momentum>`. One thread unless --threads (the
+// fingerprint is the same for every thread count).
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -17,7 +18,7 @@ using namespace cfddem;
 namespace {
 int run(int argc, char** argv) {
   std::string config = std::string(CFDDEM_BENCH_SOURCE_DIR) + "/fluid_bench.yaml";
-  int n[3] = {29, 29, 86}, warmup = 20, steps = 100;
+  int n[3] = {29, 29, 86}, warmup = 20, steps = 100, threads = 1;
   for (int i = 1; i < argc; ++i) {
     auto next = [&](const char* name) {
       if (i + 1 >= argc) {
@@ -47,6 +48,7 @@ int run(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--warmup")) warmup = count("--warmup", 0);
     else if (!std::strcmp(argv[i], "--steps")) steps = count("--steps", 1);
     else if (!std::strcmp(argv[i], "--config")) config = next("--config");
+    else if (!std::strcmp(argv[i], "--threads")) threads = count("--threads", 1);
     else {
       std::fprintf(stderr, "fluid_bench: unknown argument '%s'\n", argv[i]);
       return 2;
@@ -63,6 +65,7 @@ int run(int argc, char** argv) {
   c.mutable_fluid()->mutable_grid_x()->set_cells(n[0]);
   c.mutable_fluid()->mutable_grid_y()->set_cells(n[1]);
   c.mutable_fluid()->mutable_grid_z()->set_cells(n[2]);
+  c.mutable_fluid()->set_threads(static_cast<uint32_t>(threads));
   fluid::Grid grid;
   std::vector<fluid::Sphere> grains;
   fluid::FluidParams prm;

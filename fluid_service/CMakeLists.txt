@@ -28,7 +28,7 @@ add_library(fluid_core
   src/FiltrationTheory.cpp
   src/FluidService.cpp)
 target_include_directories(fluid_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(fluid_core PUBLIC fluid_models protocol cfddem_common PRIVATE cfddem_warnings)
+target_link_libraries(fluid_core PUBLIC fluid_models protocol cfddem_common OpenMP::OpenMP_CXX PRIVATE cfddem_warnings)
 
 add_executable(fluid_service src/main.cpp)
 target_link_libraries(fluid_service PRIVATE fluid_core cfddem_warnings)

@@ -86,6 +86,8 @@ target_link_libraries(test_capture_physics PRIVATE capture_study)
 
 cfddem_test(test_fluid_linear_solvers unit 120 unit/test_fluid_linear_solvers.cpp)
 target_link_libraries(test_fluid_linear_solvers PRIVATE fluid_core)
+cfddem_test(test_fluid_threads unit 300 unit/test_fluid_threads.cpp)
+target_link_libraries(test_fluid_threads PRIVATE fluid_core cfddem_config)
 cfddem_test(test_fluid_physics physics 600 physics/test_fluid_physics.cpp)
 target_link_libraries(test_fluid_physics PRIVATE fluid_core cfddem_config)
 
@@ -131,11 +133,13 @@ add_dependencies(test_dem_service orchestrator dem_service mock_fluid)
 
 find_program(CFDDEM_CLANGXX NAMES clang++ clang++-14)
 set(CFDDEM_CLANGXX_FOR_TSAN ${CFDDEM_CLANGXX})
-# ---- The DEM's threaded loop under ThreadSanitizer (issue 11, item 4): the driver is an
-# ordinary target; the suite runs it from a sub-build of this project with clang,
+# ---- The DEM's threaded loop (issue 11, item 4) and the fluid's (item 2) under
+# ThreadSanitizer: each driver is an ordinary target; the suite runs it from a sub-build of this project with clang,
 # -fsanitize=thread and LLVM's libomp with its Archer tool (label unit).
 add_executable(tsan_dem_threads tsan/tsan_dem_threads.cpp)
 target_link_libraries(tsan_dem_threads PRIVATE dem_core cfddem_config)
+add_executable(tsan_fluid_threads tsan/tsan_fluid_threads.cpp)
+target_link_libraries(tsan_fluid_threads PRIVATE fluid_core cfddem_config)
 if(CFDDEM_CLANGXX_FOR_TSAN AND NOT CFDDEM_TSAN_SUBBUILD)
   include(ExternalProject)
   set(TSAN_BIN ${CMAKE_BINARY_DIR}/tsan-build)
@@ -145,7 +149,7 @@ if(CFDDEM_CLANGXX_FOR_TSAN AND NOT CFDDEM_TSAN_SUBBUILD)
     CMAKE_ARGS -DCMAKE_CXX_COMPILER=${CFDDEM_CLANGXX_FOR_TSAN} -DCMAKE_BUILD_TYPE=RelWithDebInfo
                -DCMAKE_CXX_FLAGS=-fsanitize=thread -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread
                -DCFDDEM_TSAN_SUBBUILD=ON -DCFDDEM_BUILD_FUZZERS=OFF -DCFDDEM_BUILD_BENCHMARKS=OFF
-    BUILD_COMMAND ${CMAKE_COMMAND} --build ${TSAN_BIN} --target tsan_dem_threads
+    BUILD_COMMAND ${CMAKE_COMMAND} --build ${TSAN_BIN} --target tsan_dem_threads tsan_fluid_threads
     BUILD_ALWAYS ON
     INSTALL_COMMAND "")
   # Archer (LLVM's OpenMP tool for TSan) lives beside clang's libraries.
@@ -160,6 +164,10 @@ if(CFDDEM_CLANGXX_FOR_TSAN AND NOT CFDDEM_TSAN_SUBBUILD)
     COMMAND ${CMAKE_COMMAND} -E env "TSAN_OPTIONS=halt_on_error=1 exitcode=66 ignore_noninstrumented_modules=1" ${_archer}
             ${TSAN_BIN}/bin/tsan_dem_threads ${CMAKE_CURRENT_SOURCE_DIR}/tsan/threads.yaml 6000)
   set_tests_properties(tsan_dem_threads PROPERTIES LABELS unit TIMEOUT 600)
+  add_test(NAME tsan_fluid_threads
+    COMMAND ${CMAKE_COMMAND} -E env "TSAN_OPTIONS=halt_on_error=1 exitcode=66 ignore_noninstrumented_modules=1" ${_archer}
+            ${TSAN_BIN}/bin/tsan_fluid_threads ${PROJECT_SOURCE_DIR}/configs/study.yaml 4)
+  set_tests_properties(tsan_fluid_threads PROPERTIES LABELS unit TIMEOUT 600)
 endif()
 
 # ---- libFuzzer target for the message decoder, built with clang in a sub-build and run

@@ -11,32 +11,27 @@ void FluidSolver::updateCellFields() const {
   if (cellFieldsValid_) return;
   stressValid_ = false;  // derived from the same state (ViscousStress.cpp)
   const size_t nc = grid_.cells();
-  cellU_.assign(3 * nc, 0.0);
-  cellG_.assign(3 * nc, 0.0);
-  cellN_.assign(3 * nc, 0);
+  cellU_.resize(3 * nc);
+  cellG_.resize(3 * nc);
   const double po = prm_.outletPressure;
   for (int d = 0; d < 3; ++d) {
     const Comp& C = comp_[d];
-    for (size_t c = 0; c < C.size(); ++c) {
-      const int32_t lo = C.cellLo[c], hi = C.cellHi[c];
-      if (lo >= 0) cellU_[3 * lo + d] += 0.5 * C.u[c];
-      if (hi >= 0) cellU_[3 * hi + d] += 0.5 * C.u[c];
-      if (C.kind[c] == Fixed) continue;
-      const double pl = lo >= 0 ? p_[lo] : po, pr = hi >= 0 ? p_[hi] : po;
-      const double g = (pr - pl) / C.gdist[c];
-      if (lo >= 0) {
-        cellG_[3 * lo + d] += g;
-        ++cellN_[3 * lo + d];
+    // Per cell, from its two faces along d (the lower first): the mean face velocity, and
+    // the mean of the face pressure gradients at its free faces. Periodic cases carry the
+    // imposed mean gradient outside p.
+    forCellFaces(d, [&](size_t cell, size_t lo, size_t hi) {
+      cellU_[3 * cell + d] = 0.5 * C.u[lo] + 0.5 * C.u[hi];
+      double g = 0;
+      int count = 0;
+      for (const size_t c : {lo, hi}) {
+        if (C.kind[c] == Fixed) continue;
+        const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po, pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
+        g += (pr - pl) / C.gdist[c];
+        ++count;
       }
-      if (hi >= 0) {
-        cellG_[3 * hi + d] += g;
-        ++cellN_[3 * hi + d];
-      }
-    }
+      cellG_[3 * cell + d] = (count ? g / count : 0.0) + prm_.meanPressureGradient[d];
+    });
   }
-  // Periodic cases carry the imposed mean gradient outside p.
-  for (size_t q = 0; q < 3 * nc; ++q)
-    cellG_[q] = (cellN_[q] ? cellG_[q] / cellN_[q] : 0.0) + prm_.meanPressureGradient[q % 3];
   cellFieldsValid_ = true;
 }
 

@@ -1,5 +1,6 @@
 #include "FluidService.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -73,6 +74,7 @@ void readFluidParams(const pb::FluidSetup& f, FluidParams& prm) {
   prm.momentumFallbackIterations = static_cast<int>(f.momentum_fallback_iterations());
   require(f.min_cut_fraction() > 0 && f.min_cut_fraction() <= 1, "fluid.solver.min_cut_fraction: expected in (0, 1]");
   prm.minCutFraction = f.min_cut_fraction();
+  prm.threads = static_cast<int>(std::max<uint32_t>(1, f.threads()));
   const auto& k = f.kernel();
   require(k.bandwidth() > 0, "fluid.kernel.bandwidth: expected > 0");
   require(k.void_floor() > 0 && k.void_floor() < 1, "fluid.kernel.void_floor: expected in (0, 1)");
@@ -164,8 +166,6 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
   window_ = 0;
   impulse_[0] = impulse_[1] = impulse_[2] = 0;
   particleVolume_ = 0;
-  if (request.fluid().threads() > 1)
-    done.add_warnings("fluid_service: runs on one thread; fluid.solver.threads > 1 is ignored");
   size_t solid = 0;
   for (auto s : solver_->solidCells()) solid += s;
   done.add_warnings(strformat("fluid_service: %dx%dx%d cells (%zu inside grains), drag law %s, kernel sigma %s m",

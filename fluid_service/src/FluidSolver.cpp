@@ -22,6 +22,15 @@ void FluidSolver::setup(const Grid& grid, const std::vector<Sphere>& grains, con
       for (int i = 0; i < grid_.nx(); ++i) solidCell_[grid_.cell(i, j, k)] = grains_.inside(grid_.centre(i, j, k)) ? 1 : 0;
   for (int d = 0; d < 3; ++d) buildComponent(d);
   for (int d = 0; d < 3; ++d) buildStencils(d);
+  for (int d = 0; d < 3; ++d) {
+    Comp& C = comp_[d];
+    C.outlets.clear();
+    C.openFaces.clear();
+    for (size_t c = 0; c < C.size(); ++c) {
+      if (C.kind[c] == Outlet) C.outlets.push_back(static_cast<int32_t>(c));
+      if (!C.per[d] && (C.inflow[c] || C.kind[c] == Outlet)) C.openFaces.push_back(static_cast<int32_t>(c));
+    }
+  }
   // Initial field: uniform axial velocity in the fluid (zero in grains and on fixed faces
   // other than the inlet).
   for (int d = 0; d < 3; ++d) {
@@ -32,6 +41,9 @@ void FluidSolver::setup(const Grid& grid, const std::vector<Sphere>& grains, con
     }
   }
   psolver_.resize(grid_.nx(), grid_.ny(), grid_.nz(), grid_.ax[0].periodic, grid_.ax[1].periodic, grid_.ax[2].periodic);
+  team_.setThreads(prm_.threads);
+  psolver_.setThreads(prm_.threads);
+  for (int d = 0; d < 3; ++d) comp_[d].m.setThreads(prm_.threads);
   pb_.assign(nc, 0.0);
   kernel_.setup(grid_, solidCell_, prm_.kernelSigma, prm_.kernelCutoff);
   scratchKernel_.setup(grid_, solidCell_, prm_.kernelSigma, prm_.kernelCutoff);

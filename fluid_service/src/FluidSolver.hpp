@@ -69,6 +69,7 @@ struct FluidParams {
   std::string dragLaw;                  // a key of the drag registry (drag/DragRegistry.hpp)
   drag::Params drag;                    // rho, mu, d and the law's parameters in registry order
   double minCutFraction = 0;      // smallest Shortley-Weller wall distance, in arm lengths
+  int threads = 1;                // fluid.solver.threads (Team.hpp: the same bits for every count)
 };
 
 struct StepStats {
@@ -227,6 +228,8 @@ class FluidSolver {
     std::vector<double> area, gdist;
     std::vector<int32_t> nb[6];
     std::vector<int32_t> cellLo, cellHi, pface;
+    // Outlet unknowns, and the open faces (inlet or outlet) in index order (setup()).
+    std::vector<int32_t> outlets, openFaces;
     size_t index(int i, int j, int k) const { return (static_cast<size_t>(k) * n[1] + j) * n[0] + i; }
     size_t size() const { return kind.size(); }
   };
@@ -251,6 +254,8 @@ class FluidSolver {
   std::vector<double> p_, eps_, epsOld_;
   std::vector<uint8_t> solidCell_;
   PressureSolver psolver_;
+  Team team_;
+  std::vector<double> planeMax_;  // step(): continuity residual per plane
   std::vector<double> pb_;
   Kernel kernel_;
   double dt_ = 0;
@@ -270,8 +275,23 @@ class FluidSolver {
   size_t unmapped_ = 0;
   // FluidDiagnostics.cpp
   void updateCellFields() const;
+  /// body(cell, lower, upper) for every cell with the indices of its two unknowns of
+  /// component d (the faces below and above along d), planes shared between the threads.
+  template <class Body>
+  void forCellFaces(int d, Body&& body) const {
+    const Comp& C = comp_[d];
+    const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
+    team_.each(nz, [&](int k) {
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          int q[3] = {i, j, k};
+          const size_t lo = C.index(q[0], q[1], q[2]);
+          q[d] = C.per[d] ? (q[d] + 1) % C.n[d] : q[d] + 1;
+          body(grid_.cell(i, j, k), lo, C.index(q[0], q[1], q[2]));
+        }
+    });
+  }
   mutable std::vector<double> cellU_, cellG_, cellS_;
-  mutable std::vector<int> cellN_;
   mutable bool cellFieldsValid_ = false;
   // ViscousStress.cpp (computed on demand, only with the viscous particle force)
   void updateStressDivergence() const;

@@ -198,8 +198,9 @@ void FluidSolver::assembleMomentum(int d, double dt) {
   };
   // Rows whose middle unknowns have all six arms inside the block (no wrap, no boundary
   // face, both cells along d present) take the branch-free row kernel, the rest the
-  // general pass; both evaluate the same expressions in the same order.
-  for (int k = 0; k < n2; ++k)
+  // general pass; both evaluate the same expressions in the same order. A row writes only
+  // its own unknowns, so the planes are shared between the team's threads.
+  team_.each(n2, [&](int k) {
     for (int j = 0; j < n1; ++j) {
       const bool inner = n0 >= 3 && j >= 1 && j <= n1 - 2 && k >= 1 && k <= n2 - 2;
       if (!inner) {
@@ -258,6 +259,7 @@ void FluidSolver::assembleMomentum(int d, double dt) {
       else momentumRow<2>(R, 1, n0 - 1);
       general(n0 - 1, j, k);
     }
+  });
   for (const Cut& cut : C.cuts) {
     const double cf = nbc[cut.arm][cut.index];
     M.aP[cut.index] += cf * (1.0 / cut.theta - 1.0);
@@ -269,14 +271,16 @@ void FluidSolver::addPressureToB(int d) {
   Comp& C = comp_[d];
   Stencil7& M = C.m;
   const double po = prm_.outletPressure;
-  for (size_t c = 0; c < C.size(); ++c) {
-    M.b[c] = C.bNoP[c];
-    if (C.kind[c] == Fixed) continue;
-    const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po;
-    const double pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
-    // Model A: -eps grad p integrated over the control volume = -eps A (p_R - p_L).
-    M.b[c] -= C.epsF[c] * C.area[c] * (pr - pl);
-  }
+  team_.range(C.size(), 2048, [&](size_t lo, size_t hi) {
+    for (size_t c = lo; c < hi; ++c) {
+      M.b[c] = C.bNoP[c];
+      if (C.kind[c] == Fixed) continue;
+      const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po;
+      const double pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
+      // Model A: -eps grad p integrated over the control volume = -eps A (p_R - p_L).
+      M.b[c] -= C.epsF[c] * C.area[c] * (pr - pl);
+    }
+  });
 }
 
 }  // namespace cfddem::fluid

@@ -9,6 +9,8 @@
 namespace cfddem::fluid {
 
 namespace {
+// Unknowns per work chunk of the index loops (Team.hpp).
+constexpr size_t kChunk = 2048;
 double seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 }  // namespace
 
@@ -32,35 +34,38 @@ void FluidSolver::correctorStage(bool final, StepStats& st) {
     // H = b - sum_nb a_nb u_nb by the row stencil (absent arms have zero coefficients).
     M.offDiagonal(C.u, C.bNoP, C.hbya);
     const size_t n = C.size();
-    for (size_t c = 0; c < n; ++c) {
-      const double rAU = 1.0 / M.aP[c];
-      const double hbya = C.hbya[c] * rAU;
-      const double eA = C.epsF[c] * C.area[c];
-      C.rAU[c] = rAU;
-      C.hbya[c] = hbya;
-      C.cond[c] = eA * eA * rAU;
-      C.flux[c] = eA * hbya;
-    }
-    for (size_t c = 0; c < n; ++c) {
-      if (C.kind[c] == Fixed) {
-        C.hbya[c] = C.fixed[c];
-        C.rAU[c] = 0;
-        C.cond[c] = 0;
-        C.flux[c] = C.epsF[c] * C.area[c] * C.fixed[c];
-      } else if (C.kind[c] == Outlet) {
-        const int32_t cell = C.cellLo[c] >= 0 ? C.cellLo[c] : C.cellHi[c];
-        dext[cell] += C.cond[c];
-        pb_[cell] += C.cond[c] * po;
-      } else if (C.pface[c] >= 0) {
-        cf[C.pface[c]] = C.cond[c];
+    team_.range(n, kChunk, [&](size_t lo, size_t hi) {
+      for (size_t c = lo; c < hi; ++c) {
+        const double rAU = 1.0 / M.aP[c];
+        const double hbya = C.hbya[c] * rAU;
+        const double eA = C.epsF[c] * C.area[c];
+        C.rAU[c] = rAU;
+        C.hbya[c] = hbya;
+        C.cond[c] = eA * eA * rAU;
+        C.flux[c] = eA * hbya;
       }
+      for (size_t c = lo; c < hi; ++c) {
+        if (C.kind[c] == Fixed) {
+          C.hbya[c] = C.fixed[c];
+          C.rAU[c] = 0;
+          C.cond[c] = 0;
+          C.flux[c] = C.epsF[c] * C.area[c] * C.fixed[c];
+        } else if (C.kind[c] != Outlet && C.pface[c] >= 0) {
+          cf[C.pface[c]] = C.cond[c];
+        }
+      }
+    });
+    for (const int32_t c : C.outlets) {  // in index order
+      const int32_t cell = C.cellLo[c] >= 0 ? C.cellLo[c] : C.cellHi[c];
+      dext[cell] += C.cond[c];
+      pb_[cell] += C.cond[c] * po;
     }
   }
   // Divergence gathered per cell: + the face below along each axis, - the face above.
   {
     const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
     const Comp &X = comp_[0], &Y = comp_[1], &Z = comp_[2];
-    for (int k = 0; k < nz; ++k) {
+    team_.each(nz, [&](int k) {
       const int kz = Z.per[2] ? (k + 1) % nz : k + 1;
       for (int j = 0; j < ny; ++j) {
         const int jy = Y.per[1] ? (j + 1) % ny : j + 1;
@@ -74,16 +79,14 @@ void FluidSolver::correctorStage(bool final, StepStats& st) {
           const int ix = X.per[0] ? (i + 1) % nx : i + 1;
           out[i] += (fx[i] - fx[ix]) + (fyl[i] - fyh[i]) + (fzl[i] - fzh[i]);
         }
+        // Void-fraction rate: sum_f eps_f A_f u_f = -(eps^{n+1} - eps^n) V / dt.
+        for (int i = 0; i < nx; ++i) {
+          const size_t c = grid_.cell(i, j, k);
+          out[i] -= (eps_[c] - epsOld_[c]) * grid_.cellVolume(i, j, k) / dt_;
+        }
       }
-    }
+    });
   }
-  // Void-fraction rate: sum_f eps_f A_f u_f = -(eps^{n+1} - eps^n) V / dt.
-  for (int k = 0; k < grid_.nz(); ++k)
-    for (int j = 0; j < grid_.ny(); ++j)
-      for (int i = 0; i < grid_.nx(); ++i) {
-        const size_t c = grid_.cell(i, j, k);
-        pb_[c] -= (eps_[c] - epsOld_[c]) * grid_.cellVolume(i, j, k) / dt_;
-      }
   const double t1 = seconds();
   st.tPressureBuild += t1 - t0;
   psolver_.rebuild();
@@ -94,16 +97,18 @@ void FluidSolver::correctorStage(bool final, StepStats& st) {
   // Velocity correction u = H/a_P - eps A / a_P (p_R - p_L), and the fluxes eps A u.
   for (int d = 0; d < 3; ++d) {
     Comp& C = comp_[d];
-    for (size_t c = 0; c < C.size(); ++c) {
-      if (C.kind[c] == Fixed) {
-        C.u[c] = C.fixed[c];
-      } else {
-        const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po;
-        const double pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
-        C.u[c] = C.hbya[c] - C.epsF[c] * C.area[c] * C.rAU[c] * (pr - pl);
+    team_.range(C.size(), kChunk, [&](size_t lo, size_t hi) {
+      for (size_t c = lo; c < hi; ++c) {
+        if (C.kind[c] == Fixed) {
+          C.u[c] = C.fixed[c];
+        } else {
+          const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po;
+          const double pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
+          C.u[c] = C.hbya[c] - C.epsF[c] * C.area[c] * C.rAU[c] * (pr - pl);
+        }
+        C.flux[c] = C.epsF[c] * C.area[c] * C.u[c];
       }
-      C.flux[c] = C.epsF[c] * C.area[c] * C.u[c];
-    }
+    });
   }
 }
 
@@ -114,7 +119,8 @@ StepStats FluidSolver::step(double dt) {
   // previous-step fluxes eps^n A u^n for the explicit convection.
   for (int d = 0; d < 3; ++d) {
     Comp& C = comp_[d];
-    for (size_t c = 0; c < C.size(); ++c) {
+    team_.range(C.size(), kChunk, [&](size_t clo, size_t chi) {
+    for (size_t c = clo; c < chi; ++c) {
       const int32_t lo = C.cellLo[c], hi = C.cellHi[c];
       double eo, en;
       if (C.inflow[c]) {
@@ -133,6 +139,7 @@ StepStats FluidSolver::step(double dt) {
       C.epsF[c] = en;
       C.flux[c] = eo * C.area[c] * u;
     }
+    });
   }
   double t0 = seconds();
   for (int d = 0; d < 3; ++d) assembleMomentum(d, dt);
@@ -150,34 +157,41 @@ StepStats FluidSolver::step(double dt) {
     for (int corr = 0; corr < prm_.correctors; ++corr)
       correctorStage(outer + 1 == prm_.outerIterations && corr + 1 == prm_.correctors, st);
   }
-  // Continuity residual of the final fluxes.
+  // Continuity residual of the final fluxes: per cell the flux out (upper faces) minus the
+  // flux in (lower faces), the largest |residual| per plane, then over the planes.
   {
-    std::vector<double>& div = pb_;
-    std::fill(div.begin(), div.end(), 0.0);
-    for (int d = 0; d < 3; ++d) {
-      const Comp& C = comp_[d];
-      for (size_t c = 0; c < C.size(); ++c) {
-        if (C.cellLo[c] >= 0) div[C.cellLo[c]] += C.flux[c];
-        if (C.cellHi[c] >= 0) div[C.cellHi[c]] -= C.flux[c];
-      }
-    }
-    double worst = 0;
-    for (int k = 0; k < grid_.nz(); ++k)
-      for (int j = 0; j < grid_.ny(); ++j)
-        for (int i = 0; i < grid_.nx(); ++i) {
+    const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
+    const Comp &X = comp_[0], &Y = comp_[1], &Z = comp_[2];
+    planeMax_.assign(static_cast<size_t>(nz), 0.0);
+    team_.each(nz, [&](int k) {
+      const int kz = Z.per[2] ? (k + 1) % nz : k + 1;
+      double worst = 0;
+      for (int j = 0; j < ny; ++j) {
+        const int jy = Y.per[1] ? (j + 1) % ny : j + 1;
+        const double* fx = &X.flux[X.index(0, j, k)];
+        const double* fyl = &Y.flux[Y.index(0, j, k)];
+        const double* fyh = &Y.flux[Y.index(0, jy, k)];
+        const double* fzl = &Z.flux[Z.index(0, j, k)];
+        const double* fzh = &Z.flux[Z.index(0, j, kz)];
+        for (int i = 0; i < nx; ++i) {
+          const int ix = X.per[0] ? (i + 1) % nx : i + 1;
           const size_t c = grid_.cell(i, j, k);
           const double V = grid_.cellVolume(i, j, k);
-          const double r = (div[c] + (eps_[c] - epsOld_[c]) * V / dt) * dt / V;
+          const double div = (fx[ix] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
+          const double r = (div + (eps_[c] - epsOld_[c]) * V / dt) * dt / V;
           worst = std::max(worst, std::fabs(r));
         }
+      }
+      planeMax_[static_cast<size_t>(k)] = worst;
+    });
+    double worst = 0;
+    for (double w : planeMax_) worst = std::max(worst, w);
     st.continuityResidual = worst;
   }
   // Volume flow through the open faces (inlet, outlet) of the final fluxes, m^3/s.
   for (int d = 0; d < 3; ++d) {
     const Comp& C = comp_[d];
-    if (C.per[d]) continue;
-    for (size_t c = 0; c < C.size(); ++c) {
-      if (!C.inflow[c] && C.kind[c] != Outlet) continue;
+    for (const int32_t c : C.openFaces) {
       if (C.cellLo[c] < 0) st.inflow += C.flux[c];        // low face: flux along +d enters
       else if (C.cellHi[c] < 0) st.outflow += C.flux[c];  // high face: flux along +d leaves
     }

@@ -5,6 +5,20 @@
 
 namespace cfddem::fluid {
 
+namespace {
+// Levels below this many cells are not worth sharing between threads.
+constexpr size_t kSerialCells = 32768;
+// Planes per slab of the smoother's colouring (smooth()).
+constexpr int kSlabPlanes = 4;
+// Values per thread in the smoother's scratch: four rows, rounded up to whole cache lines
+// plus one, so no two threads write the same line.
+template <class T>
+size_t rowBufStride(int nx) {
+  const size_t line = 64 / sizeof(T);
+  return (4 * static_cast<size_t>(nx) + line - 1) / line * line + line;
+}
+}  // namespace
+
 void PressureSolver::initLevel(Level& L, int nx, int ny, int nz, const bool per[3]) {
   L.nx = nx;
   L.ny = ny;
@@ -57,9 +71,9 @@ void PressureSolver::periodicFaces(Level& L) {
 }
 
 void PressureSolver::computeDiagonal(Level& L) {
-  L.diag.assign(L.n(), 0.0);
-  L.invDiag.assign(L.n(), 0.0);
-  for (int k = 0; k < L.nz; ++k)
+  L.diag.resize(L.n());
+  L.invDiag.resize(L.n());
+  team_.each(L.nz, [&](int k) {
     for (int j = 0; j < L.ny; ++j)
       for (int i = 0; i < L.nx; ++i) {
         const size_t c = L.fz(i, j, k);
@@ -68,21 +82,25 @@ void PressureSolver::computeDiagonal(Level& L) {
         L.diag[c] = d;
         L.invDiag[c] = d > 0 ? 1.0 / d : 0.0;
       }
+  });
 }
 
 void PressureSolver::coarsen(const Level& f, Level& c) {
   const int nx = (f.nx + 1) / 2, ny = (f.ny + 1) / 2, nz = (f.nz + 1) / 2;
   initLevel(c, nx, ny, nz, f.per);
-  for (int k = 0; k < f.nz; ++k)
-    for (int j = 0; j < f.ny; ++j)
-      for (int i = 0; i < f.nx; ++i) {
-        const int I = i / 2, J = j / 2, K = k / 2;
-        // Only the faces on the aggregate's lower side connect aggregates.
-        if (i % 2 == 0) c.cx[c.fx(I, J, K)] += 0.5 * f.cx[f.fx(i, j, k)];
-        if (j % 2 == 0) c.cy[c.fy(I, J, K)] += 0.5 * f.cy[f.fy(i, j, k)];
-        if (k % 2 == 0) c.cz[c.fz(I, J, K)] += 0.5 * f.cz[f.fz(i, j, k)];
-        c.dext[c.fz(I, J, K)] += 0.5 * f.dext[f.fz(i, j, k)];
-      }
+  // Per coarse plane (its fine planes in order), so the planes can be shared.
+  team_.each(nz, [&](int K) {
+    for (int k = 2 * K; k < std::min(f.nz, 2 * K + 2); ++k)
+      for (int j = 0; j < f.ny; ++j)
+        for (int i = 0; i < f.nx; ++i) {
+          const int I = i / 2, J = j / 2;
+          // Only the faces on the aggregate's lower side connect aggregates.
+          if (i % 2 == 0) c.cx[c.fx(I, J, K)] += 0.5 * f.cx[f.fx(i, j, k)];
+          if (j % 2 == 0) c.cy[c.fy(I, J, K)] += 0.5 * f.cy[f.fy(i, j, k)];
+          if (k % 2 == 0) c.cz[c.fz(I, J, K)] += 0.5 * f.cz[f.fz(i, j, k)];
+          c.dext[c.fz(I, J, K)] += 0.5 * f.dext[f.fz(i, j, k)];
+        }
+  }, f.n() < kSerialCells);
   // Upper boundary faces of non-periodic axes stay zero except fixed-pressure contributions
   // already in dext; periodic wraps are copied in finishLevel.
   finishLevel(c);
@@ -129,9 +147,11 @@ void PressureSolver::rebuild() {
     F.jp = D.jp;
     F.km = D.km;
     F.kp = D.kp;
-    auto cast = [](const std::vector<double>& v, std::vector<float>& out) {
+    auto cast = [&](const std::vector<double>& v, std::vector<float>& out) {
       out.resize(v.size());
-      for (size_t q = 0; q < v.size(); ++q) out[q] = static_cast<float>(v[q]);
+      team_.range(v.size(), 4096, [&](size_t lo, size_t hi) {
+        for (size_t q = lo; q < hi; ++q) out[q] = static_cast<float>(v[q]);
+      });
     };
     cast(D.cx, F.cx);
     cast(D.cy, F.cy);
@@ -177,23 +197,28 @@ inline void rowCells(int n, int westOfFirst, int eastOfLast, Cell&& cell) {
 }
 }  // namespace
 
+
 template <class T>
 void PressureSolver::residual(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b,
                               std::vector<T>& r) const {
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j) {
-      CFDDEM_PS_ROW(L, x, j, k, R);
-      const size_t base = L.fz(0, j, k);
-      const T* xc = &x[base];
-      const T* dg = &L.diag[base];
-      const T* bb = &b[base];
-      T* rr = &r[base];
-      auto cell = [&](int i, int iw, int ie) {
-        rr[i] = bb[i] - (dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] - R.cn[i] * R.xn[i] -
-                         R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i]);
-      };
-      rowCells(L.nx, L.im[0], L.ip[L.nx - 1], cell);
-    }
+  team_.each(
+      L.nz,
+      [&](int k) {
+        for (int j = 0; j < L.ny; ++j) {
+          CFDDEM_PS_ROW(L, x, j, k, R);
+          const size_t base = L.fz(0, j, k);
+          const T* xc = &x[base];
+          const T* dg = &L.diag[base];
+          const T* bb = &b[base];
+          T* rr = &r[base];
+          auto cell = [&](int i, int iw, int ie) {
+            rr[i] = bb[i] - (dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] -
+                             R.cn[i] * R.xn[i] - R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i]);
+          };
+          rowCells(L.nx, L.im[0], L.ip[L.nx - 1], cell);
+        }
+      },
+      L.n() < kSerialCells);
 }
 
 void PressureSolver::apply(const std::vector<double>& x, std::vector<double>& y) const {
@@ -206,8 +231,9 @@ void PressureSolver::apply(const std::vector<double>& x, std::vector<double>& y)
 double PressureSolver::applyDot(const std::vector<double>& x, std::vector<double>& y) const {
   using T = double;
   const Level& L = levels_[0];
-  double dot = 0;
-  for (int k = 0; k < L.nz; ++k)
+  // x . y summed plane by plane, the planes in order (Team.hpp).
+  return team_.eachSum<1>(L.nz, [&](int k) {
+    double dot = 0;
     for (int j = 0; j < L.ny; ++j) {
       CFDDEM_PS_ROW(L, x, j, k, R);
       const size_t base = L.fz(0, j, k);
@@ -221,22 +247,51 @@ double PressureSolver::applyDot(const std::vector<double>& x, std::vector<double
       };
       rowCells(L.nx, L.im[0], L.ip[L.nx - 1], cell);
     }
-  return dot;
+    return std::array<double, 1>{dot};
+  })[0];
 }
 
 template <class T>
 void PressureSolver::smooth(Lvl<T>& L, bool forward) const {
-  // One lexicographic Gauss-Seidel sweep (forward or backward). Per row, everything but the
+  // One Gauss-Seidel sweep (forward or backward) in slab-coloured order: the planes are cut
+  // into slabs of kSlabPlanes, coloured alternately (a third colour for the last slab of an
+  // odd count on a periodic z axis, which would touch slab 0). Slabs of one colour share no
+  // stencil arm, so they are swept independently (by any thread, in any order: the same
+  // iterate), each lexicographically; the forward sweep takes the colours 0, 1, 2 and the
+  // backward sweep 2, 1, 0 with each slab reversed, so backward is the adjoint of forward and
+  // the V-cycle stays symmetric. A level of one slab is the plain lexicographic sweep.
+  const int nz = L.nz;
+  const int ns = (nz + kSlabPlanes - 1) / kSlabPlanes;
+  const bool third = L.per[2] && ns > 1 && ns % 2 == 1;
+  const int paired = third ? ns - 1 : ns;  // slabs coloured 0 / 1
+  L.rowBuf.resize(rowBufStride<T>(L.nx) * static_cast<size_t>(team_.threads()));
+  for (int q = 0; q < 3; ++q) {
+    const int colour = forward ? q : 2 - q;
+    const int count = colour == 2 ? (third ? 1 : 0) : (paired - colour + 1) / 2;
+    team_.each(
+        count,
+        [&](int m) {
+          const int s = colour == 2 ? ns - 1 : colour + 2 * m;
+          sweepSlab(L, s * kSlabPlanes, std::min(nz, (s + 1) * kSlabPlanes), forward);
+        },
+        L.n() < kSerialCells);
+  }
+}
+
+template <class T>
+void PressureSolver::sweepSlab(Lvl<T>& L, int k0, int k1, bool forward) const {
+  // Lexicographic Gauss-Seidel over the planes [k0, k1). Per row, everything but the
   // in-row predecessor is summed first (vectorisable), leaving the short recurrence
   // x_i = (t_i + c x_{i-1}) / d_i; the arithmetic is the same as the textbook sweep.
-  // Rows are visited by hyperplanes j + k = s (a wavefront, Trottenberg et al. 2001 §7.6):
-  // a row's neighbours lie on the hyperplanes s - 1 and s + 1 (periodic wraps included), so
-  // every row sees exactly the values the lexicographic order gives it (the same iterate,
-  // bit for bit), and the rows of one hyperplane are independent: their recurrences run
-  // four at a time, interleaved, instead of one latency-bound chain.
+  // Rows are visited by hyperplanes j + (k - k0) = h (a wavefront, Trottenberg et al. 2001
+  // §7.6): a row's neighbours inside the slab lie on the hyperplanes h - 1 and h + 1
+  // (periodic wraps included), so every row sees exactly the values the lexicographic order
+  // gives it (the same iterate, bit for bit), and the rows of one hyperplane are
+  // independent: their recurrences run four at a time, interleaved, instead of one
+  // latency-bound chain. Rows outside the slab belong to another colour and stay fixed.
   std::vector<T>& x = L.x;
   const int n = L.nx;
-  L.rowBuf.resize(4 * static_cast<size_t>(n));
+  T* buf = L.rowBuf.data() + static_cast<size_t>(Team::thread()) * rowBufStride<T>(n);
   auto rowT = [&](int j, int k, T* t) {
     CFDDEM_PS_ROW(L, x, j, k, R);
     const T* bb = &L.b[L.fz(0, j, k)];
@@ -255,7 +310,7 @@ void PressureSolver::smooth(Lvl<T>& L, bool forward) const {
               inv[0];
       return;
     }
-    T* t = L.rowBuf.data();
+    T* t = buf;
     rowT(j, k, t);
     if (forward) {
       // i = 0 sees its west neighbour before the sweep (wrap or none).
@@ -268,17 +323,17 @@ void PressureSolver::smooth(Lvl<T>& L, bool forward) const {
       xc[0] = (t[0] + R.cw[1] * xc[1] + R.cw[0] * xc[L.im[0]]) * inv[0];
     }
   };
-  // Four independent rows (j0 + g, s - j0 - g): the same per-row arithmetic, interleaved.
-  auto rows4 = [&](int j0, int s) {
+  // Four independent rows (j0 + g, kj - j0 - g): the same per-row arithmetic, interleaved.
+  auto rows4 = [&](int j0, int kj) {
     T* xc[4];
     const T *cw[4], *inv[4], *t[4];
     for (int g = 0; g < 4; ++g) {
-      const int j = j0 + g, k = s - j;
+      const int j = j0 + g, k = kj - j;
       const size_t base = L.fz(0, j, k);
       xc[g] = &x[base];
       inv[g] = &L.invDiag[base];
       cw[g] = &L.cx[L.fx(0, j, k)];
-      T* tg = L.rowBuf.data() + static_cast<size_t>(g) * n;
+      T* tg = buf + static_cast<size_t>(g) * n;
       rowT(j, k, tg);
       t[g] = tg;
     }
@@ -301,24 +356,24 @@ void PressureSolver::smooth(Lvl<T>& L, bool forward) const {
       for (int g = 0; g < 4; ++g) xc[g][0] = (t[g][0] + cw[g][1] * prev[g] + cw[g][0] * xc[g][L.im[0]]) * inv[g][0];
     }
   };
-  const int ny = L.ny, nz = L.nz;
+  const int ny = L.ny, depth = k1 - k0;
   if (n < 3) {
     if (forward) {
-      for (int k = 0; k < nz; ++k)
+      for (int k = k0; k < k1; ++k)
         for (int j = 0; j < ny; ++j) row(j, k);
     } else {
-      for (int k = nz - 1; k >= 0; --k)
+      for (int k = k1 - 1; k >= k0; --k)
         for (int j = ny - 1; j >= 0; --j) row(j, k);
     }
     return;
   }
-  const int smax = ny - 1 + nz - 1;
-  for (int q = 0; q <= smax; ++q) {
-    const int s = forward ? q : smax - q;
-    const int jlo = std::max(0, s - (nz - 1)), jhi = std::min(ny - 1, s);
+  const int hmax = ny - 1 + depth - 1;
+  for (int q = 0; q <= hmax; ++q) {
+    const int h = forward ? q : hmax - q;
+    const int jlo = std::max(0, h - (depth - 1)), jhi = std::min(ny - 1, h);
     int j = jlo;
-    for (; j + 3 <= jhi; j += 4) rows4(j, s);
-    for (; j <= jhi; ++j) row(j, s - j);
+    for (; j + 3 <= jhi; j += 4) rows4(j, k0 + h);
+    for (; j <= jhi; ++j) row(j, k0 + h - j);
   }
 }
 #undef CFDDEM_PS_ROW
@@ -340,20 +395,31 @@ void PressureSolver::vcycle(size_t l) {
   residual(L, L.x, L.b, L.r);
   LevelF& C = flevels_[l + 1];
   std::fill(C.b.begin(), C.b.end(), 0.0f);
-  // Restriction (sum over the aggregate) and prolongation (injection), row by row.
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j) {
-      float* cb = &C.b[C.fz(0, j / 2, k / 2)];
-      const float* r = &L.r[L.fz(0, j, k)];
-      for (int i = 0; i < L.nx; ++i) cb[i / 2] += r[i];
-    }
+  // Restriction (sum over the aggregate) and prolongation (injection), row by row; the
+  // restriction per coarse plane (its two fine planes in order), so planes can be shared.
+  const bool serial = L.n() < kSerialCells;
+  team_.each(
+      C.nz,
+      [&](int K) {
+        for (int k = 2 * K; k < std::min(L.nz, 2 * K + 2); ++k)
+          for (int j = 0; j < L.ny; ++j) {
+            float* cb = &C.b[C.fz(0, j / 2, K)];
+            const float* r = &L.r[L.fz(0, j, k)];
+            for (int i = 0; i < L.nx; ++i) cb[i / 2] += r[i];
+          }
+      },
+      serial);
   vcycle(l + 1);
-  for (int k = 0; k < L.nz; ++k)
-    for (int j = 0; j < L.ny; ++j) {
-      const float* cx = &C.x[C.fz(0, j / 2, k / 2)];
-      float* x = &L.x[L.fz(0, j, k)];
-      for (int i = 0; i < L.nx; ++i) x[i] += cx[i / 2];
-    }
+  team_.each(
+      L.nz,
+      [&](int k) {
+        for (int j = 0; j < L.ny; ++j) {
+          const float* cx = &C.x[C.fz(0, j / 2, k / 2)];
+          float* x = &L.x[L.fz(0, j, k)];
+          for (int i = 0; i < L.nx; ++i) x[i] += cx[i / 2];
+        }
+      },
+      serial);
   smooth(L, true);
   smooth(L, false);
 }
@@ -362,11 +428,15 @@ double PressureSolver::normFactor(const std::vector<double>& x, const std::vecto
                                   const std::vector<double>& Ax) const {
   const Level& L = levels_[0];
   const double mean = activeMean(x);
-  double s = 0;
-  for (size_t c = 0; c < L.n(); ++c) {
-    const double axbar = mean * L.dext[c];  // A applied to a constant field
-    s += std::fabs(Ax[c] - axbar) + std::fabs(b[c] - axbar);
-  }
+  const size_t plane = static_cast<size_t>(L.nx) * L.ny;
+  const double s = team_.rangeSum<1>(L.n(), plane, [&](size_t lo, size_t hi) {
+    double t = 0;
+    for (size_t c = lo; c < hi; ++c) {
+      const double axbar = mean * L.dext[c];  // A applied to a constant field
+      t += std::fabs(Ax[c] - axbar) + std::fabs(b[c] - axbar);
+    }
+    return std::array<double, 1>{t};
+  })[0];
   return s + 1e-300;
 }
 
@@ -393,21 +463,27 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
                                   int maxIterations) {
   Level& L0 = levels_[0];
   const size_t n = L0.n();
+  // The vector loops run over chunks of one grid plane; sums add the chunks in order.
+  const size_t plane = static_cast<size_t>(L0.nx) * L0.ny;
   LinearStats st;
   for (size_t c = 0; c < n; ++c)
     if (L0.diag[c] == 0) p[c] = 0.0;
   // r = b - A p
   residual(L0, p, b, r_);
-  for (size_t c = 0; c < n; ++c) {
-    if (L0.diag[c] == 0) r_[c] = 0.0;
-    Ax_[c] = b[c] - r_[c];
-  }
+  team_.range(n, plane, [&](size_t lo, size_t hi) {
+    for (size_t c = lo; c < hi; ++c) {
+      if (L0.diag[c] == 0) r_[c] = 0.0;
+      Ax_[c] = b[c] - r_[c];
+    }
+  });
   if (singular_) removeMean(r_);
   double nf = normFactor(p, b, Ax_);
   auto resNorm = [&]() {
-    double s = 0;
-    for (size_t c = 0; c < n; ++c) s += std::fabs(r_[c]);
-    return s / nf;
+    return team_.rangeSum<1>(n, plane, [&](size_t lo, size_t hi) {
+      double t = 0;
+      for (size_t c = lo; c < hi; ++c) t += std::fabs(r_[c]);
+      return std::array<double, 1>{t};
+    })[0] / nf;
   };
   st.initialResidual = resNorm();
   st.finalResidual = st.initialResidual;
@@ -417,7 +493,9 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
   LevelF& F0 = flevels_[0];
   for (int it = 0; it < maxIterations; ++it) {
     // z = M^-1 r (one single-precision V-cycle)
-    for (size_t c = 0; c < n; ++c) F0.b[c] = static_cast<float>(r_[c]);
+    team_.range(n, plane, [&](size_t lo, size_t hi) {
+      for (size_t c = lo; c < hi; ++c) F0.b[c] = static_cast<float>(r_[c]);
+    });
     vcycle(0);
     // Flexible (Polak-Ribiere) beta = (r - r_old).z / rz_old, as the float preconditioner
     // is not exactly linear (Notay 2000, SIAM J. Sci. Comput. 22:1444); without a null
@@ -426,38 +504,53 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
     if (singular_) {
       for (size_t c = 0; c < n; ++c) z_[c] = static_cast<double>(F0.x[c]);
       removeMean(z_);
-      for (size_t c = 0; c < n; ++c) {
-        rzNew += r_[c] * z_[c];
-        rzOld += rOld_[c] * z_[c];
-      }
+      const auto s2 = team_.rangeSum<2>(n, plane, [&](size_t lo, size_t hi) {
+        double a = 0, b2 = 0;
+        for (size_t c = lo; c < hi; ++c) {
+          a += r_[c] * z_[c];
+          b2 += rOld_[c] * z_[c];
+        }
+        return std::array<double, 2>{a, b2};
+      });
+      rzNew = s2[0];
+      rzOld = s2[1];
       rOld_ = r_;
     } else {
-      double qz = 0;
-      for (size_t c = 0; c < n; ++c) {
-        const double z = static_cast<double>(F0.x[c]);
-        z_[c] = z;
-        rzNew += r_[c] * z;
-        qz += q_[c] * z;
-      }
-      rzOld = rzNew + alphaPrev * qz;
+      const auto s2 = team_.rangeSum<2>(n, plane, [&](size_t lo, size_t hi) {
+        double a = 0, b2 = 0;
+        for (size_t c = lo; c < hi; ++c) {
+          const double z = static_cast<double>(F0.x[c]);
+          z_[c] = z;
+          a += r_[c] * z;
+          b2 += q_[c] * z;
+        }
+        return std::array<double, 2>{a, b2};
+      });
+      rzNew = s2[0];
+      rzOld = rzNew + alphaPrev * s2[1];
     }
     if (it == 0) {
       d_ = z_;
     } else {
       const double beta = (rzNew - rzOld) / rz;
-      for (size_t c = 0; c < n; ++c) d_[c] = z_[c] + beta * d_[c];
+      team_.range(n, plane, [&](size_t lo, size_t hi) {
+        for (size_t c = lo; c < hi; ++c) d_[c] = z_[c] + beta * d_[c];
+      });
     }
     rz = rzNew;
     const double dq = applyDot(d_, q_);
     if (!(dq > 0)) break;
     const double alpha = rz / dq;
     alphaPrev = alpha;
-    double rs = 0;
-    for (size_t c = 0; c < n; ++c) {
-      p[c] += alpha * d_[c];
-      r_[c] -= alpha * q_[c];
-      rs += std::fabs(r_[c]);
-    }
+    const double rs = team_.rangeSum<1>(n, plane, [&](size_t lo, size_t hi) {
+      double t = 0;
+      for (size_t c = lo; c < hi; ++c) {
+        p[c] += alpha * d_[c];
+        r_[c] -= alpha * q_[c];
+        t += std::fabs(r_[c]);
+      }
+      return std::array<double, 1>{t};
+    })[0];
     st.iterations = it + 1;
     if (singular_) {
       removeMean(r_);

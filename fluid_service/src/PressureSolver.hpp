@@ -3,11 +3,14 @@
 // face conductances, D_c the conductance to fixed-pressure boundaries), solved by conjugate
 // gradients preconditioned with one geometric multigrid V-cycle: 2x2x2 aggregation,
 // coarse conductances summed over the aggregate face and halved (two cells in series),
-// symmetric Gauss-Seidel smoothing, so the preconditioner is symmetric positive definite.
+// symmetric Gauss-Seidel smoothing in slab-coloured order (smooth()), so the preconditioner
+// is symmetric positive definite and the slabs of a colour can be shared between threads.
 // Warm-started from the previous solution by the caller.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include "Team.hpp"
 
 namespace cfddem::fluid {
 
@@ -39,6 +42,8 @@ class PressureSolver {
   /// y = A x on level 0; returns x . y.
   double applyDot(const std::vector<double>& x, std::vector<double>& y) const;
   size_t levels() const { return nlev_; }
+  /// Threads of the solve (Team.hpp): the iterates are the same bits for every count.
+  void setThreads(int n) { team_.setThreads(n); }
 
  private:
   template <class T>
@@ -48,7 +53,7 @@ class PressureSolver {
     std::vector<T> cx, cy, cz, dext, diag, invDiag;
     std::vector<int> im, ip, jm, jp, km, kp;  // neighbour indices along each axis
     std::vector<T> x, b, r;
-    mutable std::vector<T> rowBuf;  // smoother scratch (4 rows)
+    mutable std::vector<T> rowBuf;  // smoother scratch (4 rows per thread)
     size_t n() const { return static_cast<size_t>(nx) * ny * nz; }
     size_t fx(int i, int j, int k) const { return (static_cast<size_t>(k) * ny + j) * (nx + 1) + i; }
     size_t fy(int i, int j, int k) const { return (static_cast<size_t>(k) * (ny + 1) + j) * nx + i; }
@@ -67,11 +72,14 @@ class PressureSolver {
   void residual(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b, std::vector<T>& r) const;
   template <class T>
   void smooth(Lvl<T>& L, bool forward) const;
+  template <class T>
+  void sweepSlab(Lvl<T>& L, int k0, int k1, bool forward) const;
   void vcycle(size_t l);
   double normFactor(const std::vector<double>& x, const std::vector<double>& b, const std::vector<double>& Ax) const;
   void removeMean(std::vector<double>& v) const;
   double activeMean(const std::vector<double>& v) const;  // mean over cells with a non-zero diagonal
 
+  Team team_;
   std::vector<Level> levels_;
   std::vector<LevelF> flevels_;
   size_t nlev_ = 0;

@@ -1,6 +1,7 @@
 #include "Stencil7.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace cfddem::fluid {
@@ -33,10 +34,12 @@ void Stencil7::apply(const std::vector<double>& x, std::vector<double>& y) const
   const double *P = aP.data(), *W = aW.data(), *E = aE.data(), *S = aS.data(), *N = aN.data(), *B = aB.data(),
                *T = aT.data();
   double* o = y.data();
-  forEachCell(x, [&](const Row& r, int i, int iw, int ie) {
-    const size_t c = r.base + i;
-    o[c] = P[c] * r.xc[i] - W[c] * r.xc[iw] - E[c] * r.xc[ie] - S[c] * r.xs[i] - N[c] * r.xn[i] - B[c] * r.xb[i] -
-           T[c] * r.xt[i];
+  team_.each(nz_, [&](int k) {
+    forEachCellInPlane(k, x, [&](const Row& r, int i, int iw, int ie) {
+      const size_t c = r.base + i;
+      o[c] = P[c] * r.xc[i] - W[c] * r.xc[iw] - E[c] * r.xc[ie] - S[c] * r.xs[i] - N[c] * r.xn[i] - B[c] * r.xb[i] -
+             T[c] * r.xt[i];
+    });
   });
 }
 
@@ -44,9 +47,12 @@ void Stencil7::offDiagonal(const std::vector<double>& x, const std::vector<doubl
   const double *W = aW.data(), *E = aE.data(), *S = aS.data(), *N = aN.data(), *B = aB.data(), *T = aT.data();
   const double* h0 = base.data();
   double* o = out.data();
-  forEachCell(x, [&](const Row& r, int i, int iw, int ie) {
-    const size_t c = r.base + i;
-    o[c] = h0[c] + W[c] * r.xc[iw] + E[c] * r.xc[ie] + S[c] * r.xs[i] + N[c] * r.xn[i] + B[c] * r.xb[i] + T[c] * r.xt[i];
+  team_.each(nz_, [&](int k) {
+    forEachCellInPlane(k, x, [&](const Row& r, int i, int iw, int ie) {
+      const size_t c = r.base + i;
+      o[c] =
+          h0[c] + W[c] * r.xc[iw] + E[c] * r.xc[ie] + S[c] * r.xs[i] + N[c] * r.xn[i] + B[c] * r.xb[i] + T[c] * r.xt[i];
+    });
   });
 }
 
@@ -54,21 +60,25 @@ double Stencil7::jacobi(const std::vector<double>& x, std::vector<double>& xnew,
   const double *P = aP.data(), *W = aW.data(), *E = aE.data(), *S = aS.data(), *N = aN.data(), *B = aB.data(),
                *T = aT.data(), *bb = b.data();
   double* o = xnew.data();
-  double rs = 0, ns = 0;
-  forEachCell(x, [&](const Row& r, int i, int iw, int ie) {
-    const size_t c = r.base + i;
-    const double ax =
-        P[c] * r.xc[i] - W[c] * r.xc[iw] - E[c] * r.xc[ie] - S[c] * r.xs[i] - N[c] * r.xn[i] - B[c] * r.xb[i] - T[c] * r.xt[i];
-    const double res = bb[c] - ax;
-    rs += std::fabs(res);
-    o[c] = r.xc[i] + res / P[c];
-    if (nf) {
-      const double axbar = (P[c] - W[c] - E[c] - S[c] - N[c] - B[c] - T[c]) * xbar;
-      ns += std::fabs(ax - axbar) + std::fabs(bb[c] - axbar);
-    }
+  // The sums plane by plane, the planes added in order (Team.hpp).
+  const auto sums = team_.eachSum<2>(nz_, [&](int k) {
+    double rs = 0, ns = 0;
+    forEachCellInPlane(k, x, [&](const Row& r, int i, int iw, int ie) {
+      const size_t c = r.base + i;
+      const double ax = P[c] * r.xc[i] - W[c] * r.xc[iw] - E[c] * r.xc[ie] - S[c] * r.xs[i] - N[c] * r.xn[i] -
+                        B[c] * r.xb[i] - T[c] * r.xt[i];
+      const double res = bb[c] - ax;
+      rs += std::fabs(res);
+      o[c] = r.xc[i] + res / P[c];
+      if (nf) {
+        const double axbar = (P[c] - W[c] - E[c] - S[c] - N[c] - B[c] - T[c]) * xbar;
+        ns += std::fabs(ax - axbar) + std::fabs(bb[c] - axbar);
+      }
+    });
+    return std::array<double, 2>{rs, ns};
   });
-  if (nf) *nf = ns + 1e-300;
-  return rs;
+  if (nf) *nf = sums[1] + 1e-300;
+  return sums[0];
 }
 
 double Stencil7::residualNorm(const std::vector<double>& x) {

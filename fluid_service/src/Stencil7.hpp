@@ -11,12 +11,15 @@
 #include <vector>
 
 #include "PressureSolver.hpp"
+#include "Team.hpp"
 
 namespace cfddem::fluid {
 
 class Stencil7 {
  public:
   void resize(int nx, int ny, int nz, bool px, bool py, bool pz);
+  /// Threads of the row passes (Team.hpp: the same bits for every count).
+  void setThreads(int n) { team_.setThreads(n); }
   size_t size() const { return aP.size(); }
   size_t index(int i, int j, int k) const { return (static_cast<size_t>(k) * ny_ + j) * nx_ + i; }
   int nx() const { return nx_; }
@@ -51,24 +54,26 @@ class Stencil7 {
     size_t base;
     const double *xc, *xs, *xn, *xb, *xt;
   };
-  /// Calls cell(row, i, iw, ie) for every unknown, row by row, in index order: the neighbour
-  /// rows once per row, the wrap tables only at the row ends (apply, offDiagonal, jacobi).
+  Team team_;
+  /// Calls cell(row, i, iw, ie) for every unknown of plane k, row by row, in index order: the
+  /// neighbour rows once per row, the wrap tables only at the row ends (apply, offDiagonal,
+  /// jacobi; the planes are shared between the team's threads).
   template <class Cell>
-  void forEachCell(const std::vector<double>& x, Cell&& cell) const {
-    for (int k = 0; k < nz_; ++k)
-      for (int j = 0; j < ny_; ++j) {
-        const size_t base = index(0, j, k);
-        const Row r{base, &x[base], &x[index(0, jm_[j], k)], &x[index(0, jp_[j], k)], &x[index(0, j, km_[k])],
-                    &x[index(0, j, kp_[k])]};
-        if (nx_ == 1) {
-          cell(r, 0, 0, 0);
-          continue;
-        }
-        cell(r, 0, im_[0], 1);
-        for (int i = 1; i < nx_ - 1; ++i) cell(r, i, i - 1, i + 1);
-        cell(r, nx_ - 1, nx_ - 2, ip_[nx_ - 1]);
+  void forEachCellInPlane(int k, const std::vector<double>& x, Cell&& cell) const {
+    for (int j = 0; j < ny_; ++j) {
+      const size_t base = index(0, j, k);
+      const Row r{base, &x[base], &x[index(0, jm_[j], k)], &x[index(0, jp_[j], k)], &x[index(0, j, km_[k])],
+                  &x[index(0, j, kp_[k])]};
+      if (nx_ == 1) {
+        cell(r, 0, 0, 0);
+        continue;
       }
+      cell(r, 0, im_[0], 1);
+      for (int i = 1; i < nx_ - 1; ++i) cell(r, i, i - 1, i + 1);
+      cell(r, nx_ - 1, nx_ - 2, ip_[nx_ - 1]);
+    }
   }
+
 };
 
 }  // namespace cfddem::fluid

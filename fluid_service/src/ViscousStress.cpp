@@ -42,7 +42,7 @@ void FluidSolver::viscousForces(int d, std::vector<double>& f) const {
     coef = mu * ev * areaA * invLen;
     return true;
   };
-  for (int k = 0; k < C.n[2]; ++k)
+  team_.each(C.n[2], [&](int k) {
     for (int j = 0; j < C.n[1]; ++j)
       for (int i = 0; i < C.n[0]; ++i) {
         const size_t c = C.index(i, j, k);
@@ -63,6 +63,7 @@ void FluidSolver::viscousForces(int d, std::vector<double>& f) const {
           }
         f[c] = sum - mu * C.epsF[c] * tan * u[c];
       }
+  });
   // A cut arm: its neighbour term coef (u_nb - u_c) becomes -coef u_c / theta (Shortley-Weller).
   for (const Cut& cut : C.cuts) {
     const size_t c = cut.index;
@@ -80,29 +81,27 @@ void FluidSolver::updateStressDivergence() const {
   updateCellFields();
   if (stressValid_) return;
   const size_t nc = grid_.cells();
-  cellS_.assign(3 * nc, 0.0);
-  std::vector<int> count(3 * nc, 0);
+  cellS_.resize(3 * nc);
   std::vector<double> f;
   for (int d = 0; d < 3; ++d) {
     const Comp& C = comp_[d];
     viscousForces(d, f);
-    for (int k = 0; k < C.n[2]; ++k)
-      for (int j = 0; j < C.n[1]; ++j)
-        for (int i = 0; i < C.n[0]; ++i) {
-          const size_t c = C.index(i, j, k);
-          if (C.kind[c] == Fixed) continue;
-          const double eV = C.epsF[c] * C.cvw[0][i] * C.cvw[1][j] * C.cvw[2][k];
-          if (!(eV > 0)) continue;
-          const double s = f[c] / eV;  // div(eps tau) / eps at the unknown
-          for (const int32_t cell : {C.cellLo[c], C.cellHi[c]}) {
-            if (cell < 0) continue;
-            cellS_[3 * static_cast<size_t>(cell) + d] += s;
-            ++count[3 * static_cast<size_t>(cell) + d];
-          }
-        }
+    // Per cell, the mean of div(eps tau) / eps at its free unknowns below and above along d
+    // (a gather over the cell's two faces, the lower first, so planes can be shared).
+    forCellFaces(d, [&](size_t cell, size_t lo, size_t hi) {
+      double sum = 0;
+      int count = 0;
+      for (const size_t c : {lo, hi}) {
+        if (C.kind[c] == Fixed) continue;
+        const double eV = C.epsF[c] * C.cvw[0][c % C.n[0]] * C.cvw[1][(c / C.n[0]) % C.n[1]] *
+                          C.cvw[2][c / (static_cast<size_t>(C.n[0]) * C.n[1])];
+        if (!(eV > 0)) continue;
+        sum += f[c] / eV;  // div(eps tau) / eps at the unknown
+        ++count;
+      }
+      cellS_[3 * cell + d] = count ? sum / count : 0.0;
+    });
   }
-  for (size_t q = 0; q < 3 * nc; ++q)
-    if (count[q]) cellS_[q] /= count[q];
   stressValid_ = true;
 }
 

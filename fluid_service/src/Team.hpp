@@ -1,0 +1,117 @@
+#pragma once
+// The fluid's threads (fluid.solver.threads): OpenMP loops over fixed work chunks (grid
+// planes, slabs of planes, index ranges), each thread a contiguous share sized by its
+// measured speed (so a slower core does not hold the others up, and a thread keeps the
+// same planes, and their cache lines, from one loop to the next). A chunk's arithmetic does
+// not depend on the thread that runs it, and sums are added chunk by chunk in chunk order,
+// so a run gives the same bits for every thread count (1 included) and every share.
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <vector>
+
+namespace cfddem::fluid {
+
+class Team {
+ public:
+  static constexpr int kMaxThreads = 64;
+  void setThreads(int n) {
+    threads_ = std::clamp(n, 1, kMaxThreads);
+    rate_.assign(static_cast<size_t>(threads_), 1.0);
+  }
+  int threads() const { return threads_; }
+
+  /// body(c) for every chunk c in [0, n). serialOnly: the loop is too small to share.
+  template <class Body>
+  void each(int n, Body&& body, bool serialOnly = false) const {
+    const int nt = serialOnly ? 1 : std::min(threads_, n);
+    if (nt <= 1) {
+      for (int c = 0; c < n; ++c) body(c);
+      return;
+    }
+    // Thread t takes the contiguous chunks [bound[t], bound[t+1]): the same planes from one
+    // loop to the next (their data stay in that core's cache), in shares that follow the
+    // measured speed of each thread (the two vCPUs of these machines differ by up to 40 %).
+    int bound[kMaxThreads + 1];
+    bounds(n, nt, bound);
+    double busy[kMaxThreads];
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num();
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int c = bound[t]; c < bound[t + 1]; ++c) body(c);
+      busy[t] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    learn(nt, bound, busy);
+  }
+
+  /// body(lo, hi) over [0, n) in chunks of `chunk` indices.
+  template <class Body>
+  void range(size_t n, size_t chunk, Body&& body) const {
+    const int nc = chunks(n, chunk);
+    each(nc, [&](int c) { body(c * chunk, std::min(n, (c + 1) * chunk)); });
+  }
+
+  /// K sums over [0, n): body(lo, hi) returns its chunk's K totals (std::array<double, K>),
+  /// which are added in chunk order.
+  template <int K, class Body>
+  std::array<double, K> rangeSum(size_t n, size_t chunk, Body&& body) const {
+    const int nc = chunks(n, chunk);
+    return eachSum<K>(nc, [&](int c) { return body(c * chunk, std::min(n, (c + 1) * chunk)); });
+  }
+
+  /// The same over chunks c in [0, n): body(c) returns the chunk's K totals.
+  template <int K, class Body>
+  std::array<double, K> eachSum(int n, Body&& body) const {
+    partial_.resize(static_cast<size_t>(n) * K);
+    each(n, [&](int c) {
+      const std::array<double, K> v = body(c);
+      for (int q = 0; q < K; ++q) partial_[static_cast<size_t>(c) * K + q] = v[q];
+    });
+    std::array<double, K> s{};
+    for (int c = 0; c < n; ++c)
+      for (int q = 0; q < K; ++q) s[q] += partial_[static_cast<size_t>(c) * K + q];
+    return s;
+  }
+
+  /// Index of the calling thread inside a loop of this team (0 outside), for scratch buffers.
+  static int thread() { return omp_get_thread_num(); }
+
+ private:
+  static int chunks(size_t n, size_t chunk) { return static_cast<int>((n + chunk - 1) / std::max<size_t>(1, chunk)); }
+  // Shares of [0, n) in proportion to the threads' rates (each thread at least one chunk).
+  void bounds(int n, int nt, int* bound) const {
+    double total = 0;
+    for (int t = 0; t < nt; ++t) total += rate_[static_cast<size_t>(t)];
+    double acc = 0;
+    bound[0] = 0;
+    for (int t = 0; t < nt; ++t) {
+      acc += rate_[static_cast<size_t>(t)];
+      const int b = t + 1 == nt ? n : static_cast<int>(n * acc / total + 0.5);
+      bound[t + 1] = std::clamp(b, bound[t] + 1, n - (nt - 1 - t));
+    }
+  }
+  // Chunks per second of each thread in the last loop, relative to their mean, folded into
+  // the rates with a short memory (the timing decides only who does which chunk, never the
+  // arithmetic of a chunk).
+  void learn(int nt, const int* bound, const double* busy) const {
+    double speed[kMaxThreads], mean = 0;
+    for (int t = 0; t < nt; ++t) {
+      if (!(busy[t] > 2e-6)) return;  // too short to time
+      speed[t] = (bound[t + 1] - bound[t]) / busy[t];
+      mean += speed[t] / nt;
+    }
+    for (int t = 0; t < nt; ++t) {
+      double& r = rate_[static_cast<size_t>(t)];
+      r = 0.9 * r + 0.1 * (speed[t] / mean);
+    }
+  }
+  int threads_ = 1;
+  mutable std::vector<double> rate_ = std::vector<double>(1, 1.0);
+  mutable std::vector<double> partial_;
+};
+
+}  // namespace cfddem::fluid

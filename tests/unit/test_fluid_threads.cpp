@@ -1,0 +1,165 @@
+// The fluid's threads (issue 11, item 2; fluid_service/src/Team.hpp): every loop runs over
+// fixed chunks whose arithmetic does not depend on the thread that runs it, and sums add
+// the chunks in order, so a coupled fluid step gives the same bits for 1, 2 and 3 threads
+// whatever shares the threads take.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "FluidService.hpp"
+#include "PressureSolver.hpp"
+#include "RunConfig.hpp"
+#include "Team.hpp"
+#include "TestSupport.hpp"
+
+using namespace cfddem;
+using namespace cfddem::fluid;
+
+TEST(FluidThreads, TeamVisitsEveryChunkOnceAndSumsInChunkOrder) {
+  // Terms over 30 orders of magnitude: any other order of addition changes the low bits.
+  const size_t n = 10007, chunk = 97;
+  std::vector<double> v(n);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> e(-15.0, 15.0), s(-1.0, 1.0);
+  for (double& x : v) x = s(rng) * std::pow(10.0, e(rng));
+  // The reference: chunk totals in index order, added in chunk order.
+  double ref = 0;
+  for (size_t lo = 0; lo < n; lo += chunk) {
+    double t = 0;
+    for (size_t c = lo; c < std::min(n, lo + chunk); ++c) t += v[c];
+    ref += t;
+  }
+  for (int threads : {1, 2, 3, 7}) {
+    Team team;
+    team.setThreads(threads);
+    std::vector<int> visits(n, 0);
+    for (int rep = 0; rep < 50; ++rep) {  // the shares change as the team learns its speeds
+      const double sum = team.rangeSum<1>(n, chunk, [&](size_t lo, size_t hi) {
+        double t = 0;
+        for (size_t c = lo; c < hi; ++c) {
+          t += v[c];
+          if (rep == 0) ++visits[c];
+        }
+        return std::array<double, 1>{t};
+      })[0];
+      ASSERT_EQ(sum, ref) << threads << " threads, repetition " << rep;
+    }
+    for (size_t c = 0; c < n; ++c) ASSERT_EQ(visits[c], 1) << "index " << c << " with " << threads << " threads";
+  }
+}
+
+namespace {
+// A pressure system with random conductances, large enough (34,848 cells) for the solver
+// to share its finest level between threads; periodic z with 33 planes gives the slab
+// colouring an odd slab count (9 slabs of 4 or fewer), so the wrap slab takes the third colour.
+std::vector<double> solvePressure(int threads, bool periodicZ, int* iterations) {
+  const int nx = 33, ny = 32, nz = 33;
+  PressureSolver s;
+  s.resize(nx, ny, nz, false, true, periodicZ);
+  s.setThreads(threads);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.5, 2.0);
+  for (double& v : s.cx()) v = u(rng);
+  for (double& v : s.cy()) v = u(rng);
+  for (double& v : s.cz()) v = u(rng);
+  for (double& v : s.dirichlet()) v = 0.05 * u(rng);
+  std::vector<double> b(static_cast<size_t>(nx) * ny * nz), p(b.size(), 0.0);
+  for (double& v : b) v = u(rng) - 1.25;
+  s.rebuild();
+  const LinearStats st = s.solve(p, b, 1e-10, 0.0, 200);
+  *iterations = st.iterations;
+  EXPECT_LE(st.finalResidual, 1e-10);
+  return p;
+}
+}  // namespace
+
+TEST(FluidThreads, PressureSolveIsBitIdenticalForEveryThreadCount) {
+  for (bool periodicZ : {false, true}) {
+    int it1 = 0;
+    const std::vector<double> p1 = solvePressure(1, periodicZ, &it1);
+    EXPECT_GT(it1, 0);
+    EXPECT_LT(it1, 60) << "the slab-coloured smoother should keep the multigrid CG fast";
+    for (int threads : {2, 3}) {
+      int it = 0;
+      const std::vector<double> p = solvePressure(threads, periodicZ, &it);
+      EXPECT_EQ(it, it1);
+      for (size_t c = 0; c < p.size(); ++c)
+        ASSERT_EQ(p[c], p1[c]) << "cell " << c << ", " << threads << " threads, periodic z " << periodicZ;
+    }
+  }
+}
+
+namespace {
+struct CoupledState {
+  std::vector<double> p, eps, u[3], sampleU, sampleG, sampleS;
+  double pressureDrop = 0;
+};
+
+// The study's box and grid (configs/study.yaml, 24 x 24 x 80) with a cloud of particles that
+// moves every step (eps, the drag sources and the pressure hierarchy change each step).
+CoupledState runCoupled(int threads, int steps) {
+  orch::RunConfig rc = orch::loadRunConfig(test::sourceDir() + "/configs/study.yaml");
+  protocol::pb::Configure c = rc.fluidConfigure;
+  c.mutable_fluid()->set_threads(static_cast<uint32_t>(threads));
+  Grid grid;
+  std::vector<Sphere> grains;
+  FluidParams prm;
+  buildFromSetup(c, grid, grains, prm);
+  FluidSolver s;
+  s.setup(grid, grains, prm);
+  const size_t n = 300;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(1e-6, 19e-6), uz(2e-6, 26e-6), uv(-0.05, 0.05);
+  std::vector<uint64_t> ids(n);
+  std::vector<double> x(3 * n), v(3 * n), r(n, 0.5e-6), f(3 * n);
+  for (size_t q = 0; q < n; ++q) {
+    ids[q] = q + 1;
+    x[3 * q] = ux(rng);
+    x[3 * q + 1] = ux(rng);
+    x[3 * q + 2] = uz(rng);
+    v[3 * q] = uv(rng);
+    v[3 * q + 1] = uv(rng);
+    v[3 * q + 2] = 0.5 + uv(rng);
+    for (int d = 0; d < 3; ++d) f[3 * q + d] = 1e-9 * uv(rng);
+  }
+  const double dt = c.dt_fluid();
+  for (int step = 0; step < steps; ++step) {
+    s.setParticles(n, ids.data(), x.data(), v.data(), r.data(), f.data(), dt);
+    s.step(dt);
+    for (size_t q = 0; q < 3 * n; ++q) x[q] += 20.0 * dt * v[q];  // a visible move per step
+  }
+  CoupledState out;
+  out.p = s.pressure();
+  out.eps = s.voidFraction();
+  for (int d = 0; d < 3; ++d) out.u[d] = s.velocity(d);
+  std::vector<double> eps, beta;
+  s.sample(out.sampleU, out.sampleG, eps, beta, &out.sampleS);
+  out.pressureDrop = s.pressureDrop();
+  return out;
+}
+
+void expectSame(const std::vector<double>& a, const std::vector<double>& b, const char* what, int threads) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t c = 0; c < a.size(); ++c) ASSERT_EQ(a[c], b[c]) << what << " [" << c << "], " << threads << " threads";
+}
+}  // namespace
+
+TEST(FluidThreads, CoupledStepsOnTheStudyBoxAreBitIdenticalForOneTwoAndThreeThreads) {
+  const int steps = 12;
+  const CoupledState one = runCoupled(1, steps);
+  ASSERT_GT(one.pressureDrop, 0.0);
+  double epsMin = 1.0;
+  for (double e : one.eps) epsMin = std::min(epsMin, e);
+  ASSERT_LT(epsMin, 0.999) << "the particle cloud should show in the void fraction";
+  for (int threads : {2, 3}) {
+    const CoupledState t = runCoupled(threads, steps);
+    expectSame(t.p, one.p, "p", threads);
+    expectSame(t.eps, one.eps, "eps", threads);
+    for (int d = 0; d < 3; ++d) expectSame(t.u[d], one.u[d], "u", threads);
+    expectSame(t.sampleU, one.sampleU, "sampled u", threads);
+    expectSame(t.sampleG, one.sampleG, "sampled grad p", threads);
+    expectSame(t.sampleS, one.sampleS, "sampled div tau", threads);
+    EXPECT_EQ(t.pressureDrop, one.pressureDrop);
+  }
+}
