@@ -179,7 +179,9 @@ class FluidSolver {
   /// The net viscous force on each velocity unknown of component d (N; 0 on fixed ones), from
   /// the current velocity and void fraction: sum_f mu eps_f A_f (u_nb - u_c) / l_f with the
   /// cut and wall arms of assembleMomentum (tests compare it with the assembled matrix).
-  void viscousForces(int d, std::vector<double>& f) const;
+  /// Net viscous force per unknown of component d (ViscousStress.cpp); with need, only at
+  /// the unknowns it flags (the others 0).
+  void viscousForces(int d, std::vector<double>& f, const std::vector<uint8_t>* need = nullptr) const;
   /// The assembled momentum matrix of component d (after a step), for tests.
   const Stencil7& momentumMatrix(int d) const { return comp_[d].m; }
   /// Spread implicit drag coefficient K per unknown of component d (kg/s), for tests.
@@ -294,7 +296,10 @@ class FluidSolver {
   mutable std::vector<double> cellU_, cellG_, cellS_;
   mutable bool cellFieldsValid_ = false;
   // ViscousStress.cpp (computed on demand, only with the viscous particle force)
-  void updateStressDivergence() const;
+  void updateStressDivergence(const std::vector<uint8_t>* cells = nullptr) const;  // all cells, or those flagged
+  void updateStressDivergenceAtParticles() const;  // the cells of the particles' kernels
+  mutable std::vector<uint8_t> stressMask_, needUnknown_;
+  mutable std::vector<int32_t> stressCells_;
   mutable bool stressValid_ = false;
 };
 

@@ -200,7 +200,7 @@ void FluidSolver::sample(std::vector<double>& u, std::vector<double>& gradp, std
   // Cell-centre fields once per field state (setParticles and the sample after the step
   // of the previous window see the same fields), then the kernel sums per particle.
   if (n > 0) updateCellFields();
-  if (n > 0 && stressDivergence) updateStressDivergence();
+  if (n > 0 && stressDivergence) updateStressDivergenceAtParticles();
   const bool interpolate = prm_.sampling == FluidParams::Sampling::Interpolate;
   const MacInterpolation resolved = velocityInterpolation();
   for (size_t p = 0; p < n; ++p) {

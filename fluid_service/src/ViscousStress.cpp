@@ -10,7 +10,7 @@ namespace cfddem::fluid {
 // The viscous part of assembleMomentum (MomentumAssembly.cpp) applied to the current velocity:
 // the arm coefficients mu eps_f A / l, the tangential walls (u = 0 at half a cell) and the
 // Shortley-Weller cuts (the arm to a fixed neighbour shortened to theta l with u = 0 there).
-void FluidSolver::viscousForces(int d, std::vector<double>& f) const {
+void FluidSolver::viscousForces(int d, std::vector<double>& f, const std::vector<uint8_t>* need) const {
   const Comp& C = comp_[d];
   f.assign(C.size(), 0.0);
   const double mu = prm_.mu;
@@ -46,7 +46,7 @@ void FluidSolver::viscousForces(int d, std::vector<double>& f) const {
     for (int j = 0; j < C.n[1]; ++j)
       for (int i = 0; i < C.n[0]; ++i) {
         const size_t c = C.index(i, j, k);
-        if (C.kind[c] == Fixed) continue;
+        if (C.kind[c] == Fixed || (need && !(*need)[c])) continue;
         const int idx[3] = {i, j, k};
         double sum = 0, tan = 0;
         for (int a = 0; a < 3; ++a)
@@ -67,7 +67,7 @@ void FluidSolver::viscousForces(int d, std::vector<double>& f) const {
   // A cut arm: its neighbour term coef (u_nb - u_c) becomes -coef u_c / theta (Shortley-Weller).
   for (const Cut& cut : C.cuts) {
     const size_t c = cut.index;
-    if (C.kind[c] == Fixed) continue;
+    if (C.kind[c] == Fixed || (need && !(*need)[c])) continue;
     const int idx[3] = {static_cast<int>(c % C.n[0]), static_cast<int>((c / C.n[0]) % C.n[1]),
                         static_cast<int>(c / (static_cast<size_t>(C.n[0]) * C.n[1]))};
     double coef;
@@ -77,7 +77,7 @@ void FluidSolver::viscousForces(int d, std::vector<double>& f) const {
   }
 }
 
-void FluidSolver::updateStressDivergence() const {
+void FluidSolver::updateStressDivergence(const std::vector<uint8_t>* cells) const {
   updateCellFields();
   if (stressValid_) return;
   const size_t nc = grid_.cells();
@@ -85,10 +85,23 @@ void FluidSolver::updateStressDivergence() const {
   std::vector<double> f;
   for (int d = 0; d < 3; ++d) {
     const Comp& C = comp_[d];
-    viscousForces(d, f);
+    // Only the unknowns on the faces of the cells asked for (the particles' kernels): the
+    // others are not read (sample() sums the kernel cells only).
+    if (cells) {
+      needUnknown_.assign(C.size(), 0);
+      for (const int32_t cell : stressCells_) {
+        const size_t nx = static_cast<size_t>(grid_.nx()), ny = static_cast<size_t>(grid_.ny());
+        int q[3] = {static_cast<int>(cell % nx), static_cast<int>((cell / nx) % ny), static_cast<int>(cell / (nx * ny))};
+        needUnknown_[C.index(q[0], q[1], q[2])] = 1;
+        q[d] = C.per[d] ? (q[d] + 1) % C.n[d] : q[d] + 1;
+        needUnknown_[C.index(q[0], q[1], q[2])] = 1;
+      }
+    }
+    viscousForces(d, f, cells ? &needUnknown_ : nullptr);
     // Per cell, the mean of div(eps tau) / eps at its free unknowns below and above along d
     // (a gather over the cell's two faces, the lower first, so planes can be shared).
     forCellFaces(d, [&](size_t cell, size_t lo, size_t hi) {
+      if (cells && !(*cells)[cell]) return;
       double sum = 0;
       int count = 0;
       for (const size_t c : {lo, hi}) {
@@ -102,7 +115,23 @@ void FluidSolver::updateStressDivergence() const {
       cellS_[3 * cell + d] = count ? sum / count : 0.0;
     });
   }
-  stressValid_ = true;
+  stressValid_ = cells == nullptr;  // a partial field is recomputed on the next call
+}
+
+void FluidSolver::updateStressDivergenceAtParticles() const {
+  // The cells of the mapped particles' kernels, in first-touch order.
+  stressMask_.assign(grid_.cells(), 0);
+  stressCells_.clear();
+  for (size_t p = 0; p < kernel_.particles(); ++p) {
+    if (!kernel_.mapped(p)) continue;
+    kernel_.forEach(p, [&](size_t cell, double) {
+      if (!stressMask_[cell]) {
+        stressMask_[cell] = 1;
+        stressCells_.push_back(static_cast<int32_t>(cell));
+      }
+    });
+  }
+  updateStressDivergence(&stressMask_);
 }
 
 const std::vector<double>& FluidSolver::cellStressDivergence() const {
