@@ -56,7 +56,9 @@ fluid:
   spinup: {tolerance: 1.0e-7, max_steps: 20000, dt: 2.0e-7}
   grid: {nx: 24, ny: 24, nz: 80}   # 46,080 cells (the study: 46,400), 0.83 x 0.83 x 0.75 um
   solver: {algorithm: piso, correctors: 2, pressure_tolerance: 1.0e-6, pressure_rel_tolerance: 0.05,
-           momentum_tolerance: 1.0e-5}
+           momentum_tolerance: 1.0e-5,
+           threads: 2}   # both cores for the fluid while the DEM waits (serial scheme); the same
+                         # bits for any count; the sweep sets 1 to run two cases at once
   kernel: {bandwidth: 1.0e-6, cutoff: 3.0, void_floor: 0.2}   # sigma = one particle diameter
   drag: {law: gidaspow}     # the study's choice (Ergun / Wen & Yu)
 dem:

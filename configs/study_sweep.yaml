@@ -9,7 +9,10 @@ sweep:
   base: study.yaml                 # relative to this file
   mu_r_pp: [0.1, 0.6, 1.2, 1.8, 2.4, 3.0]
   mu_r_pm: [0.1, 1.0, 2.0, 3.0]
-  overrides: {}                    # dotted keys applied to every case, e.g. {run.end_time: 1.0e-3}
+  # Dotted keys applied to every case, e.g. {run.end_time: 1.0e-3}. Two cases at a time on a
+  # 2-core machine (--jobs 2), one core each: the fluid on one thread (the results are the
+  # same bits for any thread count; two single-thread cases outrun one two-thread case).
+  overrides: {fluid.solver.threads: 1}
   calibration:
     porosity: porosity_eq17        # porosity_eq17 | porosity_yang | porosity_geometric
     coordination: including_grains # including_grains | particles_only
