@@ -247,6 +247,9 @@ class FluidSolver {
   void addPressureToB(int d);
   // Piso.cpp
   void correctorStage(bool final, StepStats& st);
+  /// cell(i, q) along row (j, k): q the flux C.flux out of the cell minus the flux into it.
+  template <class Cell>
+  void netOutflowRow(int j, int k, Cell&& cell) const;
 
   Grid grid_;
   ImmersedGrains grains_;

@@ -14,6 +14,23 @@ constexpr size_t kChunk = 2048;
 double seconds() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 }  // namespace
 
+template <class Cell>
+void FluidSolver::netOutflowRow(int j, int k, Cell&& cell) const {
+  const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
+  const Comp &X = comp_[0], &Y = comp_[1], &Z = comp_[2];
+  const int jy = Y.per[1] ? (j + 1) % ny : j + 1;
+  const int kz = Z.per[2] ? (k + 1) % nz : k + 1;
+  const double* fx = &X.flux[X.index(0, j, k)];
+  const double* fyl = &Y.flux[Y.index(0, j, k)];
+  const double* fyh = &Y.flux[Y.index(0, jy, k)];
+  const double* fzl = &Z.flux[Z.index(0, j, k)];
+  const double* fzh = &Z.flux[Z.index(0, j, kz)];
+  for (int i = 0; i < nx; ++i) {
+    const int ix = X.per[0] ? (i + 1) % nx : i + 1;
+    cell(i, (fx[ix] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]));
+  }
+}
+
 void FluidSolver::correctorStage(bool final, StepStats& st) {
   const double t0 = seconds();
   auto& cx = psolver_.cx();
@@ -61,32 +78,18 @@ void FluidSolver::correctorStage(bool final, StepStats& st) {
       pb_[cell] += C.cond[c] * po;
     }
   }
-  // Divergence gathered per cell: + the face below along each axis, - the face above.
-  {
-    const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
-    const Comp &X = comp_[0], &Y = comp_[1], &Z = comp_[2];
-    team_.each(nz, [&](int k) {
-      const int kz = Z.per[2] ? (k + 1) % nz : k + 1;
-      for (int j = 0; j < ny; ++j) {
-        const int jy = Y.per[1] ? (j + 1) % ny : j + 1;
-        const double* fx = &X.flux[X.index(0, j, k)];
-        const double* fyl = &Y.flux[Y.index(0, j, k)];
-        const double* fyh = &Y.flux[Y.index(0, jy, k)];
-        const double* fzl = &Z.flux[Z.index(0, j, k)];
-        const double* fzh = &Z.flux[Z.index(0, j, kz)];
-        double* out = &pb_[grid_.cell(0, j, k)];
-        for (int i = 0; i < nx; ++i) {
-          const int ix = X.per[0] ? (i + 1) % nx : i + 1;
-          out[i] += (fx[i] - fx[ix]) + (fyl[i] - fyh[i]) + (fzl[i] - fzh[i]);
-        }
-        // Void-fraction rate: sum_f eps_f A_f u_f = -(eps^{n+1} - eps^n) V / dt.
-        for (int i = 0; i < nx; ++i) {
-          const size_t c = grid_.cell(i, j, k);
-          out[i] -= (eps_[c] - epsOld_[c]) * grid_.cellVolume(i, j, k) / dt_;
-        }
+  // The net inflow (eps A H/a_P) gathered per cell, and the void-fraction rate:
+  // sum_f eps_f A_f u_f = -(eps^{n+1} - eps^n) V / dt.
+  team_.each(grid_.nz(), [&](int k) {
+    for (int j = 0; j < grid_.ny(); ++j) {
+      double* out = &pb_[grid_.cell(0, j, k)];
+      netOutflowRow(j, k, [&](int i, double net) { out[i] += -net; });
+      for (int i = 0; i < grid_.nx(); ++i) {
+        const size_t c = grid_.cell(i, j, k);
+        out[i] -= (eps_[c] - epsOld_[c]) * grid_.cellVolume(i, j, k) / dt_;
       }
-    });
-  }
+    }
+  });
   const double t1 = seconds();
   st.tPressureBuild += t1 - t0;
   psolver_.rebuild();
@@ -160,28 +163,16 @@ StepStats FluidSolver::step(double dt) {
   // Continuity residual of the final fluxes: per cell the flux out (upper faces) minus the
   // flux in (lower faces), the largest |residual| per plane, then over the planes.
   {
-    const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
-    const Comp &X = comp_[0], &Y = comp_[1], &Z = comp_[2];
-    planeMax_.assign(static_cast<size_t>(nz), 0.0);
-    team_.each(nz, [&](int k) {
-      const int kz = Z.per[2] ? (k + 1) % nz : k + 1;
+    planeMax_.assign(static_cast<size_t>(grid_.nz()), 0.0);
+    team_.each(grid_.nz(), [&](int k) {
       double worst = 0;
-      for (int j = 0; j < ny; ++j) {
-        const int jy = Y.per[1] ? (j + 1) % ny : j + 1;
-        const double* fx = &X.flux[X.index(0, j, k)];
-        const double* fyl = &Y.flux[Y.index(0, j, k)];
-        const double* fyh = &Y.flux[Y.index(0, jy, k)];
-        const double* fzl = &Z.flux[Z.index(0, j, k)];
-        const double* fzh = &Z.flux[Z.index(0, j, kz)];
-        for (int i = 0; i < nx; ++i) {
-          const int ix = X.per[0] ? (i + 1) % nx : i + 1;
+      for (int j = 0; j < grid_.ny(); ++j)
+        netOutflowRow(j, k, [&](int i, double div) {
           const size_t c = grid_.cell(i, j, k);
           const double V = grid_.cellVolume(i, j, k);
-          const double div = (fx[ix] - fx[i]) + (fyh[i] - fyl[i]) + (fzh[i] - fzl[i]);
           const double r = (div + (eps_[c] - epsOld_[c]) * V / dt) * dt / V;
           worst = std::max(worst, std::fabs(r));
-        }
-      }
+        });
       planeMax_[static_cast<size_t>(k)] = worst;
     });
     double worst = 0;

@@ -9,9 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <random>
-
 #include "FluidService.hpp"
+#include "ParticleCloud.hpp"
 #include "RunConfig.hpp"
 
 using namespace cfddem;
@@ -31,24 +30,13 @@ int main(int argc, char** argv) {
   fluid::buildFromSetup(c, grid, grains, prm);
   fluid::FluidSolver s;
   s.setup(grid, grains, prm);
-  const size_t n = 200;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> ux(1e-6, 19e-6), uz(2e-6, 26e-6), uv(-0.05, 0.05);
-  std::vector<uint64_t> ids(n);
-  std::vector<double> x(3 * n), v(3 * n), r(n, 0.5e-6), f(3 * n);
-  for (size_t q = 0; q < n; ++q) {
-    ids[q] = q + 1;
-    x[3 * q] = ux(rng);
-    x[3 * q + 1] = ux(rng);
-    x[3 * q + 2] = uz(rng);
-    for (int d = 0; d < 3; ++d) v[3 * q + d] = (d == 2 ? 0.5 : 0.0) + uv(rng);
-    for (int d = 0; d < 3; ++d) f[3 * q + d] = 1e-9 * uv(rng);
-  }
+  test::ParticleCloud cloud(200, 3);
   int pressureIterations = 0;
   for (int step = 0; step < steps; ++step) {
-    s.setParticles(n, ids.data(), x.data(), v.data(), r.data(), f.data(), c.dt_fluid());
+    s.setParticles(cloud.size(), cloud.ids.data(), cloud.x.data(), cloud.v.data(), cloud.r.data(), cloud.drag.data(),
+                   c.dt_fluid());
     pressureIterations += s.step(c.dt_fluid()).pressureIterations;
-    for (size_t q = 0; q < 3 * n; ++q) x[q] += 20.0 * c.dt_fluid() * v[q];
+    cloud.move(20.0 * c.dt_fluid());
   }
   std::printf("tsan_fluid_threads: %d steps of %zu cells on 2 threads, %d pressure iterations, pressure drop %g Pa\n",
               steps, grid.cells(), pressureIterations, s.pressureDrop());

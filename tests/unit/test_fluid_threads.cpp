@@ -8,6 +8,7 @@
 #include <random>
 
 #include "FluidService.hpp"
+#include "ParticleCloud.hpp"
 #include "PressureSolver.hpp"
 #include "RunConfig.hpp"
 #include "Team.hpp"
@@ -108,26 +109,13 @@ CoupledState runCoupled(int threads, int steps) {
   buildFromSetup(c, grid, grains, prm);
   FluidSolver s;
   s.setup(grid, grains, prm);
-  const size_t n = 300;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> ux(1e-6, 19e-6), uz(2e-6, 26e-6), uv(-0.05, 0.05);
-  std::vector<uint64_t> ids(n);
-  std::vector<double> x(3 * n), v(3 * n), r(n, 0.5e-6), f(3 * n);
-  for (size_t q = 0; q < n; ++q) {
-    ids[q] = q + 1;
-    x[3 * q] = ux(rng);
-    x[3 * q + 1] = ux(rng);
-    x[3 * q + 2] = uz(rng);
-    v[3 * q] = uv(rng);
-    v[3 * q + 1] = uv(rng);
-    v[3 * q + 2] = 0.5 + uv(rng);
-    for (int d = 0; d < 3; ++d) f[3 * q + d] = 1e-9 * uv(rng);
-  }
+  test::ParticleCloud cloud(300, 3);
   const double dt = c.dt_fluid();
   for (int step = 0; step < steps; ++step) {
-    s.setParticles(n, ids.data(), x.data(), v.data(), r.data(), f.data(), dt);
+    s.setParticles(cloud.size(), cloud.ids.data(), cloud.x.data(), cloud.v.data(), cloud.r.data(), cloud.drag.data(),
+                   dt);
     s.step(dt);
-    for (size_t q = 0; q < 3 * n; ++q) x[q] += 20.0 * dt * v[q];  // a visible move per step
+    cloud.move(20.0 * dt);
   }
   CoupledState out;
   out.p = s.pressure();
