@@ -8,7 +8,10 @@
 // Bare: the same four messages per window (samples to the DEM, states back, states to the
 // fluid, samples back), with the byte sizes measured in the coupled run, between this
 // process and two echo processes that hold pre-built replies: raw zmq_send/zmq_recv on
-// DEALER sockets, no encoding.
+// DEALER sockets, no encoding. Over tcp the coupled services speak CURVE (issue 13), so tcp
+// also gets a bare exchange with CURVE on both sockets (this process the server, the echo
+// peers clients, as the orchestrator and the services): the like-for-like reference; the
+// plain one is printed beside it.
 //
 // usage: coupling_bench [--windows N] [--warmup N]
 #include <signal.h>
@@ -53,12 +56,25 @@ Stats stats(std::vector<double> v) {
 
 std::string selfExe() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
 
-/// Echo peer: answers every message with a pre-built buffer of `replyBytes`.
-int barePeer(const std::string& endpoint, size_t replyBytes) {
+/// CURVE keys of the bare exchange (Z85 text, 40 characters each).
+struct BareCurve {
+  char serverPublic[41] = {}, serverSecret[41] = {}, clientPublic[41] = {}, clientSecret[41] = {};
+  bool on = false;
+};
+
+/// Echo peer: answers every message with a pre-built buffer of `replyBytes`; with keys, a
+/// CURVE client of the server key.
+int barePeer(const std::string& endpoint, size_t replyBytes, const char* serverPublic = nullptr,
+             const char* clientPublic = nullptr, const char* clientSecret = nullptr) {
   void* ctx = zmq_ctx_new();
   void* s = zmq_socket(ctx, ZMQ_DEALER);
   int linger = 0;
   zmq_setsockopt(s, ZMQ_LINGER, &linger, sizeof linger);
+  if (serverPublic) {
+    zmq_setsockopt(s, ZMQ_CURVE_SERVERKEY, serverPublic, 40);
+    zmq_setsockopt(s, ZMQ_CURVE_PUBLICKEY, clientPublic, 40);
+    zmq_setsockopt(s, ZMQ_CURVE_SECRETKEY, clientSecret, 40);
+  }
   if (zmq_connect(s, endpoint.c_str()) != 0) return 1;
   std::vector<char> reply(replyBytes, 'x');
   zmq_msg_t msg;
@@ -78,22 +94,40 @@ struct Sizes {
   size_t toDem = 0, fromDem = 0, toFluid = 0, fromFluid = 0;
 };
 
-pid_t spawnPeer(const std::string& endpoint, size_t replyBytes) {
+pid_t spawnPeer(const std::string& endpoint, size_t replyBytes, const BareCurve& k) {
   const std::string bytes = std::to_string(replyBytes);
   const std::string exe = selfExe();
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(exe.c_str(), exe.c_str(), "--bare-peer", endpoint.c_str(), bytes.c_str(), static_cast<char*>(nullptr));
+    if (k.on)
+      execl(exe.c_str(), exe.c_str(), "--bare-peer", endpoint.c_str(), bytes.c_str(), k.serverPublic, k.clientPublic,
+            k.clientSecret, static_cast<char*>(nullptr));
+    else
+      execl(exe.c_str(), exe.c_str(), "--bare-peer", endpoint.c_str(), bytes.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   return pid;
 }
 
 std::vector<double> bareWindows(const std::string& transport, const Sizes& sz, int warmup, int windows,
-                                const std::string& tmp) {
+                                const std::string& tmp, bool curve) {
   void* ctx = zmq_ctx_new();
   void* dem = zmq_socket(ctx, ZMQ_DEALER);
   void* fluid = zmq_socket(ctx, ZMQ_DEALER);
+  BareCurve keys;
+  if (curve) {
+    keys.on = zmq_curve_keypair(keys.serverPublic, keys.serverSecret) == 0 &&
+              zmq_curve_keypair(keys.clientPublic, keys.clientSecret) == 0;
+    if (!keys.on) {
+      std::fprintf(stderr, "coupling_bench: this libzmq has no CURVE\n");
+      std::exit(1);
+    }
+    const int server = 1;
+    for (void* s : {dem, fluid}) {
+      zmq_setsockopt(s, ZMQ_CURVE_SERVER, &server, sizeof server);
+      zmq_setsockopt(s, ZMQ_CURVE_SECRETKEY, keys.serverSecret, 40);
+    }
+  }
   std::string epDem, epFluid;
   if (transport == "ipc") {
     epDem = "ipc://" + tmp + "/bare-dem.sock";
@@ -111,8 +145,8 @@ std::vector<double> bareWindows(const std::string& transport, const Sizes& sz, i
     zmq_getsockopt(fluid, ZMQ_LAST_ENDPOINT, buf, &len);
     epFluid = buf;
   }
-  const pid_t pd = spawnPeer(epDem, sz.fromDem);
-  const pid_t pf = spawnPeer(epFluid, sz.fromFluid);
+  const pid_t pd = spawnPeer(epDem, sz.fromDem, keys);
+  const pid_t pf = spawnPeer(epFluid, sz.fromFluid, keys);
   std::vector<char> toDem(sz.toDem, 'a'), toFluid(sz.toFluid, 'b');
   zmq_msg_t msg;
   zmq_msg_init(&msg);
@@ -209,6 +243,8 @@ std::vector<double> coupledWindows(const std::string& transport, int warmup, int
 int main(int argc, char** argv) {
   // The same allocator setting as the orchestrator and the services, for both measurements.
   tuneAllocatorForMessages();
+  if (argc >= 7 && std::string(argv[1]) == "--bare-peer")
+    return barePeer(argv[2], std::stoul(argv[3]), argv[4], argv[5], argv[6]);
   if (argc >= 4 && std::string(argv[1]) == "--bare-peer") return barePeer(argv[2], std::stoul(argv[3]));
   int windows = 3000, warmup = 300;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -231,13 +267,21 @@ int main(int argc, char** argv) {
     Sizes sz;
     double computeUs = 0;
     const auto coupled = stats(coupledWindows(transport, warmup, windows, tmp, sz, computeUs));
-    const auto bare = stats(bareWindows(transport, sz, warmup, windows, tmp));
+    const auto bare = stats(bareWindows(transport, sz, warmup, windows, tmp, false));
     std::printf("%-5s %-8s %10.1f %10.1f %10.1f   (mock compute %.1f us/window excluded)\n", transport.c_str(),
                 "coupled", coupled.mean, coupled.p50, coupled.p99, computeUs);
     std::printf("%-5s %-8s %10.1f %10.1f %10.1f   (bytes per window: %zu + %zu + %zu + %zu)\n", transport.c_str(),
                 "bare", bare.mean, bare.p50, bare.p99, sz.toDem, sz.fromDem, sz.toFluid, sz.fromFluid);
-    const double ratio = coupled.mean / bare.mean;
-    std::printf("%-5s ratio_mean %.2f  ratio_p99 %.2f\n", transport.c_str(), ratio, coupled.p99 / bare.p99);
+    // tcp: the services speak CURVE, so the like-for-like reference is the CURVE exchange.
+    Stats ref = bare;
+    if (transport == "tcp") {
+      ref = stats(bareWindows(transport, sz, warmup, windows, tmp, true));
+      std::printf("%-5s %-8s %10.1f %10.1f %10.1f   (the same with CURVE on both sockets)\n", transport.c_str(),
+                  "bare+cv", ref.mean, ref.p50, ref.p99);
+      std::printf("%-5s ratio_mean_vs_plain %.2f\n", transport.c_str(), coupled.mean / bare.mean);
+    }
+    const double ratio = coupled.mean / ref.mean;
+    std::printf("%-5s ratio_mean %.2f  ratio_p99 %.2f\n", transport.c_str(), ratio, coupled.p99 / ref.p99);
     worst = std::max(worst, ratio);
   }
   std::filesystem::remove_all(tmp);
