@@ -74,6 +74,11 @@ void readFluidParams(const pb::FluidSetup& f, FluidParams& prm) {
   prm.momentumFallbackIterations = static_cast<int>(f.momentum_fallback_iterations());
   require(f.min_cut_fraction() > 0 && f.min_cut_fraction() <= 1, "fluid.solver.min_cut_fraction: expected in (0, 1]");
   prm.minCutFraction = f.min_cut_fraction();
+  // A swapped-in orchestrator may send any count: refuse what the team cannot hold rather
+  // than run on fewer threads than asked (0: unset, one thread).
+  require(f.threads() <= static_cast<uint32_t>(Team::kMaxThreads),
+          "fluid.solver.threads: expected 1.." + std::to_string(Team::kMaxThreads) + ", got " +
+              std::to_string(f.threads()));
   prm.threads = static_cast<int>(std::max<uint32_t>(1, f.threads()));
   const auto& k = f.kernel();
   require(k.bandwidth() > 0, "fluid.kernel.bandwidth: expected > 0");

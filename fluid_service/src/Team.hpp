@@ -17,7 +17,7 @@ namespace cfddem::fluid {
 
 class Team {
  public:
-  static constexpr int kMaxThreads = 64;
+  static constexpr int kMaxThreads = 256;  // the config's limit (orchestrator/config/SetupFields.hpp)
   void setThreads(int n) {
     threads_ = std::clamp(n, 1, kMaxThreads);
     rate_.assign(static_cast<size_t>(threads_), 1.0);

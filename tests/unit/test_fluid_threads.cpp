@@ -91,6 +91,22 @@ TEST(FluidThreads, PressureSolveIsBitIdenticalForEveryThreadCount) {
   }
 }
 
+TEST(FluidThreads, AThreadCountBeyondTheTeamIsRefusedNamingTheKey) {
+  orch::RunConfig rc = orch::loadRunConfig(test::sourceDir() + "/configs/study.yaml");
+  protocol::pb::Configure c = rc.fluidConfigure;
+  c.mutable_fluid()->set_threads(static_cast<uint32_t>(Team::kMaxThreads) + 1);
+  Grid grid;
+  std::vector<Sphere> grains;
+  FluidParams prm;
+  try {
+    buildFromSetup(c, grid, grains, prm);
+    FAIL() << "a thread count above the team's limit was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("fluid.solver.threads: expected 1..256, got 257"), std::string::npos)
+        << e.what();
+  }
+}
+
 namespace {
 struct CoupledState {
   std::vector<double> p, eps, u[3], sampleU, sampleG, sampleS;
