@@ -105,7 +105,7 @@ int run(int argc, char** argv) {
               1e3 * sum.tAssemble / steps, 1e3 * sum.tMomentum / steps, 1e3 * sum.tPressureBuild / steps,
               1e3 * sum.tPressureSolve / steps,
               ms - 1e3 * (sum.tAssemble + sum.tMomentum + sum.tPressureBuild + sum.tPressureSolve) / steps);
-  std::printf("pressure_drop %.6g Pa\n", s.pressureDrop());
+  std::printf("pressure_drop %.10g Pa\n", s.pressureDrop());
   // A fingerprint of the final state (sum of the pressure and of each velocity component),
   // to see whether a change of the solver left the results bit-identical.
   double fp[4] = {0, 0, 0, 0};

@@ -70,6 +70,9 @@ void readFluidParams(const pb::FluidSetup& f, FluidParams& prm) {
   prm.pressureTolerance = f.pressure_tolerance();
   prm.pressureRelTolerance = f.pressure_rel_tolerance();
   prm.momentumTolerance = f.momentum_tolerance();
+  require(f.pressure_guess_order() <= 2,
+          "fluid.solver.pressure_guess_order: expected 0, 1 or 2, got " + std::to_string(f.pressure_guess_order()));
+  prm.pressureGuessOrder = static_cast<int>(f.pressure_guess_order());
   prm.maxIterations = static_cast<int>(f.max_linear_iterations());
   prm.momentumFallbackIterations = static_cast<int>(f.momentum_fallback_iterations());
   require(f.min_cut_fraction() > 0 && f.min_cut_fraction() <= 1, "fluid.solver.min_cut_fraction: expected in (0, 1]");
@@ -310,7 +313,11 @@ uint64_t FluidService::readState(const std::string& dir, const std::vector<std::
     Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::ReadOnly);
     pb::ConfigureDone ignored;
     // The checkpoint's own setup; a frozen field is read below instead of spun up again.
-    setUp(protocol::readStateSetup(f, dir + "/fluid.h5"), ignored, false);
+    pb::Configure setup = protocol::readStateSetup(f, dir + "/fluid.h5");
+    // A state from before protocol 1.4 ran every corrector from the previous one's pressure:
+    // it continues so, bit for bit.
+    if (setup.has_fluid() && !setup.fluid().has_pressure_guess_order()) setup.mutable_fluid()->set_pressure_guess_order(0);
+    setUp(setup, ignored, false);
     solver_->readState(f);
     const auto m = f.readExact<double>("/momentum_exchanged", 3);
     for (int q = 0; q < 3; ++q) impulse_[q] = m[q];

@@ -14,6 +14,8 @@ void FluidSolver::setup(const Grid& grid, const std::vector<Sphere>& grains, con
   law_ = drag::lawByKey(prm_.dragLaw).function;
   const size_t nc = grid_.cells();
   p_.assign(nc, 0.0);
+  pLags_ = 0;
+  pLagDt_ = 0;
   eps_.assign(nc, 1.0);
   epsOld_.assign(nc, 1.0);
   solidCell_.assign(nc, 0);
@@ -66,6 +68,13 @@ void FluidSolver::writeState(Hdf5File& f) const {
                                     static_cast<size_t>(grid_.nx())};
   f.write<double>("/fields/p", p_, {nc[0], nc[1], nc[2]});
   f.write<double>("/fields/eps", eps_, {nc[0], nc[1], nc[2]});
+  // The final pressures of the previous steps (the final corrector's guess, Piso.cpp), so
+  // that a restart continues bit for bit; absent when no step of the run's dt is known.
+  if (pLags_ > 0) {
+    f.write<double>("/solver/p_history_dt", std::vector<double>{pLagDt_});
+    f.write<double>("/solver/p_lag1", pLag_[0], {nc[0], nc[1], nc[2]});
+    if (pLags_ > 1) f.write<double>("/solver/p_lag2", pLag_[1], {nc[0], nc[1], nc[2]});
+  }
   f.write<uint64_t>("/particles/id", prevIds_);
   f.write<double>("/particles/position", prevX_, {prevIds_.size(), 3});
   f.write<double>("/particles/radius", prevR_);
@@ -84,6 +93,18 @@ void FluidSolver::writeState(Hdf5File& f) const {
 void FluidSolver::readState(Hdf5File& f) {
   p_ = f.readExact<double>("/fields/p", grid_.cells());
   eps_ = f.readExact<double>("/fields/eps", grid_.cells());
+  // States written before the pressure history (or before any step) start it afresh.
+  pLags_ = 0;
+  pLagDt_ = 0;
+  if (f.exists("/solver/p_lag1")) {
+    pLagDt_ = f.readExact<double>("/solver/p_history_dt", 1)[0];
+    pLag_[0] = f.readExact<double>("/solver/p_lag1", grid_.cells());
+    pLags_ = 1;
+    if (f.exists("/solver/p_lag2")) {
+      pLag_[1] = f.readExact<double>("/solver/p_lag2", grid_.cells());
+      pLags_ = 2;
+    }
+  }
   epsOld_ = eps_;
   prevIds_ = f.read<uint64_t>("/particles/id");
   prevX_ = f.readExact<double>("/particles/position", 3 * prevIds_.size());

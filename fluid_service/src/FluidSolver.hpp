@@ -58,6 +58,11 @@ struct FluidParams {
   double pressureTolerance = 0, pressureRelTolerance = 0, momentumTolerance = 0;
   int maxIterations = 0;                // linear solver iteration limit
   int momentumFallbackIterations = 0;   // momentum solves run up to max(maxIterations, this)
+  // Initial guess of the final PISO corrector's pressure (FluidSetup pressure_guess_order):
+  // 0 the previous corrector's pressure; 1 or 2 the final pressures of the last two or three
+  // steps extrapolated in time (linear or quadratic), when that many steps of the same dt
+  // are known.
+  int pressureGuessOrder = 0;
   double kernelSigma = 0, kernelCutoff = 0, voidFloor = 0;
   // How sample() gets the fluid velocity at a particle (KernelSetup.sampling): the kernel
   // mean of the cell-centre velocities, or the resolved MAC velocity interpolated at the
@@ -257,6 +262,12 @@ class FluidSolver {
   drag::Law law_ = nullptr;
   Comp comp_[3];
   std::vector<double> p_, eps_, epsOld_;
+  // Final pressures of the previous steps for the final corrector's guess: pLag_[0] the
+  // step before p_'s, pLag_[1] the one before that; pLags_ of them are valid, all from
+  // steps of dt pLagDt_. pStart_: p_ at the start of the current step.
+  std::vector<double> pLag_[2], pStart_;
+  int pLags_ = 0;
+  double pLagDt_ = 0;
   std::vector<uint8_t> solidCell_;
   PressureSolver psolver_;
   Team team_;

@@ -93,6 +93,22 @@ void FluidSolver::correctorStage(bool final, StepStats& st) {
   const double t1 = seconds();
   st.tPressureBuild += t1 - t0;
   psolver_.rebuild();
+  if (final && pLags_ > 0 && prm_.pressureGuessOrder > 0) {
+    // The final corrector starts from the final pressures of the last steps extrapolated in
+    // time, p^n+1 ~ 2 p^n - p^n-1 or 3 p^n - 3 p^n-1 + p^n-2 (polynomial extrapolation at
+    // equal steps), instead of the first corrector's p*: p* overshoots the step's change of
+    // p several times over (the second corrector takes most of it back), so p* is the worse
+    // guess. The solve then meets the same tolerance from a smaller residual.
+    const bool quadratic = prm_.pressureGuessOrder >= 2 && pLags_ >= 2;
+    const std::vector<double>&p0 = pStart_, &p1 = pLag_[0], &p2 = pLag_[1];
+    team_.range(p_.size(), kChunk, [&](size_t lo, size_t hi) {
+      if (quadratic) {
+        for (size_t c = lo; c < hi; ++c) p_[c] = 3.0 * (p0[c] - p1[c]) + p2[c];
+      } else {
+        for (size_t c = lo; c < hi; ++c) p_[c] = 2.0 * p0[c] - p1[c];
+      }
+    });
+  }
   const LinearStats ps = psolver_.solve(p_, pb_, prm_.pressureTolerance, final ? 0.0 : prm_.pressureRelTolerance,
                                         prm_.maxIterations);
   st.pressureIterations += ps.iterations;
@@ -118,6 +134,9 @@ void FluidSolver::correctorStage(bool final, StepStats& st) {
 StepStats FluidSolver::step(double dt) {
   StepStats st;
   dt_ = dt;
+  // The pressure history holds steps of one dt only (equal-step extrapolation).
+  if (dt != pLagDt_) pLags_ = 0;
+  if (prm_.pressureGuessOrder > 0) pStart_ = p_;
   // u^n, the face void fractions (old and new; computeFaceEps in one pass) and the
   // previous-step fluxes eps^n A u^n for the explicit convection.
   for (int d = 0; d < 3; ++d) {
@@ -188,6 +207,12 @@ StepStats FluidSolver::step(double dt) {
     }
   }
   epsOld_ = eps_;
+  if (prm_.pressureGuessOrder > 0) {
+    pLag_[1].swap(pLag_[0]);
+    pLag_[0].swap(pStart_);
+    pLags_ = std::min(pLags_ + 1, 2);
+    pLagDt_ = dt;
+  }
   cellFieldsValid_ = false;
   return st;
 }
@@ -215,6 +240,7 @@ SpinUpStats FluidSolver::spinUp(double dt, double tol, int maxSteps) {
     }
   }
   r.seconds = seconds() - t0;
+  pLags_ = 0;  // pseudo-time steps: not a history of the run's time steps
   return r;
 }
 

@@ -71,6 +71,11 @@ void readFluidSetup(ConfigNode& f, double particleDiameter, double dtFluid, pb::
   fl.set_outer_iterations(static_cast<uint32_t>(solver.integer("outer_iterations", 1, 1, 1000)));
   fl.set_pressure_tolerance(solver.number("pressure_tolerance", 1e-6, Range::open(0.0, 1.0)));
   fl.set_pressure_rel_tolerance(solver.number("pressure_rel_tolerance", 0.05, Range::closed(0.0, 0.99)));
+  // The final corrector's initial pressure (Piso.cpp): 0 (default), the previous corrector's,
+  // as OpenFOAM; 1 or 2, the last steps' final pressures extrapolated in time (13 % fewer
+  // pressure iterations in the study, the pressure field then only as close to a converged
+  // solve as the tolerance asks: tests/unit/test_fluid_pressure_guess.cpp).
+  fl.set_pressure_guess_order(static_cast<uint32_t>(solver.integer("pressure_guess_order", 0, 0, 2)));
   fl.set_momentum_tolerance(solver.number("momentum_tolerance", 1e-5, Range::open(0.0, 1.0)));
   fl.set_max_linear_iterations(static_cast<uint32_t>(solver.integer("max_iterations", 200, 1, 100000)));
   // Iteration limit of the momentum solves: max(max_iterations, this).

@@ -129,6 +129,8 @@ const std::vector<BadCase>& badCases() {
        {"fluid.spinup.tolerance: 0 is out of range"}},
       {"unknown_particle_forces", {{"fluid.particle_forces", "viscous"}},
        {"fluid.particle_forces: unknown 'viscous'; expected pressure|pressure_and_viscous"}},
+      {"pressure_guess_order_too_high", {{"fluid.solver.pressure_guess_order", "3"}},
+       {"fluid.solver.pressure_guess_order: 3 is out of range"}},
   };
   return cases;
 }
