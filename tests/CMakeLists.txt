@@ -90,6 +90,8 @@ cfddem_test(test_fluid_threads unit 300 unit/test_fluid_threads.cpp)
 target_link_libraries(test_fluid_threads PRIVATE fluid_core cfddem_config)
 cfddem_test(test_fluid_pressure_guess unit 300 unit/test_fluid_pressure_guess.cpp)
 target_link_libraries(test_fluid_pressure_guess PRIVATE fluid_core cfddem_config)
+cfddem_test(test_fluid_viscous_paths unit 120 unit/test_fluid_viscous_paths.cpp)
+target_link_libraries(test_fluid_viscous_paths PRIVATE fluid_core cfddem_config)
 cfddem_test(test_fluid_physics physics 600 physics/test_fluid_physics.cpp)
 target_link_libraries(test_fluid_physics PRIVATE fluid_core cfddem_config)
 

@@ -19,7 +19,7 @@ void FluidSolver::updateCellFields() const {
     // Per cell, from its two faces along d (the lower first): the mean face velocity, and
     // the mean of the face pressure gradients at its free faces. Periodic cases carry the
     // imposed mean gradient outside p.
-    forCellFaces(d, [&](size_t cell, size_t lo, size_t hi) {
+    forCellFaces(d, [&](size_t cell, size_t lo, size_t hi, const int*) {
       cellU_[3 * cell + d] = 0.5 * C.u[lo] + 0.5 * C.u[hi];
       double g = 0;
       int count = 0;

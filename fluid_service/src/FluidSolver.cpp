@@ -61,6 +61,7 @@ void FluidSolver::setup(const Grid& grid, const std::vector<Sphere>& grains, con
   sourceTotal_ = {0, 0, 0};
   sourceLost_ = {0, 0, 0};
   cellFieldsValid_ = false;
+  viscousMatrixValid_ = false;
 }
 
 void FluidSolver::writeState(Hdf5File& f) const {
@@ -130,6 +131,7 @@ void FluidSolver::readState(Hdf5File& f) {
   }
   computeFluxes();
   cellFieldsValid_ = false;
+  viscousMatrixValid_ = false;
 }
 
 }  // namespace cfddem::fluid

@@ -187,6 +187,9 @@ class FluidSolver {
   /// Net viscous force per unknown of component d (ViscousStress.cpp); with need, only at
   /// the unknowns it flags (the others 0).
   void viscousForces(int d, std::vector<double>& f, const std::vector<uint8_t>* need = nullptr) const;
+  /// The same, always recomputed from the geometry and eps (the path taken before a step);
+  /// bit-identical to the matrix path after one (tests).
+  void viscousForcesFromGeometry(int d, std::vector<double>& f, const std::vector<uint8_t>* need = nullptr) const;
   /// The assembled momentum matrix of component d (after a step), for tests.
   const Stencil7& momentumMatrix(int d) const { return comp_[d].m; }
   /// Spread implicit drag coefficient K per unknown of component d (kg/s), for tests.
@@ -223,6 +226,10 @@ class FluidSolver {
     std::vector<double> cvw[3], dPlus[3], dMinus[3];  // control-volume widths, arm lengths
     std::vector<double> invPlus[3], invMinus[3];      // 1 / arm length (0 when absent)
     std::vector<Cut> cuts;
+    std::vector<uint8_t> cutArms;              // per unknown: bit 2a+s set when that arm is cut
+    // The viscous operator's self term beyond its arms, mu eps_f (tangential walls) + the
+    // cuts' coef / theta, as the last assembly left it (MomentumAssembly.cpp; ViscousStress.cpp).
+    std::vector<double> viscSelf;
     std::vector<double> hbya, rAU;             // PISO: H/a_P and 1/a_P
     std::vector<double> cond;                  // PISO: conductance (eps A)^2 / a_P (0 when Fixed)
     std::vector<double> bNoP;                  // b without the pressure term
@@ -291,8 +298,9 @@ class FluidSolver {
   size_t unmapped_ = 0;
   // FluidDiagnostics.cpp
   void updateCellFields() const;
-  /// body(cell, lower, upper) for every cell with the indices of its two unknowns of
-  /// component d (the faces below and above along d), planes shared between the threads.
+  /// body(cell, lower, upper, q) for every cell with the indices of its two unknowns of
+  /// component d (the faces below and above along d; q the lower one's (i, j, k), the upper
+  /// one's differing in q[d] + 1, wrapped), planes shared between the threads.
   template <class Body>
   void forCellFaces(int d, Body&& body) const {
     const Comp& C = comp_[d];
@@ -302,8 +310,9 @@ class FluidSolver {
         for (int i = 0; i < nx; ++i) {
           int q[3] = {i, j, k};
           const size_t lo = C.index(q[0], q[1], q[2]);
+          const int qlo[3] = {i, j, k};
           q[d] = C.per[d] ? (q[d] + 1) % C.n[d] : q[d] + 1;
-          body(grid_.cell(i, j, k), lo, C.index(q[0], q[1], q[2]));
+          body(grid_.cell(i, j, k), lo, C.index(q[0], q[1], q[2]), qlo);
         }
     });
   }
@@ -315,6 +324,10 @@ class FluidSolver {
   mutable std::vector<uint8_t> stressMask_, needUnknown_;
   mutable std::vector<int32_t> stressCells_;
   mutable bool stressValid_ = false;
+  // The momentum matrix's arms and viscSelf hold the viscous operator of the current eps
+  // (set by step(), cleared where eps changes: setup, readState, setParticles).
+  bool viscousMatrixValid_ = false;
+  mutable std::vector<double> selfScratch_;
 };
 
 }  // namespace cfddem::fluid

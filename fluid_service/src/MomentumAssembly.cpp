@@ -19,7 +19,7 @@ struct MomentumRow {
   const double *fixed, *u, *uOld, *epsF, *epsFOld, *flux, *kimp, *src;
   const double* epsCell[2];    // eps of the cells below / above the unknown along D
   const double* fluxT[3][2][2];  // [a][s][t]: component a's flux on this arm's face, cell idx[D]-1+t
-  double *aP, *bNoP, *nbc[6];
+  double *aP, *bNoP, *nbc[6], *viscSelf;
 };
 
 template <int D>
@@ -60,6 +60,8 @@ void momentumRow(const MomentumRow& R, int i0, int i1) {
     R.aP[i] = aP;
     R.bNoP[i] = bb;
   }
+  // No tangential wall and no cut in a row kernel's span: the viscous self term is zero.
+  std::fill(R.viscSelf + i0, R.viscSelf + i1, 0.0);
 }
 }  // namespace
 
@@ -103,6 +105,7 @@ void FluidSolver::assembleMomentum(int d, double dt) {
           for (double* q : nbc) q[c] = 0.0;
           M.aP[c] = 1.0;
           C.bNoP[c] = C.fixed[c];
+          C.viscSelf[c] = 0.0;
           return;
         }
         const int idx[3] = {i, j, k};
@@ -195,6 +198,7 @@ void FluidSolver::assembleMomentum(int d, double dt) {
         }
         M.aP[c] = aP;
         C.bNoP[c] = bb;
+        C.viscSelf[c] = mu * e * tan;
   };
   // Rows whose middle unknowns have all six arms inside the block (no wrap, no boundary
   // face, both cells along d present) take the branch-free row kernel, the rest the
@@ -235,6 +239,7 @@ void FluidSolver::assembleMomentum(int d, double dt) {
       R.src = C.src.data() + row;
       R.aP = M.aP.data() + row;
       R.bNoP = C.bNoP.data() + row;
+      R.viscSelf = C.viscSelf.data() + row;
       for (int arm = 0; arm < 6; ++arm) R.nbc[arm] = nbc[arm] + row;
       const int jk[3] = {0, j, k};
       // Offsets are relative to i = 0; every access is at 1 <= i <= n0 - 2 (inside the arrays).
@@ -264,6 +269,7 @@ void FluidSolver::assembleMomentum(int d, double dt) {
     const double cf = nbc[cut.arm][cut.index];
     M.aP[cut.index] += cf * (1.0 / cut.theta - 1.0);
     nbc[cut.arm][cut.index] = 0.0;
+    C.viscSelf[cut.index] += cf / cut.theta;
   }
 }
 

@@ -25,6 +25,7 @@ void FluidSolver::storeParticles(size_t n, const uint64_t* ids, const double* x,
 void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, const double* v, const double* r,
                                const double* meanDrag, double dtComing) {
   storeParticles(n, ids, x, v, r);
+  viscousMatrixValid_ = false;  // eps changes below
   const auto volume = [](double rad) { return 4.0 / 3.0 * kPi * rad * rad * rad; };
   // Appearing and vanishing particles (ids compared with the previous call; both lists are
   // in the DEM's order).

@@ -165,6 +165,7 @@ StepStats FluidSolver::step(double dt) {
   }
   double t0 = seconds();
   for (int d = 0; d < 3; ++d) assembleMomentum(d, dt);
+  viscousMatrixValid_ = true;
   st.tAssemble += seconds() - t0;
   for (int outer = 0; outer < prm_.outerIterations; ++outer) {
     // Momentum predictor with the latest pressure.

@@ -30,7 +30,7 @@ void FluidSolver::buildComponent(int d) {
   C.kind.assign(n, Free);
   C.fixed.assign(n, 0.0);
   C.inflow.assign(n, 0);
-  for (auto* v : {&C.u, &C.uOld, &C.flux, &C.epsF, &C.epsFOld, &C.src, &C.kimp, &C.hbya, &C.rAU, &C.cond, &C.bNoP}) v->assign(n, 0.0);
+  for (auto* v : {&C.u, &C.uOld, &C.flux, &C.epsF, &C.epsFOld, &C.src, &C.kimp, &C.hbya, &C.rAU, &C.cond, &C.bNoP, &C.viscSelf}) v->assign(n, 0.0);
   for (int a = 0; a < 3; ++a) {
     const Axis& A = grid_.ax[a];
     const int m = A.n();
@@ -96,6 +96,7 @@ void FluidSolver::buildComponent(int d) {
       }
   // Shortley-Weller cuts: arms from a free unknown to an unknown inside a grain.
   C.cuts.clear();
+  C.cutArms.assign(C.size(), 0);
   for (int k = 0; k < C.n[2]; ++k)
     for (int j = 0; j < C.n[1]; ++j)
       for (int i = 0; i < C.n[0]; ++i) {
@@ -115,6 +116,7 @@ void FluidSolver::buildComponent(int d) {
             Q[a] += s ? arm : -arm;  // the neighbour's position, unwrapped
             const double theta = std::clamp(grains_.entryFraction(P, Q), prm_.minCutFraction, 1.0);
             C.cuts.push_back({static_cast<uint32_t>(c), static_cast<uint8_t>(2 * a + s), theta});
+            C.cutArms[c] |= static_cast<uint8_t>(1u << (2 * a + s));
           }
       }
   C.m.resize(C.n[0], C.n[1], C.n[2], C.per[0], C.per[1], C.per[2]);

@@ -56,6 +56,22 @@ void Stencil7::offDiagonal(const std::vector<double>& x, const std::vector<doubl
   });
 }
 
+void Stencil7::armDifferences(const std::vector<double>& x, const std::vector<double>& self,
+                              std::vector<double>& out) const {
+  const double *W = aW.data(), *E = aE.data(), *S = aS.data(), *N = aN.data(), *B = aB.data(), *T = aT.data();
+  const double* sf = self.data();
+  double* o = out.data();
+  team_.each(nz_, [&](int k) {
+    forEachCellInPlane(k, x, [&](const Row& r, int i, int iw, int ie) {
+      const size_t c = r.base + i;
+      const double xc = r.xc[i];
+      const double sum = W[c] * (r.xc[iw] - xc) + E[c] * (r.xc[ie] - xc) + S[c] * (r.xs[i] - xc) +
+                         N[c] * (r.xn[i] - xc) + B[c] * (r.xb[i] - xc) + T[c] * (r.xt[i] - xc);
+      o[c] = sum - sf[c] * xc;
+    });
+  });
+}
+
 double Stencil7::jacobi(const std::vector<double>& x, std::vector<double>& xnew, double xbar, double* nf) const {
   const double *P = aP.data(), *W = aW.data(), *E = aE.data(), *S = aS.data(), *N = aN.data(), *B = aB.data(),
                *T = aT.data(), *bb = b.data();

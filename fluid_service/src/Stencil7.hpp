@@ -33,6 +33,9 @@ class Stencil7 {
   LinearStats solve(std::vector<double>& x, double tol, double relTol, int maxIterations);
   /// out = base + sum_nb a_nb x_nb (the off-diagonal part of the row, arms W E S N B T).
   void offDiagonal(const std::vector<double>& x, const std::vector<double>& base, std::vector<double>& out) const;
+  /// out = sum over the arms (W, E, S, N, B, T, in this order) of a_nb (x_nb - x) - self x:
+  /// the operator's flux form (the viscous force of the momentum operator, ViscousStress.cpp).
+  void armDifferences(const std::vector<double>& x, const std::vector<double>& self, std::vector<double>& out) const;
 
  private:
   void apply(const std::vector<double>& x, std::vector<double>& y) const;

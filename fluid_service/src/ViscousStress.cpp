@@ -10,7 +10,26 @@ namespace cfddem::fluid {
 // The viscous part of assembleMomentum (MomentumAssembly.cpp) applied to the current velocity:
 // the arm coefficients mu eps_f A / l, the tangential walls (u = 0 at half a cell) and the
 // Shortley-Weller cuts (the arm to a fixed neighbour shortened to theta l with u = 0 there).
+// Two paths with the same arithmetic, so the same bits: after a step the assembled momentum
+// matrix holds the arm coefficients (its off-diagonals, cut arms zeroed) and viscSelf the
+// rest, and Stencil7::armDifferences applies them; before one (a restored or set-up state,
+// or eps changed by setParticles) the coefficients are recomputed here with the assembly's
+// expressions, the cut arms left out of the arm sum and their coef / theta added to the self
+// term in the assembly's order.
 void FluidSolver::viscousForces(int d, std::vector<double>& f, const std::vector<uint8_t>* need) const {
+  if (!viscousMatrixValid_) {
+    viscousForcesFromGeometry(d, f, need);
+    return;
+  }
+  const Comp& C = comp_[d];
+  f.assign(C.size(), 0.0);
+  C.m.armDifferences(C.u, C.viscSelf, f);
+  if (need)
+    for (size_t c = 0; c < C.size(); ++c)
+      if (!(*need)[c]) f[c] = 0.0;
+}
+
+void FluidSolver::viscousForcesFromGeometry(int d, std::vector<double>& f, const std::vector<uint8_t>* need) const {
   const Comp& C = comp_[d];
   f.assign(C.size(), 0.0);
   const double mu = prm_.mu;
@@ -39,9 +58,11 @@ void FluidSolver::viscousForces(int d, std::vector<double>& f, const std::vector
     } else {
       ev = 0.5 * (C.epsF[c] + C.epsF[nb]);
     }
-    coef = mu * ev * areaA * invLen;
+    const double g = areaA * invLen;
+    coef = mu * ev * g;
     return true;
   };
+  selfScratch_.assign(C.size(), 0.0);
   team_.each(C.n[2], [&](int k) {
     for (int j = 0; j < C.n[1]; ++j)
       for (int i = 0; i < C.n[0]; ++i) {
@@ -54,14 +75,15 @@ void FluidSolver::viscousForces(int d, std::vector<double>& f, const std::vector
             double coef;
             size_t nb;
             if (arm(c, idx, a, s, coef, nb)) {
-              sum += coef * (u[nb] - u[c]);
+              if (!(C.cutArms[c] >> (2 * a + s) & 1u)) sum += coef * (u[nb] - u[c]);
             } else if (a != d) {  // a wall or the inlet beside the unknown: u = 0 half a cell away
               const Face fc = grid_.face[2 * a + s];
               const double areaA = C.cvw[(a + 1) % 3][idx[(a + 1) % 3]] * C.cvw[(a + 2) % 3][idx[(a + 2) % 3]];
               if (fc == Face::Wall || fc == Face::Inlet) tan += areaA * 2.0 / grid_.ax[a].width[idx[a]];
             }
           }
-        f[c] = sum - mu * C.epsF[c] * tan * u[c];
+        f[c] = sum;
+        selfScratch_[c] = mu * C.epsF[c] * tan;
       }
   });
   // A cut arm: its neighbour term coef (u_nb - u_c) becomes -coef u_c / theta (Shortley-Weller).
@@ -73,13 +95,16 @@ void FluidSolver::viscousForces(int d, std::vector<double>& f, const std::vector
     double coef;
     size_t nb;
     if (!arm(c, idx, cut.arm / 2, cut.arm % 2, coef, nb)) continue;
-    f[c] -= coef * (u[nb] - u[c]) + coef * u[c] / cut.theta;
+    selfScratch_[c] += coef / cut.theta;
   }
+  for (size_t c = 0; c < C.size(); ++c)
+    if (C.kind[c] != Fixed && !(need && !(*need)[c])) f[c] = f[c] - selfScratch_[c] * u[c];
 }
 
 void FluidSolver::updateStressDivergence(const std::vector<uint8_t>* cells) const {
   updateCellFields();
   if (stressValid_) return;
+  if (viscousMatrixValid_) cells = nullptr;  // from the matrix the whole field costs less than a mask
   const size_t nc = grid_.cells();
   cellS_.resize(3 * nc);
   std::vector<double> f;
@@ -100,14 +125,16 @@ void FluidSolver::updateStressDivergence(const std::vector<uint8_t>* cells) cons
     viscousForces(d, f, cells ? &needUnknown_ : nullptr);
     // Per cell, the mean of div(eps tau) / eps at its free unknowns below and above along d
     // (a gather over the cell's two faces, the lower first, so planes can be shared).
-    forCellFaces(d, [&](size_t cell, size_t lo, size_t hi) {
+    forCellFaces(d, [&](size_t cell, size_t lo, size_t hi, const int* qlo) {
       if (cells && !(*cells)[cell]) return;
       double sum = 0;
       int count = 0;
-      for (const size_t c : {lo, hi}) {
+      for (int side = 0; side < 2; ++side) {
+        const size_t c = side ? hi : lo;
         if (C.kind[c] == Fixed) continue;
-        const double eV = C.epsF[c] * C.cvw[0][c % C.n[0]] * C.cvw[1][(c / C.n[0]) % C.n[1]] *
-                          C.cvw[2][c / (static_cast<size_t>(C.n[0]) * C.n[1])];
+        int q[3] = {qlo[0], qlo[1], qlo[2]};
+        if (side) q[d] = C.per[d] ? (q[d] + 1) % C.n[d] : q[d] + 1;
+        const double eV = C.epsF[c] * C.cvw[0][q[0]] * C.cvw[1][q[1]] * C.cvw[2][q[2]];
         if (!(eV > 0)) continue;
         sum += f[c] / eV;  // div(eps tau) / eps at the unknown
         ++count;
@@ -119,6 +146,10 @@ void FluidSolver::updateStressDivergence(const std::vector<uint8_t>* cells) cons
 }
 
 void FluidSolver::updateStressDivergenceAtParticles() const {
+  if (viscousMatrixValid_) {
+    updateStressDivergence();
+    return;
+  }
   // The cells of the mapped particles' kernels, in first-touch order.
   stressMask_.assign(grid_.cells(), 0);
   stressCells_.clear();
