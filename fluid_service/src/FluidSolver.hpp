@@ -293,6 +293,7 @@ class FluidSolver {
   // has left (setParticles doc).
   std::vector<double> ghostX_, ghostV_, ghostR_;
   Kernel scratchKernel_;
+  std::vector<double> solidVolScratch_, cellFScratch_, cellKScratch_;  // setParticles
   std::array<double, 3> sourceTotal_{}, sourceLost_{};
   double volumeAppeared_ = 0, volumeVanished_ = 0;
   size_t unmapped_ = 0;

@@ -74,7 +74,9 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
     }
   }
   // eps = 1 - sum_p V_p w_pc / V_c over particles and ghosts, floored (docs/physics.md §4).
-  std::vector<double> solidVol(grid_.cells(), 0.0);
+  // Per-window scratch fields kept between calls (no allocation of whole fields per window).
+  std::vector<double>& solidVol = solidVolScratch_;
+  solidVol.assign(grid_.cells(), 0.0);
   for (size_t p = 0; p < n; ++p) {
     if (!kernel_.mapped(p)) continue;
     const double vp = volume(r[p]);
@@ -87,12 +89,13 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
       scratchKernel_.forEach(q, [&](size_t cell, double w) { solidVol[cell] += vp * w; });
     }
   }
-  for (int k = 0; k < grid_.nz(); ++k)
+  team_.each(grid_.nz(), [&](int k) {
     for (int j = 0; j < grid_.ny(); ++j)
       for (int i = 0; i < grid_.nx(); ++i) {
         const size_t c = grid_.cell(i, j, k);
         eps_[c] = solidCell_[c] ? 1.0 : std::max(prm_.voidFloor, 1.0 - solidVol[c] / grid_.cellVolume(i, j, k));
       }
+  });
   volumeAppeared_ = 0;
   volumeVanished_ = 0;
   {
@@ -132,7 +135,10 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
   // Drag coefficients at the current fluid state, and the cell force / coefficient fields.
   std::vector<double> us, gs, es, beta;
   sample(us, gs, es, beta);
-  std::vector<double> cellF(3 * grid_.cells(), 0.0), cellK(grid_.cells(), 0.0);
+  std::vector<double>& cellF = cellFScratch_;
+  std::vector<double>& cellK = cellKScratch_;
+  cellF.assign(3 * grid_.cells(), 0.0);
+  cellK.assign(grid_.cells(), 0.0);
   for (size_t p = 0; p < n; ++p) {
     if (!kernel_.mapped(p)) continue;
     const double F[3] = {meanDrag ? meanDrag[3 * p] : 0.0, meanDrag ? meanDrag[3 * p + 1] : 0.0,
