@@ -258,7 +258,7 @@ class FluidSolver {
   void assembleMomentum(int d, double dt);
   void addPressureToB(int d);
   // Piso.cpp
-  void correctorStage(bool final, StepStats& st);
+  void correctorStage(bool first, bool final, StepStats& st);
   /// cell(i, q) along row (j, k): q the flux C.flux out of the cell minus the flux into it.
   template <class Cell>
   void netOutflowRow(int j, int k, Cell&& cell) const;

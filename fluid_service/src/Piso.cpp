@@ -31,15 +31,17 @@ void FluidSolver::netOutflowRow(int j, int k, Cell&& cell) const {
   }
 }
 
-void FluidSolver::correctorStage(bool final, StepStats& st) {
+void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
   const double t0 = seconds();
   auto& cx = psolver_.cx();
   auto& cy = psolver_.cy();
   auto& cz = psolver_.cz();
   auto& dext = psolver_.dirichlet();
   // The conductance arrays are written at the free faces only; the others (fixed or
-  // outlet faces, kinds fixed at setup) stay zero from PressureSolver::resize.
-  std::fill(dext.begin(), dext.end(), 0.0);
+  // outlet faces, kinds fixed at setup) stay zero from PressureSolver::resize. a_P, eps_f
+  // and so 1/a_P and the conductances are the same for every corrector of a step: the
+  // first one computes them.
+  if (first) std::fill(dext.begin(), dext.end(), 0.0);
   std::fill(pb_.begin(), pb_.end(), 0.0);
   const double po = prm_.outletPressure;
   // H/a_P, conductances (eps A)^2 / a_P, and the divergence of eps A H/a_P; C.flux holds
@@ -51,30 +53,42 @@ void FluidSolver::correctorStage(bool final, StepStats& st) {
     // H = b - sum_nb a_nb u_nb by the row stencil (absent arms have zero coefficients).
     M.offDiagonal(C.u, C.bNoP, C.hbya);
     const size_t n = C.size();
-    team_.range(n, kChunk, [&](size_t lo, size_t hi) {
-      for (size_t c = lo; c < hi; ++c) {
-        const double rAU = 1.0 / M.aP[c];
-        const double hbya = C.hbya[c] * rAU;
-        const double eA = C.epsF[c] * C.area[c];
-        C.rAU[c] = rAU;
-        C.hbya[c] = hbya;
-        C.cond[c] = eA * eA * rAU;
-        C.flux[c] = eA * hbya;
+    if (first) {
+      team_.range(n, kChunk, [&](size_t lo, size_t hi) {
+        for (size_t c = lo; c < hi; ++c) {
+          const double rAU = 1.0 / M.aP[c];
+          const double eA = C.epsF[c] * C.area[c];
+          C.rAU[c] = rAU;
+          C.cond[c] = eA * eA * rAU;
+        }
+        for (size_t c = lo; c < hi; ++c) {
+          if (C.kind[c] == Fixed) {
+            C.rAU[c] = 0;
+            C.cond[c] = 0;
+          } else if (C.kind[c] != Outlet && C.pface[c] >= 0) {
+            cf[C.pface[c]] = C.cond[c];
+          }
+        }
+      });
+      for (const int32_t c : C.outlets) {  // in index order
+        const int32_t cell = C.cellLo[c] >= 0 ? C.cellLo[c] : C.cellHi[c];
+        dext[cell] += C.cond[c];
       }
+    }
+    team_.range(n, kChunk, [&](size_t lo, size_t hi) {
       for (size_t c = lo; c < hi; ++c) {
         if (C.kind[c] == Fixed) {
           C.hbya[c] = C.fixed[c];
-          C.rAU[c] = 0;
-          C.cond[c] = 0;
           C.flux[c] = C.epsF[c] * C.area[c] * C.fixed[c];
-        } else if (C.kind[c] != Outlet && C.pface[c] >= 0) {
-          cf[C.pface[c]] = C.cond[c];
+        } else {
+          const double hbya = C.hbya[c] * C.rAU[c];
+          C.hbya[c] = hbya;
+          C.flux[c] = C.epsF[c] * C.area[c] * hbya;
         }
       }
     });
     for (const int32_t c : C.outlets) {  // in index order
       const int32_t cell = C.cellLo[c] >= 0 ? C.cellLo[c] : C.cellHi[c];
-      dext[cell] += C.cond[c];
       pb_[cell] += C.cond[c] * po;
     }
   }
@@ -178,7 +192,7 @@ StepStats FluidSolver::step(double dt) {
     }
     st.tMomentum += seconds() - t0;
     for (int corr = 0; corr < prm_.correctors; ++corr)
-      correctorStage(outer + 1 == prm_.outerIterations && corr + 1 == prm_.correctors, st);
+      correctorStage(outer == 0 && corr == 0, outer + 1 == prm_.outerIterations && corr + 1 == prm_.correctors, st);
   }
   // Continuity residual of the final fluxes: per cell the flux out (upper faces) minus the
   // flux in (lower faces), the largest |residual| per plane, then over the planes.
