@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include "FluidCase.hpp"
 #include "FluidService.hpp"
 #include "ParticleCloud.hpp"
 #include "RunConfig.hpp"
@@ -21,15 +22,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int steps = argc > 2 ? std::atoi(argv[2]) : 4;
-  orch::RunConfig rc = orch::loadRunConfig(argv[1]);
-  protocol::pb::Configure c = rc.fluidConfigure;
-  c.mutable_fluid()->set_threads(2);
-  fluid::Grid grid;
-  std::vector<fluid::Sphere> grains;
-  fluid::FluidParams prm;
-  fluid::buildFromSetup(c, grid, grains, prm);
+  const protocol::pb::Configure c = test::fluidConfigure(argv[1], 2);
   fluid::FluidSolver s;
-  s.setup(grid, grains, prm);
+  test::setUpFluid(s, c);
   test::ParticleCloud cloud(200, 3);
   int pressureIterations = 0;
   for (int step = 0; step < steps; ++step) {
@@ -39,7 +34,7 @@ int main(int argc, char** argv) {
     cloud.move(20.0 * c.dt_fluid());
   }
   std::printf("tsan_fluid_threads: %d steps of %zu cells on 2 threads, %d pressure iterations, pressure drop %g Pa\n",
-              steps, grid.cells(), pressureIterations, s.pressureDrop());
+              steps, s.grid().cells(), pressureIterations, s.pressureDrop());
   if (pressureIterations == 0 || !std::isfinite(s.pressureDrop())) {
     std::fprintf(stderr, "tsan_fluid_threads: the case did not exercise the threaded solver\n");
     return 1;

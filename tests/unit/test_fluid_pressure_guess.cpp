@@ -9,10 +9,9 @@
 #include <cstdio>
 #include <string>
 
-#include "FluidService.hpp"
-#include "cfddem/common/Hdf5File.hpp"
+#include "FluidCase.hpp"
 #include "ParticleCloud.hpp"
-#include "RunConfig.hpp"
+#include "cfddem/common/Hdf5File.hpp"
 #include "TestSupport.hpp"
 
 using namespace cfddem;
@@ -30,16 +29,10 @@ struct History {
 // The study's box and grid (configs/study.yaml) from rest, with a cloud of particles that
 // moves every step, so eps and the drag sources change each step.
 void configure(FluidSolver& s, int order, double tolerance, double* dt) {
-  orch::RunConfig rc = orch::loadRunConfig(test::sourceDir() + "/configs/study.yaml");
-  protocol::pb::Configure c = rc.fluidConfigure;
-  c.mutable_fluid()->set_threads(1);
+  protocol::pb::Configure c = test::fluidConfigure(test::sourceDir() + "/configs/study.yaml", 1);
   c.mutable_fluid()->set_pressure_guess_order(static_cast<uint32_t>(order));
   if (tolerance > 0) c.mutable_fluid()->set_pressure_tolerance(tolerance);
-  Grid grid;
-  std::vector<Sphere> grains;
-  FluidParams prm;
-  buildFromSetup(c, grid, grains, prm);
-  s.setup(grid, grains, prm);
+  test::setUpFluid(s, c);
   *dt = c.dt_fluid();
 }
 

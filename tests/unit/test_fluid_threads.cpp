@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "FluidCase.hpp"
 #include "FluidService.hpp"
 #include "ParticleCloud.hpp"
 #include "PressureSolver.hpp"
@@ -116,15 +117,9 @@ struct CoupledState {
 // The study's box and grid (configs/study.yaml, 24 x 24 x 80) with a cloud of particles that
 // moves every step (eps, the drag sources and the pressure hierarchy change each step).
 CoupledState runCoupled(int threads, int steps) {
-  orch::RunConfig rc = orch::loadRunConfig(test::sourceDir() + "/configs/study.yaml");
-  protocol::pb::Configure c = rc.fluidConfigure;
-  c.mutable_fluid()->set_threads(static_cast<uint32_t>(threads));
-  Grid grid;
-  std::vector<Sphere> grains;
-  FluidParams prm;
-  buildFromSetup(c, grid, grains, prm);
+  const protocol::pb::Configure c = test::fluidConfigure(test::sourceDir() + "/configs/study.yaml", threads);
   FluidSolver s;
-  s.setup(grid, grains, prm);
+  test::setUpFluid(s, c);
   test::ParticleCloud cloud(300, 3);
   const double dt = c.dt_fluid();
   for (int step = 0; step < steps; ++step) {

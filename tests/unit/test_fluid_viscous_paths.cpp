@@ -5,9 +5,8 @@
 // cheap, issue 11).
 #include <gtest/gtest.h>
 
-#include "FluidService.hpp"
+#include "FluidCase.hpp"
 #include "ParticleCloud.hpp"
-#include "RunConfig.hpp"
 #include "TestSupport.hpp"
 
 using namespace cfddem;
@@ -16,15 +15,9 @@ using namespace cfddem::fluid;
 TEST(FluidViscousPaths, MatrixAndGeometryPathsGiveTheSameBitsWithCutsWallsAndParticles) {
   // The study's box with its grain (Shortley-Weller cuts), the inlet beside the x and y
   // unknowns of the first plane (the tangential wall term) and a cloud of particles in eps.
-  orch::RunConfig rc = orch::loadRunConfig(test::sourceDir() + "/configs/study.yaml");
-  protocol::pb::Configure c = rc.fluidConfigure;
-  c.mutable_fluid()->set_threads(2);
-  Grid grid;
-  std::vector<Sphere> grains;
-  FluidParams prm;
-  buildFromSetup(c, grid, grains, prm);
+  const protocol::pb::Configure c = test::fluidConfigure(test::sourceDir() + "/configs/study.yaml", 2);
   FluidSolver s;
-  s.setup(grid, grains, prm);
+  test::setUpFluid(s, c);
   test::ParticleCloud cloud(300, 3);
   const double dt = c.dt_fluid();
   for (int step = 0; step < 4; ++step) {
