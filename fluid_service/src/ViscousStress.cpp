@@ -22,7 +22,7 @@ void FluidSolver::viscousForces(int d, std::vector<double>& f, const std::vector
     return;
   }
   const Comp& C = comp_[d];
-  f.assign(C.size(), 0.0);
+  f.resize(C.size());  // every entry written below
   C.m.armDifferences(C.u, C.viscSelf, f);
   if (need)
     for (size_t c = 0; c < C.size(); ++c)

@@ -6,12 +6,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <hdf5.h>
 #include <nlohmann/json.hpp>
 
 #include "FluidService.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
 #include "XdmfCheck.hpp"
+#include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Sha256.hpp"
 
 using namespace cfddem;
@@ -118,10 +120,43 @@ TEST(FluidService, DragParametersMustMatchTheRegistryRow) {
   auto unknown = good;
   unknown.mutable_fluid()->mutable_drag()->set_law("ergun");
   expectRefused(unknown, "fluid.drag.law: unknown 'ergun'");
+  auto guessOrder = good;
+  guessOrder.mutable_fluid()->set_pressure_guess_order(3);
+  expectRefused(guessOrder, "fluid.solver.pressure_guess_order: expected 0, 1 or 2, got 3");
   auto incomplete = good;
   incomplete.mutable_fluid()->clear_momentum_fallback_iterations();
   expectRefused(incomplete, "fluid.momentum_fallback_iterations");
   fluid::FluidService svc;
   protocol::pb::ConfigureDone done;
   EXPECT_NO_THROW(svc.configure(good, done));
+}
+
+// A state written before protocol 1.4 has no fluid.pressure_guess_order in its stored setup.
+// It must be restored (with the previous corrector's guess, as it ran), not refused as an
+// incomplete Configure: removing the field from a fresh state's /setup gives such a state.
+TEST(FluidService, AStateFromBeforeThePressureGuessIsRestoredNotRefused) {
+  const auto rc = orch::loadRunConfig(caseFile()).fluidConfigure;
+  test::TempDir dir("fluid-old-state");
+  fluid::FluidService svc;
+  protocol::pb::ConfigureDone done;
+  svc.configure(rc, done);
+  const auto files = svc.writeState(dir.path(), 0);
+  const std::string path = dir / "fluid.h5";
+  {
+    protocol::pb::Configure stored;
+    {
+      Hdf5File f(path, Hdf5File::Mode::ReadOnly);
+      ASSERT_TRUE(stored.ParseFromString(f.readBytes("/setup")));
+    }
+    ASSERT_TRUE(stored.fluid().has_pressure_guess_order());
+    stored.mutable_fluid()->clear_pressure_guess_order();
+    const hid_t h = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(h, 0);
+    ASSERT_GE(H5Ldelete(h, "/setup", H5P_DEFAULT), 0);
+    H5Fclose(h);
+    Hdf5File f(path, Hdf5File::Mode::ReadWrite);
+    f.writeBytes("/setup", stored.SerializeAsString());
+  }
+  fluid::FluidService back;
+  EXPECT_NO_THROW(back.readState(dir.path(), files));
 }
