@@ -3,11 +3,13 @@
 // packed bed (timed). Last lines: particle_steps_per_s and contacts_per_particle.
 //
 // usage: dem_bench [--threads N] [--settle STEPS] [--steps STEPS] [--particles N]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "DemSystem.hpp"
 #include "RunConfig.hpp"
@@ -67,8 +69,16 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(d.contactsPP), static_cast<unsigned long long>(d.contactsPW),
               d.maxOverlapRatio, d.kineticEnergy);
   const uint64_t buildsA = d.neighborBuilds;
+  // Phase B in windows of 100 sub-steps, as dem_service runs it; each window timed, so that
+  // the median window shows the speed without the machine's stalls (a shared 2-core VM).
+  const uint64_t window = 100;
+  std::vector<double> windowSeconds;
   t0 = Clock::now();
-  s.run(steps);
+  for (uint64_t done = 0; done < steps; done += window) {
+    const auto w0 = Clock::now();
+    s.run(std::min(window, steps - done));
+    windowSeconds.push_back(std::chrono::duration<double>(Clock::now() - w0).count());
+  }
   const double tb = std::chrono::duration<double>(Clock::now() - t0).count();
   d = s.diagnostics();
   const double cpp = (2.0 * d.contactsPP + d.contactsPW) / particles;
@@ -78,6 +88,11 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(d.contactsPW), static_cast<unsigned long long>(d.neighborBuilds - buildsA),
               d.maxOverlapRatio);
   std::printf("particle_steps_per_s %.4g\n", particles * static_cast<double>(steps) / tb);
+  std::sort(windowSeconds.begin(), windowSeconds.end());
+  const double median = windowSeconds[windowSeconds.size() / 2], best = windowSeconds.front();
+  std::printf("window_median_particle_steps_per_s %.4g (best window %.4g; %zu windows of %llu steps)\n",
+              particles * static_cast<double>(window) / median, particles * static_cast<double>(window) / best,
+              windowSeconds.size(), static_cast<unsigned long long>(window));
   // The per-window analysis the DEM service runs after each window's 100 sub-steps (deposit
   // flags, capture counting, diagnostics), against the sub-steps' time (issue 11, item 5).
   {

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -146,7 +147,7 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
   const double skin = d.neighbor_skin();
   std::vector<double> reachPS;
   for (const auto& p : ps_) reachPS.push_back(p.reach);
-  nl_.configure(box_, pp_.reach, reachPS, skin, threads_);
+  nl_.configure(box_, pp_.reach, reachPS, skin);
   // Positions beyond these need the serial boundary pass (wrap, reflect, remove).
   for (int a = 0; a < 3; ++a) {
     if (box_.periodic[a]) {
@@ -214,8 +215,8 @@ void DemSystem::applyRelativeRolling(double h) {
   // pair's relative rolling spin as a friction impulse of at most h mu_r F_load R*, which
   // stops that spin but never reverses it. One pass, contacts in a fixed order (a contact
   // sees the spins its predecessors in the pass left).
-  for (const RemoteList& list : remote_)
-    for (const RollingPair& c : list.rolling) {
+  for (const std::vector<RollingPair>& chunk : rolling_)
+    for (const RollingPair& c : chunk) {
       const bool fixed = c.j == kFixedPartner;
       const Vec3 wj = fixed ? Vec3{} : parts_.w[c.j];
       const Vec3 wr = relativeRollingSpin(parts_.w[c.i], wj, c.n);
@@ -274,24 +275,60 @@ void DemSystem::boundaries() {
 }
 
 void DemSystem::ensureNeighbors() {
-  if (!nl_.needsRebuild(parts_.x)) return;
-  // Space-filling-curve order before each build, so that each thread's contiguous range of
-  // particles is a compact region and few contacts cross between threads.
-  const std::vector<uint32_t> order = nl_.spatialOrder(parts_.x, parts_.id);
-  bool identity = true;
-  for (size_t i = 0; i < order.size() && identity; ++i) identity = order[i] == i;
-  if (!identity) parts_.permute(order);
-  nl_.build(parts_.x, parts_.id, statics_);
+  if (nl_.needsRebuild(parts_.x)) {
+    // Space-filling-curve order before each build, so that a chunk of consecutive particles
+    // is a compact region and few contacts cross between chunks.
+    const std::vector<uint32_t> order = nl_.spatialOrder(parts_.x, parts_.id);
+    bool identity = true;
+    for (size_t i = 0; i < order.size() && identity; ++i) identity = order[i] == i;
+    if (!identity) parts_.permute(order);
+    nl_.build(parts_.x, parts_.id, statics_);
+    crossStale_ = true;
+  }
+  if (crossStale_) indexCrossPairs();
 }
 
-void DemSystem::computeForces(int tid) {
-  // Thread tid owns the particles [b, e): it writes their forces directly and queues its
-  // contributions to particles of other threads, which those apply after the barrier
-  // (applyRemote), in thread order: deterministic for a given thread count.
-  const size_t b = nl_.ownerBegin(tid), e = nl_.ownerEnd(tid);
-  auto& remote = remote_[static_cast<size_t>(tid)].items;
-  auto& rollingPairs = remote_[static_cast<size_t>(tid)].rolling;
-  remote.clear();
+void DemSystem::indexCrossPairs() {
+  const size_t n = parts_.size();
+  const uint32_t pairs = n > 0 ? nl_.pairEnd(n - 1) : 0;
+  crossSlot_.assign(pairs, kNoSlot);
+  inStart_.assign(n + 1, 0);
+  uint32_t slots = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
+      const uint32_t j = nl_.partner(k);
+      if (i / kChunkParticles == j / kChunkParticles) continue;
+      crossSlot_[k] = slots++;
+      ++inStart_[j + 1];
+    }
+  for (size_t j = 0; j < n; ++j) inStart_[j + 1] += inStart_[j];
+  inSlot_.resize(slots);
+  std::vector<uint32_t> fill(inStart_.begin(), inStart_.end() - 1);
+  // Pairs in list order, so each particle's slots ascend: the order gatherChunk adds them.
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
+      if (crossSlot_[k] != kNoSlot) inSlot_[fill[nl_.partner(k)]++] = crossSlot_[k];
+  // Per chunk, the particles that receive any slot (gatherChunk visits only these).
+  recvStart_.assign(chunkCount() + 1, 0);
+  receivers_.clear();
+  for (size_t c = 0; c < chunkCount(); ++c) {
+    for (size_t j = chunkBegin(c); j < chunkEnd(c); ++j)
+      if (inStart_[j + 1] > inStart_[j]) receivers_.push_back(static_cast<uint32_t>(j));
+    recvStart_[c + 1] = static_cast<uint32_t>(receivers_.size());
+  }
+  crossForce_.resize(slots);
+  crossTorque_.resize(slots);
+  crossRoll_.resize(slots);
+  crossOn_.assign(slots, 0);
+  rolling_.resize(chunkCount());
+  crossStale_ = false;
+}
+
+void DemSystem::computeChunk(size_t c) {
+  // The forces on chunk c's particles from its own pairs (a pair is listed under one of its
+  // particles); the reaction on a partner in another chunk goes to the pair's slot.
+  const size_t b = chunkBegin(c), e = chunkEnd(c);
+  auto& rollingPairs = rolling_[c];
   rollingPairs.clear();
   const Vec3 mg = mass_ * gravity_;
   for (size_t i = b; i < e; ++i) {
@@ -306,11 +343,13 @@ void DemSystem::computeForces(int tid) {
   const Vec3 zero{};
   for (size_t i = b; i < e; ++i) {
     const Vec3 xi = parts_.x[i], vi = parts_.v[i], wi = parts_.w[i];
-    // Contributions from earlier owners of this range are already in parts_.f[i].
+    // Reactions from earlier particles of this chunk are already in parts_.f[i].
     Vec3 fi = parts_.f[i], ti = parts_.t[i];
     double ri = parts_.roll[i];
     for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
       const uint32_t j = nl_.partner(k);
+      const uint32_t slot = crossSlot_[k];
+      if (slot != kNoSlot) crossOn_[slot] = 0;
       ContactHistory& h = nl_.history(k);
       const Vec3 r = box_.minimumImage(parts_.x[j] - xi);
       const double r2 = norm2(r);
@@ -326,13 +365,16 @@ void DemSystem::computeForces(int tid) {
       ti += out.torqueI;
       ri += out.rollI;
       if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = ParticleFirst;
-      if (j >= b && j < e) {
+      if (slot == kNoSlot) {
         parts_.f[j] -= out.force;
         parts_.t[j] += out.torqueJ;
         parts_.roll[j] += out.rollJ;
         if (parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
       } else {
-        remote.push_back({j, -out.force, out.torqueJ, out.rollJ, true});
+        crossForce_[slot] = -out.force;
+        crossTorque_[slot] = out.torqueJ;
+        crossRoll_[slot] = out.rollJ;
+        crossOn_[slot] = 1;
       }
     }
     for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k) {
@@ -364,32 +406,122 @@ void DemSystem::computeForces(int tid) {
   }
 }
 
-void DemSystem::applyRemote(int tid, int nthreads) {
-  const size_t b = nl_.ownerBegin(tid), e = nl_.ownerEnd(tid);
-  for (int u = 0; u < nthreads; ++u) {
-    if (u == tid) continue;
-    for (const RemoteContribution& c : remote_[static_cast<size_t>(u)].items) {
-      if (c.j < b || c.j >= e) continue;
-      parts_.f[c.j] += c.force;
-      parts_.t[c.j] += c.torque;
-      parts_.roll[c.j] += c.roll;
-      if (c.touched && parts_.firstContact[c.j] == NoContact) parts_.firstContact[c.j] = ParticleFirst;
+void DemSystem::gatherChunk(size_t c) {
+  for (uint32_t q0 = recvStart_[c]; q0 < recvStart_[c + 1]; ++q0) {
+    const uint32_t j = receivers_[q0];
+    Vec3 f = parts_.f[j], t = parts_.t[j];
+    double r = parts_.roll[j];
+    bool touched = false;
+    for (uint32_t q = inStart_[j]; q < inStart_[j + 1]; ++q) {
+      const uint32_t slot = inSlot_[q];
+      if (!crossOn_[slot]) continue;
+      f += crossForce_[slot];
+      t += crossTorque_[slot];
+      r += crossRoll_[slot];
+      touched = true;
     }
+    parts_.f[j] = f;
+    parts_.t[j] = t;
+    parts_.roll[j] = r;
+    if (touched && parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
   }
 }
+
+namespace {
+/// The chunks [lo, hi) not yet taken in one segment of a phase, packed in one word so that
+/// two threads can take from its two ends; on its own cache line.
+struct alignas(64) Segment {
+  std::atomic<uint64_t> range{0};
+  void reset(size_t lo, size_t hi) { range.store((static_cast<uint64_t>(hi) << 32) | lo, std::memory_order_relaxed); }
+};
+
+/// The segments of a phase: the chunks are split into one segment per pair of threads (a lone
+/// last thread has its own), in proportion to the threads of each. Of a pair, the even thread takes chunks upward from the
+/// segment's start and the odd one downward from its end, until they meet: the meeting point
+/// follows the two cores' speeds, and from step to step each thread keeps nearly the same
+/// chunks (its particles stay in its core's cache). Which thread runs a chunk changes no bit.
+class Phase {
+ public:
+  explicit Phase(int threads) : nt_(threads), seg_(static_cast<size_t>((threads + 1) / 2)) {}
+  /// By the segment's even thread, while no thread takes from this phase.
+  void reset(int tid, size_t chunks) {
+    if (tid % 2 != 0) return;
+    const auto [lo, hi] = bounds(tid, chunks);
+    seg_[static_cast<size_t>(tid / 2)].reset(lo, hi);
+  }
+  void resetAll(size_t chunks) {
+    for (int t = 0; t < nt_; t += 2) reset(t, chunks);
+  }
+  /// The chunks [first, second) of tid's segment below (even thread) or above (odd) `split`.
+  std::pair<size_t, size_t> share(int tid, size_t chunks, size_t split) const {
+    const auto [lo, hi] = bounds(tid, chunks);
+    if (tid + 1 == nt_ && tid % 2 == 0) return {lo, hi};  // a lone last thread
+    split = std::min(std::max(split, lo), hi);
+    return tid % 2 == 0 ? std::make_pair(lo, split) : std::make_pair(split, hi);
+  }
+  /// The middle of tid's segment.
+  size_t middle(int tid, size_t chunks) const {
+    const auto [lo, hi] = bounds(tid, chunks);
+    return (lo + hi) / 2;
+  }
+  /// The chunks of tid's segment as the thread's own end gives them; returns the meeting point.
+  /// `hint`: where the two threads met last time. The first take is the thread's side of it but
+  /// the chunk next to it, the next ones single chunks: one take on the shared word for most
+  /// of the work, and the meeting point moves by about a chunk a step, so that few particles
+  /// change cores.
+  template <class Work>
+  size_t take(int tid, size_t hint, Work&& work) {
+    std::atomic<uint64_t>& r = seg_[static_cast<size_t>(tid / 2)].range;
+    const bool up = tid % 2 == 0;
+    uint64_t cur = r.load(std::memory_order_relaxed);
+    bool first = true;
+    for (;;) {
+      const uint64_t lo = cur & 0xffffffffu, hi = cur >> 32;
+      if (lo >= hi) return static_cast<size_t>(lo);
+      uint64_t n = 1;
+      if (first && hint > lo && hint < hi) n = std::max<uint64_t>(1, (up ? hint - lo : hi - hint) - 1);
+      n = std::min<uint64_t>(n, hi - lo);
+      const uint64_t next = up ? (hi << 32) | (lo + n) : ((hi - n) << 32) | lo;
+      if (!r.compare_exchange_weak(cur, next, std::memory_order_relaxed)) continue;
+      first = false;
+      if (up) {
+        for (uint64_t c = lo; c < lo + n; ++c) work(static_cast<size_t>(c));
+      } else {
+        for (uint64_t c = hi; c-- > hi - n;) work(static_cast<size_t>(c));
+      }
+      cur = r.load(std::memory_order_relaxed);
+    }
+  }
+
+ private:
+  /// The chunks of tid's segment: those of threads 2p and 2p + 1 (p = tid / 2).
+  std::pair<size_t, size_t> bounds(int tid, size_t chunks) const {
+    const size_t first = static_cast<size_t>(tid / 2 * 2), nt = static_cast<size_t>(nt_);
+    return {chunks * first / nt, chunks * std::min(first + 2, nt) / nt};
+  }
+  int nt_;
+  std::vector<Segment> seg_;
+};
+}  // namespace
 
 void DemSystem::run(uint64_t steps) {
   if (steps == 0) return;
   const int nt = threads_;
-  if (remote_.size() != static_cast<size_t>(nt)) remote_.assign(static_cast<size_t>(nt), {});
+  if (crossStale_ && nl_.valid() && nl_.particles() == parts_.size()) indexCrossPairs();
   if (!forcesValid_) {
     ensureNeighbors();
-    for (int t = 0; t < nt; ++t) computeForces(t);
-    for (int t = 0; t < nt; ++t) applyRemote(t, nt);
+    for (size_t c = 0; c < chunkCount(); ++c) computeChunk(c);
+    for (size_t c = 0; c < chunkCount(); ++c) gatherChunk(c);
     forcesValid_ = true;
   }
   std::vector<ThreadSlot> slots(static_cast<size_t>(nt));
   SpinBarrier barrier(nt);
+  // The chunks of the force phase, taken as the threads come free; its segments are reset
+  // during the kick phase (between two barriers that no thread crosses while it takes from
+  // them) and again after the serial part (which may change the particle count). The kick
+  // phase (the reactions gathered, kick and drift) splits each segment where the last force
+  // phase's two threads met: a particle is kicked on the core that computed its force.
+  Phase forcePhase(nt);
   const uint64_t first = step_;
   const bool relativeRolling = law_.rolling == RollingKind::CdtRelative;
   // Velocity Verlet in leapfrog form inside a run: the closing half-kick of a step and the
@@ -400,11 +532,20 @@ void DemSystem::run(uint64_t steps) {
   {
     const int tid = omp_get_thread_num();
     int sense = 0;
+    size_t split = forcePhase.middle(tid, chunkCount());
     for (uint64_t s = 0; s < steps; ++s) {
-      const size_t b = nl_.ownerBegin(tid), e = nl_.ownerEnd(tid);
-      if (s > 0) applyRemote(tid, nt);
-      // Kick and drift in one pass; note whether the serial part must run.
-      const auto [md, outside] = kickDrift(b, e, s == 0 ? 0.5 * dt_ : dt_);
+      forcePhase.reset(tid, chunkCount());
+      // Gather the last forces' reactions, kick and drift, chunk by chunk; note whether the
+      // serial part must run.
+      double md = 0;
+      int outside = 0;
+      const auto mine = forcePhase.share(tid, chunkCount(), split);
+      for (size_t c = mine.first; c < mine.second; ++c) {
+        if (s > 0) gatherChunk(c);
+        const auto [m, o] = kickDrift(chunkBegin(c), chunkEnd(c), s == 0 ? 0.5 * dt_ : dt_);
+        md = std::max(md, m);
+        outside |= o;
+      }
       slots[static_cast<size_t>(tid)].maxDisp2 = md;
       slots[static_cast<size_t>(tid)].outside = outside;
       // Read before the barrier: after it, thread 0 may already be rebuilding the neighbour
@@ -430,16 +571,19 @@ void DemSystem::run(uint64_t steps) {
           insertion_.insert(first + s, parts_.x, statics_,
                             [this](const Vec3& x, const Vec3& v) { addParticle(x, v); });
           ensureNeighbors();
+          forcePhase.resetAll(chunkCount());
           }
         }
         barrier.wait(sense);
       }
-      computeForces(tid);
+      split = forcePhase.take(tid, split, [&](size_t c) { computeChunk(c); });
       barrier.wait(sense);
     }
-    const size_t b = nl_.ownerBegin(tid), e = nl_.ownerEnd(tid);
-    applyRemote(tid, nt);
-    halfKick(b, e, 0.5 * dt_);
+    const auto mine = forcePhase.share(tid, chunkCount(), split);
+    for (size_t c = mine.first; c < mine.second; ++c) {
+      gatherChunk(c);
+      halfKick(chunkBegin(c), chunkEnd(c), 0.5 * dt_);
+    }
   }
   if (relativeRolling) applyRelativeRolling(0.5 * dt_);
   step_ = first + steps;

@@ -2,13 +2,15 @@
 // The DEM of adhesive spheres (docs/physics.md §1, 2, 5): particles with a contact law of
 // sub-models, fixed grains and planes, insertion and removal, velocity-Verlet integration
 // with the fluid drag integrated exactly (or implicitly) over each half-step, OpenMP over
-// particles and pairs with a deterministic reduction for a given thread count.
+// fixed chunks of particles with the reactions added in a fixed order: the same bits for
+// any thread count.
 //
 // Its parts: the per-particle arrays (ParticleStore), the contact law (ContactLaw over the
 // registry of dem_models), the neighbour lists (NeighborList), insertion (Insertion). The
 // class itself is spread over files by job: DemSystem.cpp (setup, particles, time
 // stepping with the force loop), DemSystemFluid.cpp (the window's fluid data),
 // DemSystemAnalysis.cpp (read-outs), DemSystemState.cpp (state file).
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -137,8 +139,6 @@ class DemSystem {
 
  private:
   void buildStatics();
-  void computeForces(int tid);
-  void applyRemote(int tid, int nthreads);
   void halfKick(size_t begin, size_t end, double h);
   void applyRelativeRolling(double h);
   std::pair<double, int> kickDrift(size_t begin, size_t end, double h);
@@ -146,8 +146,10 @@ class DemSystem {
   void ensureNeighbors();
  public:
   /// Kind of a particle's first contact (ParticleStore::firstContact), marked where the force
-  /// loop first finds a contact; a particle touching a particle and a grain in the same step
-  /// counts as ParticleFirst (the pair loop runs first).
+  /// loop first finds a contact. A particle whose first particle and first grain contacts begin
+  /// in the same step (1e-10 s) takes the one the loop meets first: the pairs of its chunk in
+  /// index order, its own grain pairs, then reactions from other chunks; the same for any
+  /// thread count.
   enum FirstContact : uint64_t { NoContact = 0, GrainFirst = 1, ParticleFirst = 2, WallFirst = 3 };
  private:
 
@@ -169,15 +171,8 @@ class DemSystem {
 
   ParticleStore parts_;  // index order = id order between neighbour builds
 
-  // Contributions of a thread's contacts to particles another thread owns.
-  struct RemoteContribution {
-    uint32_t j;
-    Vec3 force, torque;
-    double roll;
-    bool touched;  // the contact is the particle's (possible) first
-  };
-  // A cdt_relative contact found by computeForces: its limit is applied after the kick
-  // (applyRelativeRolling), in thread order then contact order: deterministic for a thread count.
+  // A cdt_relative contact found by the force loop: its limit is applied after the kick
+  // (applyRelativeRolling), in chunk order then contact order: the same for every thread count.
   struct RollingPair {
     uint32_t i, j;  // j = kFixedPartner for a grain or wall
     Vec3 n;         // unit normal from i to j
@@ -185,11 +180,32 @@ class DemSystem {
     double Ii, Ij;  // moments of inertia (Ij unused for a fixed partner)
   };
   static constexpr uint32_t kFixedPartner = UINT32_MAX;
-  struct alignas(64) RemoteList {
-    std::vector<RemoteContribution> items;
-    std::vector<RollingPair> rolling;
-  };
-  std::vector<RemoteList> remote_;
+
+  // ---- the force loop in fixed chunks (issue 11, item 4)
+  // The particles are cut into chunks of kChunkParticles consecutive indices, whatever the
+  // thread count; the threads take chunks as they come free. A chunk writes the forces of its
+  // own particles directly and the reaction of each pair whose partner lies in another chunk
+  // to that pair's slot; the partner's chunk adds its slots afterwards, in slot order (the
+  // pair order). Every sum is therefore formed in one fixed order: the same bits for any
+  // thread count, and no thread waits for a slower core's share.
+  static constexpr uint32_t kChunkParticles = 64;
+  static constexpr uint32_t kNoSlot = UINT32_MAX;
+  size_t chunkCount() const { return (parts_.size() + kChunkParticles - 1) / kChunkParticles; }
+  size_t chunkBegin(size_t c) const { return c * kChunkParticles; }
+  size_t chunkEnd(size_t c) const { return std::min(parts_.size(), (c + 1) * kChunkParticles); }
+  /// Slots of the cross-chunk pairs and, per particle, the slots that act on it (after a build).
+  void indexCrossPairs();
+  void computeChunk(size_t c);
+  /// Adds the cross-chunk reactions to the particles of chunk c, in slot order.
+  void gatherChunk(size_t c);
+  std::vector<uint32_t> crossSlot_;          // per particle-particle pair: its slot or kNoSlot
+  std::vector<uint32_t> inStart_, inSlot_;   // CSR: the slots acting on particle j, ascending
+  std::vector<uint32_t> recvStart_, receivers_;  // CSR per chunk: its particles with slots
+  std::vector<Vec3> crossForce_, crossTorque_;
+  std::vector<double> crossRoll_;
+  std::vector<uint8_t> crossOn_;             // the pair interacted this step
+  std::vector<std::vector<RollingPair>> rolling_;  // per chunk
+  bool crossStale_ = true;
 
   NeighborList nl_;
   Insertion insertion_;

@@ -43,10 +43,9 @@ void DemSystem::readState(const Hdf5File& f) {
     else a = f.readExact<T>(path, n);
   });
   nl_.readState(f);
-  if (nl_.valid() && nl_.partitionThreads() != static_cast<size_t>(threads_))
-    throw SetupError(strformat("state was written with %zu threads, this service runs %d; the partition of the pair "
-                               "list (and so the last bits of the sums) would differ",
-                               nl_.partitionThreads(), threads_));
+  // The cross-chunk slots are derived from the list; the chunks do not depend on the thread
+  // count, so a state continues bit for bit with any number of threads.
+  crossStale_ = true;
   const auto r = f.readExact<uint64_t>("/rng", 4);
   const auto c = f.readExact<uint64_t>("/counters", 6);
   insertion_.restore(c[1], c[3], {r[0], r[1], r[2], r[3]});

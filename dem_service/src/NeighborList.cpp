@@ -9,13 +9,11 @@
 
 namespace cfddem::dem {
 
-void NeighborList::configure(const Box& box, double reachPP, std::vector<double> reachPS, double skin, int threads) {
+void NeighborList::configure(const Box& box, double reachPP, std::vector<double> reachPS, double skin) {
   box_ = box;
   reachPP_ = reachPP;
   reachPS_ = std::move(reachPS);
   skin_ = skin;
-  if (threads < 1) throw std::invalid_argument("NeighborList: threads must be >= 1");
-  threads_ = threads;
   valid_ = false;
 }
 
@@ -188,23 +186,6 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<uint64_t>
     sstart_[i + 1] = static_cast<uint32_t>(spartner_.size());
   }
 
-  // ---- owner ranges per thread with about equal work: a contact held costs about six
-  // times a neighbour that is only checked, a particle's integration about two.
-  chunk_.assign(threads_ + 1, static_cast<uint32_t>(n));
-  chunk_[0] = 0;
-  std::vector<double> work(n, 2.0);
-  for (size_t i = 0; i < n; ++i) {
-    for (uint32_t k = start_[i]; k < start_[i + 1]; ++k) work[i] += history_[k].alive != 0.0 ? 6.0 : 1.0;
-    for (uint32_t k = sstart_[i]; k < sstart_[i + 1]; ++k) work[i] += shistory_[k].alive != 0.0 ? 6.0 : 1.0;
-  }
-  double total = 0;
-  for (double w : work) total += w;
-  size_t t = 1;
-  double acc = 0;
-  for (size_t i = 0; i < n && t < static_cast<size_t>(threads_); ++i) {
-    acc += work[i];
-    if (acc >= total * static_cast<double>(t) / threads_) chunk_[t++] = static_cast<uint32_t>(i + 1);
-  }
   xref_ = x;
   ids_ = ids;
   valid_ = true;
@@ -219,7 +200,6 @@ void NeighborList::writeState(Hdf5File& f) const {
   f.write<uint64_t>("/neighbors/static_start", widen(sstart_));
   f.write<uint64_t>("/neighbors/static_partner", widen(spartner_));
   f.write<double>("/neighbors/static_history", flattenHistory(shistory_), {shistory_.size(), 8});
-  f.write<uint64_t>("/neighbors/chunk", widen(chunk_));
   f.write<double>("/neighbors/reference_position", flatten(xref_), {xref_.size(), 3});
   f.write<uint64_t>("/neighbors/ids", ids_);
   f.write<uint64_t>("/neighbors/valid_builds", {valid_ ? 1ull : 0ull, builds_});
@@ -233,7 +213,6 @@ void NeighborList::readState(const Hdf5File& f) {
   sstart_ = narrow(f.read<uint64_t>("/neighbors/static_start"));
   spartner_ = narrow(f.read<uint64_t>("/neighbors/static_partner"));
   shistory_ = unflattenHistory(f.readExact<double>("/neighbors/static_history", 8 * spartner_.size()));
-  chunk_ = narrow(f.read<uint64_t>("/neighbors/chunk"));
   xref_ = unflatten(f.read<double>("/neighbors/reference_position"));
   ids_ = f.read<uint64_t>("/neighbors/ids");
   const auto vb = f.readExact<uint64_t>("/neighbors/valid_builds", 2);

@@ -46,7 +46,7 @@ class NeighborList {
  public:
   /// `reachPP`: largest particle-particle centre distance of interaction; `reachPS[k]` per
   /// static partner; `skin`: Verlet skin.
-  void configure(const Box& box, double reachPP, std::vector<double> reachPS, double skin, int threads);
+  void configure(const Box& box, double reachPP, std::vector<double> reachPS, double skin);
 
   /// Order of the particles along a Morton curve over the cells (ties by id), so that
   /// contiguous index ranges are compact regions. order[k] = old index of the k-th.
@@ -60,8 +60,6 @@ class NeighborList {
   /// After a restore of the arrays from a checkpoint.
   void markValid() { valid_ = true; }
   double skin() const { return skin_; }
-  /// Threads the owner ranges were balanced for.
-  size_t partitionThreads() const { return chunk_.empty() ? 0 : chunk_.size() - 1; }
 
   /// The lists with their histories, the reference positions and the build counter under
   /// /neighbors/ of a state file; readState restores them into a list configured from the
@@ -75,9 +73,6 @@ class NeighborList {
   uint64_t builds() const { return builds_; }
 
   // ---- the lists (inline: the force loop runs over them)
-  /// Particles [ownerBegin(t), ownerEnd(t)) belong to thread t (ranges balanced by pair count).
-  uint32_t ownerBegin(int thread) const { return chunk_[static_cast<size_t>(thread)]; }
-  uint32_t ownerEnd(int thread) const { return chunk_[static_cast<size_t>(thread) + 1]; }
   /// Particle-particle pairs owned by particle i: entries [pairBegin(i), pairEnd(i)).
   uint32_t pairBegin(size_t i) const { return start_[i]; }
   uint32_t pairEnd(size_t i) const { return start_[i + 1]; }
@@ -101,14 +96,12 @@ class NeighborList {
   // particle-static pairs
   std::vector<uint32_t> sstart_, spartner_;
   std::vector<ContactHistory> shistory_;
-  std::vector<uint32_t> chunk_;  // owner ranges per thread
   std::vector<Vec3> xref_;
   std::vector<uint64_t> ids_;    // particle ids at build time
   uint64_t builds_ = 0;
   Box box_;
   double reachPP_ = 0, skin_ = 0;
   std::vector<double> reachPS_;
-  int threads_ = 1;
   bool valid_ = false;
   std::vector<uint32_t> cellStart_, cellItems_;
   void cellGrid(int nc[3], double inv[3]) const;

@@ -36,5 +36,5 @@ dem:
   particle_particle: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.2, surface_energy: 0.6}
   particle_grain: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.0, surface_energy: 1.0}
   neighbor_skin: 1.0e-7
-  insertion: {plane_z: 1.0e-6, rate: 2.0e8, total: 400, start_time: 0.0, end_time: 1.0, velocity: [0.0, 0.0, 40.0]}
+  insertion: {plane_z: 1.0e-6, rate: 6.0e8, total: 400, start_time: 0.0, end_time: 1.0, velocity: [0.0, 0.0, 40.0]}
   threads: 2

@@ -1,6 +1,7 @@
-// The DEM's threaded force loop (issue 11, item 4): with 2 threads a run is
-// reproducible bit for bit (the per-thread partition fixes the summation order for a thread
-// count; restart tests rely on it), and it inserts the same particles as 1 thread.
+// The DEM's threaded force loop (issue 11, item 4): the force loop runs in fixed chunks of
+// particles taken by whichever thread is free, with the cross-chunk reactions added in a
+// fixed order (DemSystem.hpp), so a run gives the same bits with 1 or 2 threads, twice in a
+// row, and a state written with 2 threads continues bit for bit with 1.
 // The case (tests/tsan/threads.yaml) has sticky
 // particles inserted fast, carried through the outlet, deposited on a grain, with
 // cdt_relative rolling: every serial event of the loop happens often.
@@ -12,6 +13,7 @@
 #include "DemSystem.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
+#include "cfddem/common/Hdf5File.hpp"
 
 using namespace cfddem;
 
@@ -22,22 +24,36 @@ struct Outcome {
   dem::DemDiagnostics d;
 };
 
-Outcome runWith(unsigned threads, uint64_t windows) {
+std::unique_ptr<dem::DemSystem> makeSystem(unsigned threads) {
   orch::RunConfig rc = orch::loadRunConfig(test::sourceDir() + "/tests/tsan/threads.yaml");
   rc.demConfigure.mutable_dem()->set_threads(threads);
   auto s = std::make_unique<dem::DemSystem>(rc.demConfigure);
   s->setUniformFluid(3.0 * 3.14159265358979 * 1.467e-3 * 1e-6, {0.0, 0.0, 40.0}, {0.0, 0.0, 0.0});
+  return s;
+}
+
+void advance(dem::DemSystem& s, uint64_t windows) {
+  const uint64_t substeps = orch::loadRunConfig(test::sourceDir() + "/tests/tsan/threads.yaml").demConfigure.substeps();
   for (uint64_t k = 0; k < windows; ++k) {
-    s->resetDragAccumulators();
-    s->run(rc.demConfigure.substeps());
+    s.resetDragAccumulators();
+    s.run(substeps);
   }
+}
+
+Outcome outcomeOf(const dem::DemSystem& s) {
   Outcome o;
-  o.id = s->ids();
-  o.x = s->positions();
-  o.v = s->velocities();
-  for (size_t i = 0; i < s->size(); ++i) o.w.push_back(s->angularVelocities()[i]);
-  o.d = s->diagnostics();
+  o.id = s.ids();
+  o.x = s.positions();
+  o.v = s.velocities();
+  for (size_t i = 0; i < s.size(); ++i) o.w.push_back(s.angularVelocities()[i]);
+  o.d = s.diagnostics();
   return o;
+}
+
+Outcome runWith(unsigned threads, uint64_t windows) {
+  auto s = makeSystem(threads);
+  advance(*s, windows);
+  return outcomeOf(*s);
 }
 
 bool sameBits(const std::vector<dem::Vec3>& a, const std::vector<dem::Vec3>& b) {
@@ -45,19 +61,48 @@ bool sameBits(const std::vector<dem::Vec3>& a, const std::vector<dem::Vec3>& b) 
 }
 }  // namespace
 
-TEST(DemThreads, ThreadedRunsAreReproducibleBitForBit) {
+TEST(DemThreads, RunsGiveTheSameBitsForEveryThreadCount) {
   const Outcome one = runWith(1, 60);
   ASSERT_GT(one.d.generated, 50u);
   ASSERT_GT(one.d.penetrated, 0u);
   ASSERT_GT(one.d.contactsPP + one.d.contactsPG, 0u);
   ASSERT_GT(one.d.neighborBuilds, 10u);
+  // More than one chunk (64 particles each), so that reactions cross between chunks.
+  ASSERT_GT(one.id.size(), 128u);
   for (unsigned t : {2u}) {  // not more threads than this machine has cores: the barrier spins
     const Outcome a = runWith(t, 60), b = runWith(t, 60);
-    EXPECT_EQ(a.id, b.id) << t << " threads";
-    EXPECT_TRUE(sameBits(a.x, b.x)) << t << " threads: positions differ between two runs";
-    EXPECT_TRUE(sameBits(a.v, b.v)) << t << " threads: velocities differ between two runs";
-    EXPECT_TRUE(sameBits(a.w, b.w)) << t << " threads: angular velocities differ between two runs";
-    // The same insertions as one thread (the insertion stream does not depend on the forces).
-    EXPECT_EQ(a.d.generated, one.d.generated) << t << " threads";
+    for (const Outcome* o : {&a, &b}) {
+      EXPECT_EQ(o->id, one.id) << t << " threads";
+      EXPECT_TRUE(sameBits(o->x, one.x)) << t << " threads: positions differ from 1 thread's";
+      EXPECT_TRUE(sameBits(o->v, one.v)) << t << " threads: velocities differ from 1 thread's";
+      EXPECT_TRUE(sameBits(o->w, one.w)) << t << " threads: angular velocities differ from 1 thread's";
+      EXPECT_EQ(o->d.generated, one.d.generated) << t << " threads";
+      EXPECT_EQ(o->d.penetrated, one.d.penetrated) << t << " threads";
+      EXPECT_EQ(o->d.contactsPP, one.d.contactsPP) << t << " threads";
+      EXPECT_EQ(o->d.contactsPG, one.d.contactsPG) << t << " threads";
+    }
   }
+}
+
+TEST(DemThreads, AStateWrittenWithTwoThreadsContinuesBitForBitWithOne) {
+  const Outcome straight = runWith(2, 60);
+  test::TempDir dir("dem-threads-state");
+  {
+    auto a = makeSystem(2);
+    advance(*a, 30);
+    Hdf5File f(dir / "s.h5", Hdf5File::Mode::Create);
+    a->writeState(f);
+  }
+  auto b = makeSystem(1);
+  {
+    Hdf5File f(dir / "s.h5", Hdf5File::Mode::ReadOnly);
+    b->readState(f);
+  }
+  advance(*b, 30);
+  const Outcome resumed = outcomeOf(*b);
+  EXPECT_EQ(resumed.id, straight.id);
+  EXPECT_TRUE(sameBits(resumed.x, straight.x)) << "positions differ after the restore with 1 thread";
+  EXPECT_TRUE(sameBits(resumed.v, straight.v)) << "velocities differ after the restore with 1 thread";
+  EXPECT_TRUE(sameBits(resumed.w, straight.w)) << "angular velocities differ after the restore with 1 thread";
+  EXPECT_EQ(resumed.d.generated, straight.d.generated);
 }
