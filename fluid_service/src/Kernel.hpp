@@ -12,6 +12,7 @@
 // leaves the domain smoothly (issue 10; docs/physics.md §4). Sampling renormalises over the
 // inside part (insideFraction()).
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "Grid.hpp"
@@ -35,11 +36,18 @@ class Kernel {
   /// order (z, then y, then x ascending), so that every reduction is reproducible.
   template <class F>
   void forEach(size_t p, F&& f) const {
+    forEachInPlanes(p, 0, std::numeric_limits<int>::max(), f);
+  }
+  /// The same for the cells of planes k0 <= k < k1 only (a thread's share of a scatter: each
+  /// cell still receives the particles in their order).
+  template <class F>
+  void forEachInPlanes(size_t p, int k0, int k1, F&& f) const {
     if (!(inside_[p] > 0)) return;
     const Span& sx = span_[3 * p], &sy = span_[3 * p + 1], &sz = span_[3 * p + 2];
     const double inv = 1.0 / norm_[p];
     for (uint32_t c = 0; c < sz.count; ++c) {
       const int k = idx_[sz.offset + c];
+      if (k < k0 || k >= k1) continue;
       const double wz = w_[sz.offset + c] * inv;
       for (uint32_t b = 0; b < sy.count; ++b) {
         const int j = idx_[sy.offset + b];

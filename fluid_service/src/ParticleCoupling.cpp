@@ -1,6 +1,7 @@
 // FluidSolver, particle coupling: the particles' volume and drag spread onto the grid by the
 // kernel, and the fluid sampled back at the particles with the drag law (docs/physics.md §2, 4).
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "FluidSolver.hpp"
@@ -76,25 +77,32 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
   // eps = 1 - sum_p V_p w_pc / V_c over particles and ghosts, floored (docs/physics.md §4).
   // Per-window scratch fields kept between calls (no allocation of whole fields per window).
   std::vector<double>& solidVol = solidVolScratch_;
-  solidVol.assign(grid_.cells(), 0.0);
-  for (size_t p = 0; p < n; ++p) {
-    if (!kernel_.mapped(p)) continue;
-    const double vp = volume(r[p]);
-    kernel_.forEach(p, [&](size_t cell, double w) { solidVol[cell] += vp * w; });
-  }
-  if (!ghostR_.empty()) {
-    scratchKernel_.map(ghostR_.size(), ghostX_.data());
+  solidVol.resize(grid_.cells());
+  if (!ghostR_.empty()) scratchKernel_.map(ghostR_.size(), ghostX_.data());
+  // By blocks of planes on the thread team (one block on one thread): a block takes every
+  // particle's share in its planes, the particles in order, so each cell's sum is formed as
+  // in one pass over the particles, whatever the blocks.
+  const size_t planeCells = static_cast<size_t>(grid_.nx()) * grid_.ny();
+  const int nz = grid_.nz();
+  const int blocks = team_.threads() == 1 ? 1 : std::min(nz, 8 * team_.threads());
+  team_.each(blocks, [&](int b) {
+    const int k0 = nz * b / blocks, k1 = nz * (b + 1) / blocks;
+    std::fill(solidVol.begin() + k0 * planeCells, solidVol.begin() + k1 * planeCells, 0.0);
+    for (size_t p = 0; p < n; ++p) {
+      if (!kernel_.mapped(p)) continue;
+      const double vp = volume(r[p]);
+      kernel_.forEachInPlanes(p, k0, k1, [&](size_t cell, double w) { solidVol[cell] += vp * w; });
+    }
     for (size_t q = 0; q < ghostR_.size(); ++q) {
       const double vp = volume(ghostR_[q]);
-      scratchKernel_.forEach(q, [&](size_t cell, double w) { solidVol[cell] += vp * w; });
+      scratchKernel_.forEachInPlanes(q, k0, k1, [&](size_t cell, double w) { solidVol[cell] += vp * w; });
     }
-  }
-  team_.each(grid_.nz(), [&](int k) {
-    for (int j = 0; j < grid_.ny(); ++j)
-      for (int i = 0; i < grid_.nx(); ++i) {
-        const size_t c = grid_.cell(i, j, k);
-        eps_[c] = solidCell_[c] ? 1.0 : std::max(prm_.voidFloor, 1.0 - solidVol[c] / grid_.cellVolume(i, j, k));
-      }
+    for (int k = k0; k < k1; ++k)
+      for (int j = 0; j < grid_.ny(); ++j)
+        for (int i = 0; i < grid_.nx(); ++i) {
+          const size_t c = grid_.cell(i, j, k);
+          eps_[c] = solidCell_[c] ? 1.0 : std::max(prm_.voidFloor, 1.0 - solidVol[c] / grid_.cellVolume(i, j, k));
+        }
   });
   volumeAppeared_ = 0;
   volumeVanished_ = 0;
@@ -137,55 +145,84 @@ void FluidSolver::setParticles(size_t n, const uint64_t* ids, const double* x, c
   sample(us, gs, es, beta);
   std::vector<double>& cellF = cellFScratch_;
   std::vector<double>& cellK = cellKScratch_;
-  cellF.assign(3 * grid_.cells(), 0.0);
-  cellK.assign(grid_.cells(), 0.0);
-  for (size_t p = 0; p < n; ++p) {
-    if (!kernel_.mapped(p)) continue;
-    const double F[3] = {meanDrag ? meanDrag[3 * p] : 0.0, meanDrag ? meanDrag[3 * p + 1] : 0.0,
-                         meanDrag ? meanDrag[3 * p + 2] : 0.0};
-    kernel_.forEach(p, [&](size_t cell, double w) {
-      for (int q = 0; q < 3; ++q) cellF[3 * cell + q] -= w * F[q];  // reaction on the fluid
-      cellK[cell] += w * beta[p];
-    });
-  }
+  cellF.resize(3 * grid_.cells());
+  cellK.resize(grid_.cells());
+  team_.each(blocks, [&](int b) {  // by blocks of planes, the particles in order (as eps above)
+    const int k0 = nz * b / blocks, k1 = nz * (b + 1) / blocks;
+    std::fill(cellF.begin() + 3 * k0 * planeCells, cellF.begin() + 3 * k1 * planeCells, 0.0);
+    std::fill(cellK.begin() + k0 * planeCells, cellK.begin() + k1 * planeCells, 0.0);
+    for (size_t p = 0; p < n; ++p) {
+      if (!kernel_.mapped(p)) continue;
+      const double F[3] = {meanDrag ? meanDrag[3 * p] : 0.0, meanDrag ? meanDrag[3 * p + 1] : 0.0,
+                           meanDrag ? meanDrag[3 * p + 2] : 0.0};
+      kernel_.forEachInPlanes(p, k0, k1, [&](size_t cell, double w) {
+        for (int q = 0; q < 3; ++q) cellF[3 * cell + q] -= w * F[q];  // reaction on the fluid
+        cellK[cell] += w * beta[p];
+      });
+    }
+  });
   // Cell quantities to the two faces of each cell along each component: half each, or all
-  // to the free one when the other is fixed (symmetry plane, grain, inlet).
+  // to the free one when the other is fixed (symmetry plane, grain, inlet). On the thread
+  // team by planes (x and y components) or rows (z): the two faces of a cell along d lie in
+  // its plane (row), and each face receives its two cells in the order of one pass.
   sourceTotal_ = {0, 0, 0};
   sourceLost_ = {0, 0, 0};
   for (int d = 0; d < 3; ++d) {
     Comp& C = comp_[d];
-    std::fill(C.src.begin(), C.src.end(), 0.0);
-    std::fill(C.kimp.begin(), C.kimp.end(), 0.0);
     const int md = grid_.ax[d].n();
-    for (int k = 0; k < grid_.nz(); ++k)
-      for (int j = 0; j < grid_.ny(); ++j)
-        for (int i = 0; i < grid_.nx(); ++i) {
-          const size_t cell = grid_.cell(i, j, k);
-          const double F = cellF[3 * cell + d], K = cellK[cell];
-          if (F == 0.0 && K == 0.0) continue;
-          int q[3] = {i, j, k};
-          const int ci = q[d];
-          q[d] = ci;
-          const size_t f0 = C.index(q[0], q[1], q[2]);
-          q[d] = C.per[d] ? (ci + 1) % md : ci + 1;
-          const size_t f1 = C.index(q[0], q[1], q[2]);
-          const bool free0 = C.kind[f0] != Fixed, free1 = C.kind[f1] != Fixed;
-          if (free0 && free1) {
-            C.src[f0] += 0.5 * F;
-            C.src[f1] += 0.5 * F;
-            C.kimp[f0] += 0.5 * K;
-            C.kimp[f1] += 0.5 * K;
-          } else if (free0 || free1) {
-            const size_t f = free0 ? f0 : f1;
-            C.src[f] += F;
-            C.kimp[f] += K;
-          } else {
-            sourceLost_[d] += F;
-          }
+    auto cellToFaces = [&](int i, int j, int k, double& lost) {
+      const size_t cell = grid_.cell(i, j, k);
+      const double F = cellF[3 * cell + d], K = cellK[cell];
+      if (F == 0.0 && K == 0.0) return;
+      int q[3] = {i, j, k};
+      const int ci = q[d];
+      const size_t f0 = C.index(q[0], q[1], q[2]);
+      q[d] = C.per[d] ? (ci + 1) % md : ci + 1;
+      const size_t f1 = C.index(q[0], q[1], q[2]);
+      const bool free0 = C.kind[f0] != Fixed, free1 = C.kind[f1] != Fixed;
+      if (free0 && free1) {
+        C.src[f0] += 0.5 * F;
+        C.src[f1] += 0.5 * F;
+        C.kimp[f0] += 0.5 * K;
+        C.kimp[f1] += 0.5 * K;
+      } else if (free0 || free1) {
+        const size_t f = free0 ? f0 : f1;
+        C.src[f] += F;
+        C.kimp[f] += K;
+      } else {
+        lost += F;
+      }
+    };
+    std::array<double, 1> lost{};
+    if (d < 2) {
+      lost = team_.eachSum<1>(grid_.nz(), [&](int k) {
+        const size_t a = C.index(0, 0, k), b = a + static_cast<size_t>(C.n[0]) * C.n[1];
+        std::fill(C.src.begin() + a, C.src.begin() + b, 0.0);
+        std::fill(C.kimp.begin() + a, C.kimp.begin() + b, 0.0);
+        double l = 0;
+        for (int j = 0; j < grid_.ny(); ++j)
+          for (int i = 0; i < grid_.nx(); ++i) cellToFaces(i, j, k, l);
+        return std::array<double, 1>{l};
+      });
+    } else {
+      lost = team_.eachSum<1>(grid_.ny(), [&](int j) {
+        for (int k = 0; k < C.n[2]; ++k) {
+          const size_t a = C.index(0, j, k), b = a + static_cast<size_t>(C.n[0]);
+          std::fill(C.src.begin() + a, C.src.begin() + b, 0.0);
+          std::fill(C.kimp.begin() + a, C.kimp.begin() + b, 0.0);
         }
-    double s = 0;
-    for (double q : C.src) s += q;
-    sourceTotal_[d] = s;
+        double l = 0;
+        for (int k = 0; k < grid_.nz(); ++k)
+          for (int i = 0; i < grid_.nx(); ++i) cellToFaces(i, j, k, l);
+        return std::array<double, 1>{l};
+      });
+    }
+    sourceLost_[d] = lost[0];
+    sourceTotal_[d] = team_.rangeSum<1>(C.src.size(), 4096, [&](size_t lo, size_t hi) {
+      double t = 0;
+      for (size_t c = lo; c < hi; ++c) t += C.src[c];
+      return std::array<double, 1>{t};
+    })[0];
   }
 }
 
@@ -210,7 +247,9 @@ void FluidSolver::sample(std::vector<double>& u, std::vector<double>& gradp, std
   if (n > 0 && stressDivergence) updateStressDivergenceAtParticles();
   const bool interpolate = prm_.sampling == FluidParams::Sampling::Interpolate;
   const MacInterpolation resolved = velocityInterpolation();
-  for (size_t p = 0; p < n; ++p) {
+  // Each particle's sums on its own (the particles shared by the thread team).
+  team_.range(n, 8, [&](size_t plo, size_t phi) {
+  for (size_t p = plo; p < phi; ++p) {
     if (!kernel_.mapped(p)) continue;
     double su[3] = {0, 0, 0}, sg[3] = {0, 0, 0}, ss[3] = {0, 0, 0}, se = 0;
     kernel_.forEach(p, [&](size_t cell, double w) {
@@ -246,6 +285,7 @@ void FluidSolver::sample(std::vector<double>& u, std::vector<double>& gradp, std
     dp.d = 2.0 * pr_[p];
     beta[p] = law_(dp, se, std::sqrt(slip2));
   }
+  });
 }
 
 }  // namespace cfddem::fluid
