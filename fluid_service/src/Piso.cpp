@@ -41,8 +41,11 @@ void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
   // outlet faces, kinds fixed at setup) stay zero from PressureSolver::resize. a_P, eps_f
   // and so 1/a_P and the conductances are the same for every corrector of a step: the
   // first one computes them.
-  if (first) std::fill(dext.begin(), dext.end(), 0.0);
-  std::fill(pb_.begin(), pb_.end(), 0.0);
+  auto zero = [&](std::vector<double>& v) {
+    team_.range(v.size(), kChunk, [&](size_t lo, size_t hi) { std::fill(v.begin() + lo, v.begin() + hi, 0.0); });
+  };
+  if (first) zero(dext);
+  zero(pb_);
   const double po = prm_.outletPressure;
   // H/a_P, conductances (eps A)^2 / a_P, and the divergence of eps A H/a_P; C.flux holds
   // eps A H/a_P until computeFluxes() below.

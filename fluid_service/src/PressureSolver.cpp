@@ -158,9 +158,10 @@ void PressureSolver::rebuild() {
     cast(D.cz, F.cz);
     cast(D.diag, F.diag);
     cast(D.invDiag, F.invDiag);
-    F.x.assign(D.n(), 0.0f);
-    F.b.assign(D.n(), 0.0f);
-    F.r.assign(D.n(), 0.0f);
+    // Sized only: the V-cycle writes x, b and r before it reads them.
+    F.x.resize(D.n(), 0.0f);
+    F.b.resize(D.n(), 0.0f);
+    F.r.resize(D.n(), 0.0f);
   }
   const size_t n = levels_[0].n();
   for (auto* v : {&r_, &z_, &d_, &q_, &Ax_, &rOld_}) v->resize(n, 0.0);  // all overwritten before use
@@ -380,7 +381,7 @@ void PressureSolver::sweepSlab(Lvl<T>& L, int k0, int k1, bool forward) const {
 
 void PressureSolver::vcycle(size_t l) {
   LevelF& L = flevels_[l];
-  std::fill(L.x.begin(), L.x.end(), 0.0f);
+  zeroFill(L.x, L.n() < kSerialCells);
   if (l + 1 == nlev_) {
     for (int s = 0; s < 20; ++s) {
       smooth(L, true);
@@ -394,7 +395,7 @@ void PressureSolver::vcycle(size_t l) {
   smooth(L, false);
   residual(L, L.x, L.b, L.r);
   LevelF& C = flevels_[l + 1];
-  std::fill(C.b.begin(), C.b.end(), 0.0f);
+  zeroFill(C.b, C.n() < kSerialCells);
   // Restriction (sum over the aggregate) and prolongation (injection), row by row; the
   // restriction per coarse plane (its two fine planes in order), so planes can be shared.
   const bool serial = L.n() < kSerialCells;

@@ -6,6 +6,7 @@
 // symmetric Gauss-Seidel smoothing in slab-coloured order (smooth()), so the preconditioner
 // is symmetric positive definite and the slabs of a colour can be shared between threads.
 // Warm-started from the previous solution by the caller.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -75,6 +76,14 @@ class PressureSolver {
   template <class T>
   void sweepSlab(Lvl<T>& L, int k0, int k1, bool forward) const;
   void vcycle(size_t l);
+  /// v = 0, on the thread team unless `serial` (a small level).
+  template <class T>
+  void zeroFill(std::vector<T>& v, bool serial) const {
+    team_.each(static_cast<int>((v.size() + 8191) / 8192), [&](int c) {
+      const size_t lo = static_cast<size_t>(c) * 8192, hi = std::min(v.size(), lo + 8192);
+      std::fill(v.begin() + static_cast<std::ptrdiff_t>(lo), v.begin() + static_cast<std::ptrdiff_t>(hi), T(0));
+    }, serial);
+  }
   double normFactor(const std::vector<double>& x, const std::vector<double>& b, const std::vector<double>& Ax) const;
   void removeMean(std::vector<double>& v) const;
   double activeMean(const std::vector<double>& v) const;  // mean over cells with a non-zero diagonal
