@@ -28,6 +28,17 @@ void DemSystem::writeState(Hdf5File& f) const {
   f.write<uint64_t>("/counters", {step_, insertion_.generated(), penetrated_, insertion_.deferred(), nextId_,
                                   forcesValid_ ? 1ull : 0ull});
   f.write<uint64_t>("/capture_counters", {capturedByGrain_, capturedByParticle_});
+  // The cdt_relative contacts of the last force pass, in the order applyRelativeRolling takes
+  // them: with valid forces the next run's opening kick applies them before any new pass.
+  std::vector<uint64_t> pairIds;
+  std::vector<double> pairData;
+  for (const std::vector<RollingPair>& chunk : rolling_)
+    for (const RollingPair& c : chunk) {
+      pairIds.insert(pairIds.end(), {c.i, c.j});
+      pairData.insert(pairData.end(), {c.n.x, c.n.y, c.n.z, c.limit, c.Ii, c.Ij});
+    }
+  f.write<uint64_t>("/rolling_pairs/particles", pairIds, {pairIds.size() / 2, 2});
+  f.write<double>("/rolling_pairs/normal_limit_inertia", pairData, {pairData.size() / 6, 6});
 }
 
 void DemSystem::readState(const Hdf5File& f) {
@@ -46,6 +57,19 @@ void DemSystem::readState(const Hdf5File& f) {
   // The cross-chunk slots are derived from the list; the chunks do not depend on the thread
   // count, so a state continues bit for bit with any number of threads.
   crossStale_ = true;
+  // A state from before the rolling pairs were stored continues without them (as it did).
+  rolling_.assign(1, {});
+  if (f.exists("/rolling_pairs/particles")) {
+    const auto ids = f.read<uint64_t>("/rolling_pairs/particles");
+    const auto data = f.readExact<double>("/rolling_pairs/normal_limit_inertia", 3 * ids.size());
+    for (size_t q = 0; q < ids.size() / 2; ++q) {
+      const uint32_t i = static_cast<uint32_t>(ids[2 * q]), j = static_cast<uint32_t>(ids[2 * q + 1]);
+      if (i >= n || (j != kFixedPartner && j >= n))
+        throw SetupError(strformat("/rolling_pairs/particles: pair %zu names particle %u or %u of %zu", q, i, j, n));
+      const double* d = &data[6 * q];
+      rolling_[0].push_back({i, j, Vec3{d[0], d[1], d[2]}, d[3], d[4], d[5]});
+    }
+  }
   const auto r = f.readExact<uint64_t>("/rng", 4);
   const auto c = f.readExact<uint64_t>("/counters", 6);
   insertion_.restore(c[1], c[3], {r[0], r[1], r[2], r[3]});

@@ -106,3 +106,27 @@ TEST(DemThreads, AStateWrittenWithTwoThreadsContinuesBitForBitWithOne) {
   EXPECT_TRUE(sameBits(resumed.w, straight.w)) << "angular velocities differ after the restore with 1 thread";
   EXPECT_EQ(resumed.d.generated, straight.d.generated);
 }
+
+TEST(DemThreads, ARestoreAfterTheLastInsertionContinuesBitForBit) {
+  // After the last insertion the forces stay valid across windows, so a restored run starts
+  // from the stored forces: the cdt_relative contacts of the last force pass must come back.
+  const Outcome straight = runWith(1, 90);
+  test::TempDir dir("dem-threads-state-late");
+  {
+    auto a = makeSystem(1);
+    advance(*a, 80);
+    ASSERT_EQ(a->diagnostics().generated, 400u);
+    Hdf5File f(dir / "s.h5", Hdf5File::Mode::Create);
+    a->writeState(f);
+  }
+  auto b = makeSystem(1);
+  {
+    Hdf5File f(dir / "s.h5", Hdf5File::Mode::ReadOnly);
+    b->readState(f);
+  }
+  advance(*b, 10);
+  const Outcome resumed = outcomeOf(*b);
+  EXPECT_EQ(resumed.id, straight.id);
+  EXPECT_TRUE(sameBits(resumed.x, straight.x)) << "positions differ after the restore";
+  EXPECT_TRUE(sameBits(resumed.w, straight.w)) << "angular velocities differ after the restore";
+}
