@@ -586,6 +586,11 @@ void DemSystem::run(uint64_t steps) {
     }
   }
   if (relativeRolling) applyRelativeRolling(0.5 * dt_);
+  // The last force pass saw every particle, those inserted during the run included (an
+  // insertion clears the flag): the next run kicks with these forces, as after any other
+  // window, instead of a second pass at the same positions that would advance the
+  // tangential springs by one step twice.
+  forcesValid_ = true;
   step_ = first + steps;
 }
 
