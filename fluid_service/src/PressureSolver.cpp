@@ -443,14 +443,18 @@ double PressureSolver::normFactor(const std::vector<double>& x, const std::vecto
 
 double PressureSolver::activeMean(const std::vector<double>& v) const {
   const Level& L = levels_[0];
-  double mean = 0;
-  size_t count = 0;
-  for (size_t c = 0; c < L.n(); ++c)
-    if (L.diag[c] > 0) {
-      mean += v[c];
-      ++count;
-    }
-  return count ? mean / static_cast<double>(count) : 0.0;
+  // Summed plane by plane, the planes in order (Team.hpp).
+  const size_t plane = static_cast<size_t>(L.nx) * L.ny;
+  const auto s = team_.rangeSum<2>(L.n(), plane, [&](size_t lo, size_t hi) {
+    double mean = 0, count = 0;
+    for (size_t c = lo; c < hi; ++c)
+      if (L.diag[c] > 0) {
+        mean += v[c];
+        count += 1;
+      }
+    return std::array<double, 2>{mean, count};
+  });
+  return s[1] > 0 ? s[0] / s[1] : 0.0;
 }
 
 void PressureSolver::removeMean(std::vector<double>& v) const {
@@ -467,15 +471,22 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
   // The vector loops run over chunks of one grid plane; sums add the chunks in order.
   const size_t plane = static_cast<size_t>(L0.nx) * L0.ny;
   LinearStats st;
-  for (size_t c = 0; c < n; ++c)
-    if (L0.diag[c] == 0) p[c] = 0.0;
-  // r = b - A p
+  LevelF& F0 = flevels_[0];
+  team_.range(n, plane, [&](size_t lo, size_t hi) {
+    for (size_t c = lo; c < hi; ++c)
+      if (L0.diag[c] == 0) p[c] = 0.0;
+  });
+  // r = b - A p; the first V-cycle's right-hand side (float r) in the same pass unless a
+  // null space is removed from r first.
   residual(L0, p, b, r_);
+  const bool fuseCast = !singular_;
   team_.range(n, plane, [&](size_t lo, size_t hi) {
     for (size_t c = lo; c < hi; ++c) {
       if (L0.diag[c] == 0) r_[c] = 0.0;
       Ax_[c] = b[c] - r_[c];
     }
+    if (fuseCast)
+      for (size_t c = lo; c < hi; ++c) F0.b[c] = static_cast<float>(r_[c]);
   });
   if (singular_) removeMean(r_);
   double nf = normFactor(p, b, Ax_);
@@ -491,12 +502,12 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
   const double target = std::max(tol, relTol * st.initialResidual);
   if (st.initialResidual <= target) return st;
   double rz = 0, alphaPrev = 0;
-  LevelF& F0 = flevels_[0];
   for (int it = 0; it < maxIterations; ++it) {
-    // z = M^-1 r (one single-precision V-cycle)
-    team_.range(n, plane, [&](size_t lo, size_t hi) {
-      for (size_t c = lo; c < hi; ++c) F0.b[c] = static_cast<float>(r_[c]);
-    });
+    // z = M^-1 r (one single-precision V-cycle; F0.b = r was written with r)
+    if (!fuseCast)
+      team_.range(n, plane, [&](size_t lo, size_t hi) {
+        for (size_t c = lo; c < hi; ++c) F0.b[c] = static_cast<float>(r_[c]);
+      });
     vcycle(0);
     // Flexible (Polak-Ribiere) beta = (r - r_old).z / rz_old, as the float preconditioner
     // is not exactly linear (Notay 2000, SIAM J. Sci. Comput. 22:1444); without a null
@@ -550,6 +561,8 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
         r_[c] -= alpha * q_[c];
         t += std::fabs(r_[c]);
       }
+      if (fuseCast)
+        for (size_t c = lo; c < hi; ++c) F0.b[c] = static_cast<float>(r_[c]);
       return std::array<double, 1>{t};
     })[0];
     st.iterations = it + 1;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace cfddem::fluid {
 
@@ -72,27 +73,35 @@ void Stencil7::armDifferences(const std::vector<double>& x, const std::vector<do
   });
 }
 
-double Stencil7::jacobi(const std::vector<double>& x, std::vector<double>& xnew, double xbar, double* nf) const {
+double Stencil7::jacobi(const std::vector<double>& x, std::vector<double>* xnew, double xbar, double* nf) const {
   const double *P = aP.data(), *W = aW.data(), *E = aE.data(), *S = aS.data(), *N = aN.data(), *B = aB.data(),
                *T = aT.data(), *bb = b.data();
-  double* o = xnew.data();
-  // The sums plane by plane, the planes added in order (Team.hpp).
-  const auto sums = team_.eachSum<2>(nz_, [&](int k) {
-    double rs = 0, ns = 0;
-    forEachCellInPlane(k, x, [&](const Row& r, int i, int iw, int ie) {
-      const size_t c = r.base + i;
-      const double ax = P[c] * r.xc[i] - W[c] * r.xc[iw] - E[c] * r.xc[ie] - S[c] * r.xs[i] - N[c] * r.xn[i] -
-                        B[c] * r.xb[i] - T[c] * r.xt[i];
-      const double res = bb[c] - ax;
-      rs += std::fabs(res);
-      o[c] = r.xc[i] + res / P[c];
-      if (nf) {
-        const double axbar = (P[c] - W[c] - E[c] - S[c] - N[c] - B[c] - T[c]) * xbar;
-        ns += std::fabs(ax - axbar) + std::fabs(bb[c] - axbar);
-      }
+  double* o = xnew ? xnew->data() : nullptr;
+  // The sums plane by plane, the planes added in order (Team.hpp); the loop is compiled
+  // once with and once without the iterate and the normalisation.
+  auto pass = [&](auto writeIterate, auto normalise) {
+    constexpr bool kWrite = decltype(writeIterate)::value, kNorm = decltype(normalise)::value;
+    return team_.eachSum<2>(nz_, [&](int k) {
+      double rs = 0, ns = 0;
+      forEachCellInPlane(k, x, [&](const Row& r, int i, int iw, int ie) {
+        const size_t c = r.base + i;
+        const double ax = P[c] * r.xc[i] - W[c] * r.xc[iw] - E[c] * r.xc[ie] - S[c] * r.xs[i] - N[c] * r.xn[i] -
+                          B[c] * r.xb[i] - T[c] * r.xt[i];
+        const double res = bb[c] - ax;
+        rs += std::fabs(res);
+        if constexpr (kWrite) o[c] = r.xc[i] + res / P[c];
+        if constexpr (kNorm) {
+          const double axbar = (P[c] - W[c] - E[c] - S[c] - N[c] - B[c] - T[c]) * xbar;
+          ns += std::fabs(ax - axbar) + std::fabs(bb[c] - axbar);
+        }
+      });
+      return std::array<double, 2>{rs, ns};
     });
-    return std::array<double, 2>{rs, ns};
-  });
+  };
+  using Yes = std::true_type;
+  using No = std::false_type;
+  const std::array<double, 2> sums =
+      o ? (nf ? pass(Yes{}, Yes{}) : pass(Yes{}, No{})) : (nf ? pass(No{}, Yes{}) : pass(No{}, No{}));
   if (nf) *nf = sums[1] + 1e-300;
   return sums[0];
 }
@@ -161,22 +170,30 @@ double Stencil7::normFactor(const std::vector<double>& x) const {
 
 LinearStats Stencil7::solve(std::vector<double>& x, double tol, double relTol, int maxIterations) {
   LinearStats st;
-  double mean = 0;
-  for (double v : x) mean += v;
+  // The mean summed plane by plane, the planes in order (Team.hpp).
+  const size_t plane = static_cast<size_t>(nx_) * ny_;
+  double mean = team_.rangeSum<1>(x.size(), std::max<size_t>(1, plane), [&](size_t lo, size_t hi) {
+    double t = 0;
+    for (size_t c = lo; c < hi; ++c) t += x[c];
+    return std::array<double, 1>{t};
+  })[0];
   mean /= static_cast<double>(std::max<size_t>(1, x.size()));
-  // Each pass gives the residual of its input and the next Jacobi iterate: the solve stops
-  // at the first iterate whose residual meets the target (the one it reports).
+  // The first pass gives the initial residual only (at the small steps of the study the
+  // predictor's start already meets the tolerance); each later pass gives the residual of
+  // its input and the next Jacobi iterate: the solve stops at the first iterate whose
+  // residual meets the target (the one it reports).
   double nf = 0;
-  const double r0 = jacobi(x, xn_, mean, &nf);
+  const double r0 = jacobi(x, nullptr, mean, &nf);
   st.initialResidual = r0 / nf;
   st.finalResidual = st.initialResidual;
   const double target = std::max(tol, relTol * st.initialResidual);
   if (st.initialResidual <= target) return st;
+  jacobi(x, &xn_, 0.0, nullptr);  // the first iterate (the same arithmetic as the pass above)
   double previous = st.initialResidual;
   for (int it = 0; it < maxIterations; ++it) {
     x.swap(xn_);
     st.iterations = it + 1;
-    st.finalResidual = jacobi(x, xn_, 0.0, nullptr) / nf;
+    st.finalResidual = jacobi(x, &xn_, 0.0, nullptr) / nf;
     if (st.finalResidual <= target) return st;
     // Slow contraction: the system is diffusion-dominated; Krylov does far better.
     if (it >= 1 && st.finalResidual > 0.5 * previous) {

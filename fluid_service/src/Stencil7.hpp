@@ -42,7 +42,7 @@ class Stencil7 {
   void sweep(std::vector<double>& x, bool forward) const;
   // One Jacobi sweep xn = x + (b - A x) / aP; returns sum |b - A x| of the input x, and
   // when nf is not null the OpenFOAM normalisation of x with mean xbar (normFactor) in *nf.
-  double jacobi(const std::vector<double>& x, std::vector<double>& xn, double xbar, double* nf) const;
+  double jacobi(const std::vector<double>& x, std::vector<double>* xn, double xbar, double* nf) const;
   double residualNorm(const std::vector<double>& x);  // r_ = b - A x, ax_ = A x; returns sum |r|
   double normFactor(const std::vector<double>& x) const;
   LinearStats bicgstab(std::vector<double>& x, double target, double nf, int maxIterations, LinearStats st);
