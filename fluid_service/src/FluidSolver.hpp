@@ -232,6 +232,7 @@ class FluidSolver {
     std::vector<double> viscSelf;
     std::vector<double> hbya, rAU;             // PISO: H/a_P and 1/a_P
     std::vector<double> cond;                  // PISO: conductance (eps A)^2 / a_P (0 when Fixed)
+    std::vector<double> kf;                    // PISO: eps A / a_P, the velocity correction's factor (0 when Fixed)
     std::vector<double> bNoP;                  // b without the pressure term
     Stencil7 m;
     // Static data per unknown for the passes after the assembly (which recomputes its

@@ -278,13 +278,14 @@ void FluidSolver::addPressureToB(int d) {
   Stencil7& M = C.m;
   const double po = prm_.outletPressure;
   team_.range(C.size(), 2048, [&](size_t lo, size_t hi) {
-    for (size_t c = lo; c < hi; ++c) {
-      M.b[c] = C.bNoP[c];
-      if (C.kind[c] == Fixed) continue;
-      const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po;
-      const double pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
+    const double* p = p_.data();
+    for (size_t c = lo; c < hi; ++c) {  // branch-free (both sides evaluated, one selected)
+      const int32_t l = C.cellLo[c], h = C.cellHi[c];
+      const double pl = l >= 0 ? p[l] : po;
+      const double pr = h >= 0 ? p[h] : po;
       // Model A: -eps grad p integrated over the control volume = -eps A (p_R - p_L).
-      M.b[c] -= C.epsF[c] * C.area[c] * (pr - pl);
+      const double withP = C.bNoP[c] - C.epsF[c] * C.area[c] * (pr - pl);
+      M.b[c] = C.kind[c] == Fixed ? C.bNoP[c] : withP;
     }
   });
 }

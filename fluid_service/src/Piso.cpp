@@ -63,11 +63,13 @@ void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
           const double eA = C.epsF[c] * C.area[c];
           C.rAU[c] = rAU;
           C.cond[c] = eA * eA * rAU;
+          C.kf[c] = eA * rAU;
         }
         for (size_t c = lo; c < hi; ++c) {
           if (C.kind[c] == Fixed) {
             C.rAU[c] = 0;
             C.cond[c] = 0;
+            C.kf[c] = 0;
           } else if (C.kind[c] != Outlet && C.pface[c] >= 0) {
             cf[C.pface[c]] = C.cond[c];
           }
@@ -79,15 +81,10 @@ void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
       }
     }
     team_.range(n, kChunk, [&](size_t lo, size_t hi) {
-      for (size_t c = lo; c < hi; ++c) {
-        if (C.kind[c] == Fixed) {
-          C.hbya[c] = C.fixed[c];
-          C.flux[c] = C.epsF[c] * C.area[c] * C.fixed[c];
-        } else {
-          const double hbya = C.hbya[c] * C.rAU[c];
-          C.hbya[c] = hbya;
-          C.flux[c] = C.epsF[c] * C.area[c] * hbya;
-        }
+      for (size_t c = lo; c < hi; ++c) {  // branch-free (both sides evaluated, one selected)
+        const double hbya = C.kind[c] == Fixed ? C.fixed[c] : C.hbya[c] * C.rAU[c];
+        C.hbya[c] = hbya;
+        C.flux[c] = C.epsF[c] * C.area[c] * hbya;
       }
     });
     for (const int32_t c : C.outlets) {  // in index order
@@ -134,15 +131,17 @@ void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
   for (int d = 0; d < 3; ++d) {
     Comp& C = comp_[d];
     team_.range(C.size(), kChunk, [&](size_t lo, size_t hi) {
+      // Branch-free: both sides are evaluated and one is selected (kf = eps A / a_P, 0 at
+      // Fixed unknowns, whose neighbour pressures are then those of any face).
+      const double* p = p_.data();
       for (size_t c = lo; c < hi; ++c) {
-        if (C.kind[c] == Fixed) {
-          C.u[c] = C.fixed[c];
-        } else {
-          const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po;
-          const double pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
-          C.u[c] = C.hbya[c] - C.epsF[c] * C.area[c] * C.rAU[c] * (pr - pl);
-        }
-        C.flux[c] = C.epsF[c] * C.area[c] * C.u[c];
+        const int32_t l = C.cellLo[c], h = C.cellHi[c];
+        const double pl = l >= 0 ? p[l] : po;
+        const double pr = h >= 0 ? p[h] : po;
+        const double u = C.hbya[c] - C.kf[c] * (pr - pl);
+        const double v = C.kind[c] == Fixed ? C.fixed[c] : u;
+        C.u[c] = v;
+        C.flux[c] = C.epsF[c] * C.area[c] * v;
       }
     });
   }
@@ -159,19 +158,16 @@ StepStats FluidSolver::step(double dt) {
   for (int d = 0; d < 3; ++d) {
     Comp& C = comp_[d];
     team_.range(C.size(), kChunk, [&](size_t clo, size_t chi) {
+    // Branch-free: a face with one cell reads that cell twice and takes one value; the
+    // inlet takes 1 (the values are those of the three cases written out).
+    const double *eOld = epsOld_.data(), *eNew = eps_.data();
     for (size_t c = clo; c < chi; ++c) {
       const int32_t lo = C.cellLo[c], hi = C.cellHi[c];
-      double eo, en;
-      if (C.inflow[c]) {
-        eo = en = 1.0;
-      } else if (lo >= 0 && hi >= 0) {
-        eo = 0.5 * (epsOld_[lo] + epsOld_[hi]);
-        en = 0.5 * (eps_[lo] + eps_[hi]);
-      } else {
-        const int32_t q = lo >= 0 ? lo : hi;
-        eo = epsOld_[q];
-        en = eps_[q];
-      }
+      const bool both = lo >= 0 && hi >= 0;
+      const int32_t a = lo >= 0 ? lo : hi, b = hi >= 0 ? hi : lo;
+      const double eoBoth = 0.5 * (eOld[a] + eOld[b]), enBoth = 0.5 * (eNew[a] + eNew[b]);
+      const double eoOne = both ? eoBoth : eOld[a], enOne = both ? enBoth : eNew[a];
+      const double eo = C.inflow[c] ? 1.0 : eoOne, en = C.inflow[c] ? 1.0 : enOne;
       const double u = C.u[c];
       C.uOld[c] = u;
       C.epsFOld[c] = eo;

@@ -30,7 +30,7 @@ void FluidSolver::buildComponent(int d) {
   C.kind.assign(n, Free);
   C.fixed.assign(n, 0.0);
   C.inflow.assign(n, 0);
-  for (auto* v : {&C.u, &C.uOld, &C.flux, &C.epsF, &C.epsFOld, &C.src, &C.kimp, &C.hbya, &C.rAU, &C.cond, &C.bNoP, &C.viscSelf}) v->assign(n, 0.0);
+  for (auto* v : {&C.u, &C.uOld, &C.flux, &C.epsF, &C.epsFOld, &C.src, &C.kimp, &C.hbya, &C.rAU, &C.kf, &C.cond, &C.bNoP, &C.viscSelf}) v->assign(n, 0.0);
   for (int a = 0; a < 3; ++a) {
     const Axis& A = grid_.ax[a];
     const int m = A.n();
