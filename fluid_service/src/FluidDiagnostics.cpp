@@ -7,32 +7,62 @@
 
 namespace cfddem::fluid {
 
-void FluidSolver::updateCellFields() const {
-  if (cellFieldsValid_) return;
-  stressValid_ = false;  // derived from the same state (ViscousStress.cpp)
+void FluidSolver::updateCellFields(bool withVelocity) const {
   const size_t nc = grid_.cells();
-  cellU_.resize(3 * nc);
-  cellG_.resize(3 * nc);
-  const double po = prm_.outletPressure;
-  for (int d = 0; d < 3; ++d) {
-    const Comp& C = comp_[d];
-    // Per cell, from its two faces along d (the lower first): the mean face velocity, and
-    // the mean of the face pressure gradients at its free faces. Periodic cases carry the
-    // imposed mean gradient outside p.
-    forCellFaces(d, [&](size_t cell, size_t lo, size_t hi, const int*) {
-      cellU_[3 * cell + d] = 0.5 * C.u[lo] + 0.5 * C.u[hi];
-      double g = 0;
-      int count = 0;
-      for (const size_t c : {lo, hi}) {
-        if (C.kind[c] == Fixed) continue;
-        const double pl = C.cellLo[c] >= 0 ? p_[C.cellLo[c]] : po, pr = C.cellHi[c] >= 0 ? p_[C.cellHi[c]] : po;
-        g += (pr - pl) / C.gdist[c];
-        ++count;
-      }
-      cellG_[3 * cell + d] = (count ? g / count : 0.0) + prm_.meanPressureGradient[d];
-    });
+  if (!cellFieldsValid_) {
+    stressValid_ = false;  // derived from the same state (ViscousStress.cpp)
+    cellVelocityValid_ = false;
+    cellG_.resize(3 * nc);
+    const double po = prm_.outletPressure;
+    std::vector<double>& g = faceScratch_;
+    for (int d = 0; d < 3; ++d) {
+      const Comp& C = comp_[d];
+      // Per cell, from its two faces along d (the lower first): the mean of the face
+      // pressure gradients (p_hi - p_lo) / gdist at its free faces (each face's gradient
+      // computed once, in a pass over the faces). Periodic cases carry the imposed mean
+      // gradient outside p.
+      g.resize(C.size());
+      const double* p = p_.data();
+      forUnknownRows(d, [&](size_t c, int, int, int) {
+        const int32_t l = C.cellLo[c], h = C.cellHi[c];
+        const double pl = l >= 0 ? p[l] : po, pr = h >= 0 ? p[h] : po;
+        g[c] = C.kind[c] == Fixed ? 0.0 : (pr - pl) / C.gdist[c];  // not read at Fixed faces
+      });
+      const double mean = prm_.meanPressureGradient[d];
+      const uint8_t* kind = C.kind.data();
+      forCellFaceRows(d, [&](size_t cellRow, size_t loRow, size_t hiRow, int, int) {
+        for (int i = 0; i < grid_.nx(); ++i) {
+          const size_t lo = loRow + static_cast<size_t>(i), hi = hiOf(d, loRow, hiRow, i);
+          double sum = 0;
+          int count = 0;
+          if (kind[lo] != Fixed) {
+            sum += g[lo];
+            ++count;
+          }
+          if (kind[hi] != Fixed) {
+            sum += g[hi];
+            ++count;
+          }
+          cellG_[3 * (cellRow + static_cast<size_t>(i)) + d] = (count ? sum / count : 0.0) + mean;
+        }
+      });
+    }
+    cellFieldsValid_ = true;
   }
-  cellFieldsValid_ = true;
+  if (withVelocity && !cellVelocityValid_) {
+    // Per cell, the mean of its two face velocities along d (the lower first).
+    cellU_.resize(3 * nc);
+    for (int d = 0; d < 3; ++d) {
+      const Comp& C = comp_[d];
+      const double* u = C.u.data();
+      forCellFaceRows(d, [&](size_t cellRow, size_t loRow, size_t hiRow, int, int) {
+        for (int i = 0; i < grid_.nx(); ++i)
+          cellU_[3 * (cellRow + static_cast<size_t>(i)) + d] =
+              0.5 * u[loRow + static_cast<size_t>(i)] + 0.5 * u[hiOf(d, loRow, hiRow, i)];
+      });
+    }
+    cellVelocityValid_ = true;
+  }
 }
 
 const std::vector<double>& FluidSolver::cellVelocities() const {

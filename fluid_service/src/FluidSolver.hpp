@@ -299,27 +299,49 @@ class FluidSolver {
   double volumeAppeared_ = 0, volumeVanished_ = 0;
   size_t unmapped_ = 0;
   // FluidDiagnostics.cpp
-  void updateCellFields() const;
-  /// body(cell, lower, upper, q) for every cell with the indices of its two unknowns of
-  /// component d (the faces below and above along d; q the lower one's (i, j, k), the upper
-  /// one's differing in q[d] + 1, wrapped), planes shared between the threads.
+  /// cellG_ (and, unless !withVelocity, cellU_) of the current state; the kernel's sample with
+  /// the interpolated velocity (the default) reads no cell velocity.
+  void updateCellFields(bool withVelocity = true) const;
+  /// For each cell its two unknowns of component d (the faces below and above along d), by
+  /// rows: body(cellRow, loRow, hiRow, j, k) for every grid row (j, k), the row's cells at
+  /// cellRow + i, their lower unknowns at loRow + i and their upper ones at hiOf(d, loRow,
+  /// hiRow, i) (hiRow + i, or loRow at the last cell of a periodic x axis); planes shared
+  /// between the threads.
   template <class Body>
-  void forCellFaces(int d, Body&& body) const {
+  void forCellFaceRows(int d, Body&& body) const {
     const Comp& C = comp_[d];
-    const int nx = grid_.nx(), ny = grid_.ny(), nz = grid_.nz();
+    const int ny = grid_.ny(), nz = grid_.nz();
     team_.each(nz, [&](int k) {
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-          int q[3] = {i, j, k};
-          const size_t lo = C.index(q[0], q[1], q[2]);
-          const int qlo[3] = {i, j, k};
-          q[d] = C.per[d] ? (q[d] + 1) % C.n[d] : q[d] + 1;
-          body(grid_.cell(i, j, k), lo, C.index(q[0], q[1], q[2]), qlo);
-        }
+      for (int j = 0; j < ny; ++j) {
+        int q[3] = {0, j, k};
+        const size_t lo = C.index(0, j, k);
+        q[d] = C.per[d] ? (q[d] + 1) % C.n[d] : q[d] + 1;
+        const size_t hi = d == 0 ? lo + 1 : C.index(q[0], q[1], q[2]);
+        body(grid_.cell(0, j, k), lo, hi, j, k);
+      }
     });
   }
+  /// Index of the upper unknown of cell i in a row of forCellFaceRows.
+  size_t hiOf(int d, size_t loRow, size_t hiRow, int i) const {
+    return d == 0 && comp_[0].per[0] && i == grid_.nx() - 1 ? loRow : hiRow + static_cast<size_t>(i);
+  }
+  /// value[c] of every unknown of component d, by rows: value(c, i, j, k) with (i, j, k) the
+  /// unknown's own indices; planes shared between the threads.
+  template <class Value>
+  void forUnknownRows(int d, Value&& value) const {
+    const Comp& C = comp_[d];
+    team_.each(C.n[2], [&](int k) {
+      for (int j = 0; j < C.n[1]; ++j) {
+        const size_t row = C.index(0, j, k);
+        for (int i = 0; i < C.n[0]; ++i) value(row + static_cast<size_t>(i), i, j, k);
+      }
+    });
+  }
+  mutable std::vector<double> faceScratch_;  // a value per unknown (updateCellFields, updateStressDivergence)
+  mutable std::vector<uint8_t> faceOk_;      // per unknown: faceScratch_ counts (updateStressDivergence)
   mutable std::vector<double> cellU_, cellG_, cellS_;
-  mutable bool cellFieldsValid_ = false;
+  mutable bool cellFieldsValid_ = false;    // cellG_ (and the stress's validity) of the current state
+  mutable bool cellVelocityValid_ = false;  // cellU_ of that state
   // ViscousStress.cpp (computed on demand, only with the viscous particle force)
   void updateStressDivergence(const std::vector<uint8_t>* cells = nullptr) const;  // all cells, or those flagged
   void updateStressDivergenceAtParticles() const;  // the cells of the particles' kernels

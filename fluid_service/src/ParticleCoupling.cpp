@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "FluidSolver.hpp"
 
@@ -243,24 +244,32 @@ void FluidSolver::sample(std::vector<double>& u, std::vector<double>& gradp, std
   beta.assign(n, 0.0);
   // Cell-centre fields once per field state (setParticles and the sample after the step
   // of the previous window see the same fields), then the kernel sums per particle.
-  if (n > 0) updateCellFields();
-  if (n > 0 && stressDivergence) updateStressDivergenceAtParticles();
   const bool interpolate = prm_.sampling == FluidParams::Sampling::Interpolate;
+  if (n > 0) updateCellFields(!interpolate);
+  if (n > 0 && stressDivergence) updateStressDivergenceAtParticles();
   const MacInterpolation resolved = velocityInterpolation();
   // Each particle's sums on its own (the particles shared by the thread team).
   team_.range(n, 8, [&](size_t plo, size_t phi) {
   for (size_t p = plo; p < phi; ++p) {
     if (!kernel_.mapped(p)) continue;
     double su[3] = {0, 0, 0}, sg[3] = {0, 0, 0}, ss[3] = {0, 0, 0}, se = 0;
-    kernel_.forEach(p, [&](size_t cell, double w) {
-      for (int q = 0; q < 3; ++q) {
-        su[q] += w * cellU_[3 * cell + q];
-        sg[q] += w * cellG_[3 * cell + q];
-      }
-      if (stressDivergence)
-        for (int q = 0; q < 3; ++q) ss[q] += w * cellS_[3 * cell + q];
-      se += w * eps_[cell];
-    });
+    // The kernel sums, compiled for each combination of the two optional fields (the kernel
+    // mean of the cell velocities, unless interpolated; div tau when asked for).
+    auto sums = [&](auto withU, auto withS) {
+      kernel_.forEach(p, [&](size_t cell, double w) {
+        for (int q = 0; q < 3; ++q) {
+          if constexpr (decltype(withU)::value) su[q] += w * cellU_[3 * cell + q];
+          sg[q] += w * cellG_[3 * cell + q];
+        }
+        if constexpr (decltype(withS)::value)
+          for (int q = 0; q < 3; ++q) ss[q] += w * cellS_[3 * cell + q];
+        se += w * eps_[cell];
+      });
+    };
+    using Yes = std::true_type;
+    using No = std::false_type;
+    if (interpolate) stressDivergence ? sums(No{}, Yes{}) : sums(No{}, No{});
+    else stressDivergence ? sums(Yes{}, Yes{}) : sums(Yes{}, No{});
     // The weights sum to the inside fraction (Kernel.hpp): the sample is their mean.
     const double inside = kernel_.insideFraction(p);
     for (int q = 0; q < 3; ++q) {

@@ -102,7 +102,7 @@ void FluidSolver::viscousForcesFromGeometry(int d, std::vector<double>& f, const
 }
 
 void FluidSolver::updateStressDivergence(const std::vector<uint8_t>* cells) const {
-  updateCellFields();
+  updateCellFields(false);
   if (stressValid_) return;
   if (viscousMatrixValid_) cells = nullptr;  // from the matrix the whole field costs less than a mask
   const size_t nc = grid_.cells();
@@ -125,21 +125,37 @@ void FluidSolver::updateStressDivergence(const std::vector<uint8_t>* cells) cons
     viscousForces(d, f, cells ? &needUnknown_ : nullptr);
     // Per cell, the mean of div(eps tau) / eps at its free unknowns below and above along d
     // (a gather over the cell's two faces, the lower first, so planes can be shared).
-    forCellFaces(d, [&](size_t cell, size_t lo, size_t hi, const int* qlo) {
-      if (cells && !(*cells)[cell]) return;
-      double sum = 0;
-      int count = 0;
-      for (int side = 0; side < 2; ++side) {
-        const size_t c = side ? hi : lo;
-        if (C.kind[c] == Fixed) continue;
-        int q[3] = {qlo[0], qlo[1], qlo[2]};
-        if (side) q[d] = C.per[d] ? (q[d] + 1) % C.n[d] : q[d] + 1;
-        const double eV = C.epsF[c] * C.cvw[0][q[0]] * C.cvw[1][q[1]] * C.cvw[2][q[2]];
-        if (!(eV > 0)) continue;
-        sum += f[c] / eV;  // div(eps tau) / eps at the unknown
-        ++count;
+    // div(eps tau) / eps at each unknown (eps_f V of its own control volume), once per
+    // unknown in a pass over the unknowns; ok marks the unknowns that count (free, with a
+    // fluid volume).
+    std::vector<double>& q = faceScratch_;
+    std::vector<uint8_t>& ok = faceOk_;
+    q.resize(C.size());
+    ok.resize(C.size());
+    forUnknownRows(d, [&](size_t c, int i, int j, int k) {
+      if (cells && !needUnknown_[c]) return;
+      const double eV = C.epsF[c] * C.cvw[0][i] * C.cvw[1][j] * C.cvw[2][k];
+      const bool counts = C.kind[c] != Fixed && eV > 0;
+      ok[c] = counts;
+      q[c] = counts ? f[c] / eV : 0.0;
+    });
+    forCellFaceRows(d, [&](size_t cellRow, size_t loRow, size_t hiRow, int, int) {
+      for (int i = 0; i < grid_.nx(); ++i) {
+        const size_t cell = cellRow + static_cast<size_t>(i);
+        if (cells && !(*cells)[cell]) continue;
+        const size_t lo = loRow + static_cast<size_t>(i), hi = hiOf(d, loRow, hiRow, i);
+        double sum = 0;
+        int count = 0;
+        if (ok[lo]) {
+          sum += q[lo];
+          ++count;
+        }
+        if (ok[hi]) {
+          sum += q[hi];
+          ++count;
+        }
+        cellS_[3 * cell + d] = count ? sum / count : 0.0;
       }
-      cellS_[3 * cell + d] = count ? sum / count : 0.0;
     });
   }
   stressValid_ = cells == nullptr;  // a partial field is recomputed on the next call
@@ -166,7 +182,7 @@ void FluidSolver::updateStressDivergenceAtParticles() const {
 }
 
 const std::vector<double>& FluidSolver::cellStressDivergence() const {
-  updateCellFields();  // invalidates the stress when the state changed
+  updateCellFields(false);  // invalidates the stress when the state changed
   updateStressDivergence();
   return cellS_;
 }
