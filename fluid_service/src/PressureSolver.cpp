@@ -406,7 +406,10 @@ void PressureSolver::vcycle(size_t l) {
           for (int j = 0; j < L.ny; ++j) {
             float* cb = &C.b[C.fz(0, j / 2, K)];
             const float* r = &L.r[L.fz(0, j, k)];
-            for (int i = 0; i < L.nx; ++i) cb[i / 2] += r[i];
+            // cb[I] += r[2I], then += r[2I+1]: the order of the plain loop over i, by pairs.
+            const int pairs = L.nx / 2;
+            for (int I = 0; I < pairs; ++I) cb[I] = (cb[I] + r[2 * I]) + r[2 * I + 1];
+            if (L.nx % 2) cb[pairs] += r[L.nx - 1];
           }
       },
       serial);
@@ -417,7 +420,12 @@ void PressureSolver::vcycle(size_t l) {
         for (int j = 0; j < L.ny; ++j) {
           const float* cx = &C.x[C.fz(0, j / 2, k / 2)];
           float* x = &L.x[L.fz(0, j, k)];
-          for (int i = 0; i < L.nx; ++i) x[i] += cx[i / 2];
+          const int pairs = L.nx / 2;
+          for (int I = 0; I < pairs; ++I) {
+            x[2 * I] += cx[I];
+            x[2 * I + 1] += cx[I];
+          }
+          if (L.nx % 2) x[L.nx - 1] += cx[pairs];
         }
       },
       serial);
