@@ -2,6 +2,7 @@
 // equation per component (FluidSolver.hpp; docs/physics.md §3).
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "FluidSolver.hpp"
 
@@ -99,7 +100,8 @@ void FluidSolver::assembleMomentum(int d, double dt) {
   const int md = cells[d];
   const double* u = C.u.data();
   // The general unknown: any boundary kind, absent or wrapping arms.
-  auto general = [&](int i, int j, int k) {
+  // Compiled per component (D = d) with the arm loops unrolled, so the axis arithmetic folds.
+  auto generalD = [&]<int D>(std::integral_constant<int, D>, int i, int j, int k) {
         const size_t c = C.index(i, j, k);
         if (C.kind[c] == Fixed) {
           for (double* q : nbc) q[c] = 0.0;
@@ -113,8 +115,10 @@ void FluidSolver::assembleMomentum(int d, double dt) {
         const double e = C.epsF[c];
         double tan = 0, conv = 0;
         double coef[6];
+#pragma GCC unroll 3
         for (int a = 0; a < 3; ++a) {
           const double areaA = C.cvw[(a + 1) % 3][idx[(a + 1) % 3]] * C.cvw[(a + 2) % 3][idx[(a + 2) % 3]];
+#pragma GCC unroll 2
           for (int s = 0; s < 2; ++s) {
             const int arm = 2 * a + s;
             const double len = s ? C.dPlus[a][idx[a]] : C.dMinus[a][idx[a]];
@@ -131,25 +135,25 @@ void FluidSolver::assembleMomentum(int d, double dt) {
             if (len > 0) {
               const double g = areaA * invLen;
               double ev;
-              if (a == d) {
-                int cd = s ? idx[d] : idx[d] - 1;
+              if (a == D) {
+                int cd = s ? idx[D] : idx[D] - 1;
                 if (cd < 0) cd += md;
                 if (cd >= md) cd -= md;
                 int r[3] = {i, j, k};
-                r[d] = cd;
+                r[D] = cd;
                 ev = eps_[grid_.cell(r[0], r[1], r[2])];
               } else {
                 ev = 0.5 * (e + C.epsF[nb]);
               }
               coef[arm] = mu * ev * g;
-            } else if (a != d) {
+            } else if (a != D) {
               const Face fc = grid_.face[arm];
               if (fc == Face::Wall || fc == Face::Inlet) tan += areaA * 2.0 / grid_.ax[a].width[idx[a]];
             }
             // Convective flux through this face of the control volume, and its value.
             if (rho == 0.0) continue;
             double F, val;
-            if (a == d) {
+            if (a == D) {
               if (len > 0) {
                 F = 0.5 * (C.flux[c] + C.flux[nb]);
                 val = 0.5 * (u[c] + u[nb]);
@@ -167,19 +171,19 @@ void FluidSolver::assembleMomentum(int d, double dt) {
               }
               if (mode == 3) continue;
               const Comp& A = comp_[a];
-              const int b = 3 - a - d;
+              const int b = 3 - a - D;
               const int m = cells[a];
               int fa = s ? idx[a] + 1 : idx[a];
               if (A.per[a]) fa %= m;
-              int cs[2] = {idx[d] - 1, idx[d]};
-              if (C.per[d]) cs[0] = (cs[0] + md) % md;
+              int cs[2] = {idx[D] - 1, idx[D]};
+              if (C.per[D]) cs[0] = (cs[0] + md) % md;
               double f[2] = {0.0, 0.0};
               int ng = 0;
               for (int cd : cs) {
                 if (cd < 0 || cd >= md) continue;
                 int r[3];
                 r[a] = fa;
-                r[d] = cd;
+                r[D] = cd;
                 r[b] = idx[b];
                 f[ng++] = A.flux[A.index(r[0], r[1], r[2])];
               }
@@ -199,6 +203,11 @@ void FluidSolver::assembleMomentum(int d, double dt) {
         M.aP[c] = aP;
         C.bNoP[c] = bb;
         C.viscSelf[c] = mu * e * tan;
+  };
+  auto general = [&](int i, int j, int k) {
+    if (d == 0) generalD(std::integral_constant<int, 0>{}, i, j, k);
+    else if (d == 1) generalD(std::integral_constant<int, 1>{}, i, j, k);
+    else generalD(std::integral_constant<int, 2>{}, i, j, k);
   };
   // Rows whose middle unknowns have all six arms inside the block (no wrap, no boundary
   // face, both cells along d present) take the branch-free row kernel, the rest the
