@@ -1,6 +1,7 @@
 // FluidSolver, diagnostics and output fields: cell-centre velocity and pressure gradient,
 // pressure drop, superficial velocity, minimum void fraction, Courant number.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "FluidSolver.hpp"
@@ -93,46 +94,67 @@ double FluidSolver::pressureDrop() const {
   return (area > 0 ? sum / area : 0.0) - prm_.outletPressure;
 }
 
+// The per-window diagnostics on the thread team, plane by plane: sums add the planes in
+// order (Team.hpp), extremes are exact in any order.
 double FluidSolver::particleVolume() const {
-  double v = 0;
-  for (int k = 0; k < grid_.nz(); ++k)
+  return team_.eachSum<1>(grid_.nz(), [&](int k) {
+    double v = 0;
     for (int j = 0; j < grid_.ny(); ++j)
       for (int i = 0; i < grid_.nx(); ++i) {
         const size_t c = grid_.cell(i, j, k);
         if (!solidCell_[c]) v += (1.0 - eps_[c]) * grid_.cellVolume(i, j, k);
       }
-  return v;
+    return std::array<double, 1>{v};
+  })[0];
 }
 
 double FluidSolver::superficialVelocity(int d) const {
   // Volume average of u_d over the box: sum over faces of u * (control volume).
   const Comp& C = comp_[d];
-  double s = 0;
-  for (int k = 0; k < C.n[2]; ++k)
+  const double s = team_.eachSum<1>(C.n[2], [&](int k) {
+    double t = 0;
     for (int j = 0; j < C.n[1]; ++j)
-      for (int i = 0; i < C.n[0]; ++i)
-        s += C.u[C.index(i, j, k)] * C.cvw[0][i] * C.cvw[1][j] * C.cvw[2][k];
+      for (int i = 0; i < C.n[0]; ++i) t += C.u[C.index(i, j, k)] * C.cvw[0][i] * C.cvw[1][j] * C.cvw[2][k];
+    return std::array<double, 1>{t};
+  })[0];
   return s / (grid_.ax[0].length() * grid_.ax[1].length() * grid_.ax[2].length());
 }
 
 double FluidSolver::minVoidFraction() const {
+  const size_t plane = static_cast<size_t>(grid_.nx()) * grid_.ny();
+  diagPlane_.assign(static_cast<size_t>(grid_.nz()), 1.0);
+  team_.each(grid_.nz(), [&](int k) {
+    double m = 1.0;
+    for (size_t c = k * plane; c < (k + 1) * plane; ++c)
+      if (!solidCell_[c]) m = std::min(m, eps_[c]);
+    diagPlane_[static_cast<size_t>(k)] = m;
+  });
   double m = 1.0;
-  for (size_t c = 0; c < eps_.size(); ++c)
-    if (!solidCell_[c]) m = std::min(m, eps_[c]);
+  for (double v : diagPlane_) m = std::min(m, v);
   return m;
 }
 
 double FluidSolver::courant(double dt) const {
+  // max over the unknowns of |u| dt / w, w the control-volume width along d. The largest |u|
+  // per position along d first, then one division per position: x -> x dt / w is
+  // non-decreasing under rounding, so this is the same maximum, bit for bit.
   double m = 0;
   for (int d = 0; d < 3; ++d) {
     const Comp& C = comp_[d];
-    for (int k = 0; k < C.n[2]; ++k)
-      for (int j = 0; j < C.n[1]; ++j)
+    const size_t nd = static_cast<size_t>(C.n[d]), nz = static_cast<size_t>(C.n[2]);
+    diagPlane_.assign(nz * nd, 0.0);  // per plane k, the largest |u| at each position along d
+    team_.each(C.n[2], [&](int k) {
+      double* col = &diagPlane_[static_cast<size_t>(k) * nd];
+      for (int j = 0; j < C.n[1]; ++j) {
+        const double* u = &C.u[C.index(0, j, k)];
         for (int i = 0; i < C.n[0]; ++i) {
-          const int idx[3] = {i, j, k};
-          const double w = C.cvw[d][idx[d]];
-          m = std::max(m, std::fabs(C.u[C.index(i, j, k)]) * dt / w);
+          const size_t q = d == 0 ? static_cast<size_t>(i) : (d == 1 ? static_cast<size_t>(j) : static_cast<size_t>(k));
+          col[q] = std::max(col[q], std::fabs(u[i]));
         }
+      }
+    });
+    for (size_t k = 0; k < nz; ++k)
+      for (size_t q = 0; q < nd; ++q) m = std::max(m, diagPlane_[k * nd + q] * dt / C.cvw[d][q]);
   }
   return m;
 }

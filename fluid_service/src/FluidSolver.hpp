@@ -280,6 +280,7 @@ class FluidSolver {
   PressureSolver psolver_;
   Team team_;
   std::vector<double> planeMax_;  // step(): continuity residual per plane
+  mutable std::vector<double> diagPlane_;  // per-plane partial extremes of the diagnostics
   std::vector<double> pb_;
   Kernel kernel_;
   double dt_ = 0;
