@@ -56,6 +56,28 @@ Outcome runWith(unsigned threads, uint64_t windows) {
   return outcomeOf(*s);
 }
 
+// Runs `before` windows on `writer` threads, writes the state, restores it into a system of
+// `reader` threads and runs `after` more windows there; *generatedAtWrite is the writer's
+// generated count when it wrote.
+Outcome restoredRun(unsigned writer, uint64_t before, unsigned reader, uint64_t after, const char* tag,
+                    uint64_t* generatedAtWrite) {
+  test::TempDir dir(tag);
+  {
+    auto a = makeSystem(writer);
+    advance(*a, before);
+    *generatedAtWrite = a->diagnostics().generated;
+    Hdf5File f(dir / "s.h5", Hdf5File::Mode::Create);
+    a->writeState(f);
+  }
+  auto b = makeSystem(reader);
+  {
+    Hdf5File f(dir / "s.h5", Hdf5File::Mode::ReadOnly);
+    b->readState(f);
+  }
+  advance(*b, after);
+  return outcomeOf(*b);
+}
+
 bool sameBits(const std::vector<dem::Vec3>& a, const std::vector<dem::Vec3>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(dem::Vec3)) == 0);
 }
@@ -86,20 +108,8 @@ TEST(DemThreads, RunsGiveTheSameBitsForEveryThreadCount) {
 
 TEST(DemThreads, AStateWrittenWithTwoThreadsContinuesBitForBitWithOne) {
   const Outcome straight = runWith(2, 60);
-  test::TempDir dir("dem-threads-state");
-  {
-    auto a = makeSystem(2);
-    advance(*a, 30);
-    Hdf5File f(dir / "s.h5", Hdf5File::Mode::Create);
-    a->writeState(f);
-  }
-  auto b = makeSystem(1);
-  {
-    Hdf5File f(dir / "s.h5", Hdf5File::Mode::ReadOnly);
-    b->readState(f);
-  }
-  advance(*b, 30);
-  const Outcome resumed = outcomeOf(*b);
+  uint64_t generated = 0;
+  const Outcome resumed = restoredRun(2, 30, 1, 30, "dem-threads-state", &generated);
   EXPECT_EQ(resumed.id, straight.id);
   EXPECT_TRUE(sameBits(resumed.x, straight.x)) << "positions differ after the restore with 1 thread";
   EXPECT_TRUE(sameBits(resumed.v, straight.v)) << "velocities differ after the restore with 1 thread";
@@ -111,21 +121,9 @@ TEST(DemThreads, ARestoreAfterTheLastInsertionContinuesBitForBit) {
   // After the last insertion the forces stay valid across windows, so a restored run starts
   // from the stored forces: the cdt_relative contacts of the last force pass must come back.
   const Outcome straight = runWith(1, 90);
-  test::TempDir dir("dem-threads-state-late");
-  {
-    auto a = makeSystem(1);
-    advance(*a, 80);
-    ASSERT_EQ(a->diagnostics().generated, 400u);
-    Hdf5File f(dir / "s.h5", Hdf5File::Mode::Create);
-    a->writeState(f);
-  }
-  auto b = makeSystem(1);
-  {
-    Hdf5File f(dir / "s.h5", Hdf5File::Mode::ReadOnly);
-    b->readState(f);
-  }
-  advance(*b, 10);
-  const Outcome resumed = outcomeOf(*b);
+  uint64_t generated = 0;
+  const Outcome resumed = restoredRun(1, 80, 1, 10, "dem-threads-state-late", &generated);
+  ASSERT_EQ(generated, 400u);  // the state is written after the last insertion
   EXPECT_EQ(resumed.id, straight.id);
   EXPECT_TRUE(sameBits(resumed.x, straight.x)) << "positions differ after the restore";
   EXPECT_TRUE(sameBits(resumed.w, straight.w)) << "angular velocities differ after the restore";
