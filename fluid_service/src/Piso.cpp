@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <type_traits>
 
 #include "FluidSolver.hpp"
 
@@ -48,13 +49,11 @@ void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
   zero(pb_);
   const double po = prm_.outletPressure;
   // H/a_P, conductances (eps A)^2 / a_P, and the divergence of eps A H/a_P; C.flux holds
-  // eps A H/a_P until computeFluxes() below.
+  // eps A H/a_P until the velocity correction below.
   for (int d = 0; d < 3; ++d) {
     Comp& C = comp_[d];
     auto& cf = d == 0 ? cx : (d == 1 ? cy : cz);
     const Stencil7& M = C.m;
-    // H = b - sum_nb a_nb u_nb by the row stencil (absent arms have zero coefficients).
-    M.offDiagonal(C.u, C.bNoP, C.hbya);
     const size_t n = C.size();
     if (first) {
       team_.range(n, kChunk, [&](size_t lo, size_t hi) {
@@ -80,12 +79,12 @@ void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
         dext[cell] += C.cond[c];
       }
     }
-    team_.range(n, kChunk, [&](size_t lo, size_t hi) {
-      for (size_t c = lo; c < hi; ++c) {  // branch-free (both sides evaluated, one selected)
-        const double hbya = C.kind[c] == Fixed ? C.fixed[c] : C.hbya[c] * C.rAU[c];
-        C.hbya[c] = hbya;
-        C.flux[c] = C.epsF[c] * C.area[c] * hbya;
-      }
+    // H = b - sum_nb a_nb u_nb by the row stencil (absent arms have zero coefficients), and
+    // in the same pass H/a_P and eps A H/a_P (branch-free: both sides evaluated, one selected).
+    M.offDiagonalThen(C.u, C.bNoP, [&C](size_t c, double h) {
+      const double hbya = C.kind[c] == Fixed ? C.fixed[c] : h * C.rAU[c];
+      C.hbya[c] = hbya;
+      C.flux[c] = C.epsF[c] * C.area[c] * hbya;
     });
     for (const int32_t c : C.outlets) {  // in index order
       const int32_t cell = C.cellLo[c] >= 0 ? C.cellLo[c] : C.cellHi[c];
@@ -106,7 +105,9 @@ void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
   });
   const double t1 = seconds();
   st.tPressureBuild += t1 - t0;
-  psolver_.rebuild();
+  // The conductances change only in the first corrector of a step (above): a later one
+  // solves with the hierarchy as it stands.
+  if (first) psolver_.rebuild();
   if (final && pLags_ > 0 && prm_.pressureGuessOrder > 0) {
     // The final corrector starts from the final pressures of the last steps extrapolated in
     // time, p^n+1 ~ 2 p^n - p^n-1 or 3 p^n - 3 p^n-1 + p^n-2 (polynomial extrapolation at
@@ -127,24 +128,30 @@ void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
                                         prm_.maxIterations);
   st.pressureIterations += ps.iterations;
   st.tPressureSolve += seconds() - t1;
-  // Velocity correction u = H/a_P - eps A / a_P (p_R - p_L), and the fluxes eps A u.
-  for (int d = 0; d < 3; ++d) {
-    Comp& C = comp_[d];
-    team_.range(C.size(), kChunk, [&](size_t lo, size_t hi) {
-      // Branch-free: both sides are evaluated and one is selected (kf = eps A / a_P, 0 at
-      // Fixed unknowns, whose neighbour pressures are then those of any face).
-      const double* p = p_.data();
-      for (size_t c = lo; c < hi; ++c) {
-        const int32_t l = C.cellLo[c], h = C.cellHi[c];
-        const double pl = l >= 0 ? p[l] : po;
-        const double pr = h >= 0 ? p[h] : po;
-        const double u = C.hbya[c] - C.kf[c] * (pr - pl);
-        const double v = C.kind[c] == Fixed ? C.fixed[c] : u;
-        C.u[c] = v;
-        C.flux[c] = C.epsF[c] * C.area[c] * v;
-      }
-    });
-  }
+  // Velocity correction u = H/a_P - eps A / a_P (p_R - p_L), and after the final corrector
+  // the fluxes eps A u (an earlier corrector's fluxes are not read: the next corrector
+  // overwrites them with eps A H/a_P before it uses them).
+  auto correct = [&](auto withFlux) {
+    for (int d = 0; d < 3; ++d) {
+      Comp& C = comp_[d];
+      team_.range(C.size(), kChunk, [&](size_t lo, size_t hi) {
+        // Branch-free: both sides are evaluated and one is selected (kf = eps A / a_P, 0 at
+        // Fixed unknowns, whose neighbour pressures are then those of any face).
+        const double* p = p_.data();
+        for (size_t c = lo; c < hi; ++c) {
+          const int32_t l = C.cellLo[c], h = C.cellHi[c];
+          const double pl = l >= 0 ? p[l] : po;
+          const double pr = h >= 0 ? p[h] : po;
+          const double u = C.hbya[c] - C.kf[c] * (pr - pl);
+          const double v = C.kind[c] == Fixed ? C.fixed[c] : u;
+          C.u[c] = v;
+          if constexpr (decltype(withFlux)::value) C.flux[c] = C.epsF[c] * C.area[c] * v;
+        }
+      });
+    }
+  };
+  if (final) correct(std::true_type{});
+  else correct(std::false_type{});
 }
 
 StepStats FluidSolver::step(double dt) {

@@ -41,7 +41,6 @@ void PressureSolver::initLevel(Level& L, int nx, int ny, int nz, const bool per[
   nbr(nz, per[2], L.km, L.kp);
   L.x.assign(L.n(), 0.0);
   L.b.assign(L.n(), 0.0);
-  L.r.assign(L.n(), 0.0);
 }
 
 void PressureSolver::resize(int nx, int ny, int nz, bool px, bool py, bool pz) {
@@ -108,8 +107,8 @@ void PressureSolver::coarsen(const Level& f, Level& c) {
 
 void PressureSolver::rebuild() {
   // The hierarchy is a deterministic function of the level-0 conductances: when they are
-  // bit-identical to the last call (the second PISO corrector of a step, or a step without
-  // particle changes) it is reused as it stands.
+  // bit-identical to the last call (a step without particle changes) it is reused as it
+  // stands. (Later PISO correctors of a step do not call it: Piso.cpp.)
   Level& L0 = levels_[0];
   periodicFaces(L0);  // the caller fills the arrays without the wrap copies
   if (nlev_ > 0 && L0.cx == lastCx_ && L0.cy == lastCy_ && L0.cz == lastCz_ && L0.dext == lastD_) return;
@@ -158,10 +157,9 @@ void PressureSolver::rebuild() {
     cast(D.cz, F.cz);
     cast(D.diag, F.diag);
     cast(D.invDiag, F.invDiag);
-    // Sized only: the V-cycle writes x, b and r before it reads them.
+    // Sized only: the V-cycle writes x and b before it reads them.
     F.x.resize(D.n(), 0.0f);
     F.b.resize(D.n(), 0.0f);
-    F.r.resize(D.n(), 0.0f);
   }
   const size_t n = levels_[0].n();
   for (auto* v : {&r_, &z_, &d_, &q_, &Ax_, &rOld_}) v->resize(n, 0.0);  // all overwritten before use
@@ -200,24 +198,27 @@ inline void rowCells(int n, int westOfFirst, int eastOfLast, Cell&& cell) {
 
 
 template <class T>
+void PressureSolver::residualRow(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b, int j, int k,
+                                 T* rr) const {
+  CFDDEM_PS_ROW(L, x, j, k, R);
+  const size_t base = L.fz(0, j, k);
+  const T* xc = &x[base];
+  const T* dg = &L.diag[base];
+  const T* bb = &b[base];
+  auto cell = [&](int i, int iw, int ie) {
+    rr[i] = bb[i] - (dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] -
+                     R.cn[i] * R.xn[i] - R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i]);
+  };
+  rowCells(L.nx, L.im[0], L.ip[L.nx - 1], cell);
+}
+
+template <class T>
 void PressureSolver::residual(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b,
                               std::vector<T>& r) const {
   team_.each(
       L.nz,
       [&](int k) {
-        for (int j = 0; j < L.ny; ++j) {
-          CFDDEM_PS_ROW(L, x, j, k, R);
-          const size_t base = L.fz(0, j, k);
-          const T* xc = &x[base];
-          const T* dg = &L.diag[base];
-          const T* bb = &b[base];
-          T* rr = &r[base];
-          auto cell = [&](int i, int iw, int ie) {
-            rr[i] = bb[i] - (dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] -
-                             R.cn[i] * R.xn[i] - R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i]);
-          };
-          rowCells(L.nx, L.im[0], L.ip[L.nx - 1], cell);
-        }
+        for (int j = 0; j < L.ny; ++j) residualRow(L, x, b, j, k, &r[L.fz(0, j, k)]);
       },
       L.n() < kSerialCells);
 }
@@ -393,19 +394,22 @@ void PressureSolver::vcycle(size_t l) {
   // symmetric (the post-smoother is the adjoint of the pre-smoother), as CG needs.
   smooth(L, true);
   smooth(L, false);
-  residual(L, L.x, L.b, L.r);
   LevelF& C = flevels_[l + 1];
   zeroFill(C.b, C.n() < kSerialCells);
-  // Restriction (sum over the aggregate) and prolongation (injection), row by row; the
-  // restriction per coarse plane (its two fine planes in order), so planes can be shared.
+  // The residual and its restriction (sum over the aggregate) in one pass, per coarse plane
+  // (its two fine planes in order, so planes can be shared): each fine row's residual goes
+  // into the thread's scratch and straight into the coarse right-hand side; the fine
+  // residual is not stored. Prolongation (injection) below, row by row.
   const bool serial = L.n() < kSerialCells;
+  L.rowBuf.resize(rowBufStride<float>(L.nx) * static_cast<size_t>(team_.threads()));
   team_.each(
       C.nz,
       [&](int K) {
+        float* r = L.rowBuf.data() + static_cast<size_t>(Team::thread()) * rowBufStride<float>(L.nx);
         for (int k = 2 * K; k < std::min(L.nz, 2 * K + 2); ++k)
           for (int j = 0; j < L.ny; ++j) {
+            residualRow(L, L.x, L.b, j, k, r);
             float* cb = &C.b[C.fz(0, j / 2, K)];
-            const float* r = &L.r[L.fz(0, j, k)];
             // cb[I] += r[2I], then += r[2I+1]: the order of the plain loop over i, by pairs.
             const int pairs = L.nx / 2;
             for (int I = 0; I < pairs; ++I) cb[I] = (cb[I] + r[2 * I]) + r[2 * I + 1];

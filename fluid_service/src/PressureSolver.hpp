@@ -53,7 +53,7 @@ class PressureSolver {
     bool per[3] = {false, false, false};
     std::vector<T> cx, cy, cz, dext, diag, invDiag;
     std::vector<int> im, ip, jm, jp, km, kp;  // neighbour indices along each axis
-    std::vector<T> x, b, r;
+    std::vector<T> x, b;
     mutable std::vector<T> rowBuf;  // smoother scratch (4 rows per thread)
     size_t n() const { return static_cast<size_t>(nx) * ny * nz; }
     size_t fx(int i, int j, int k) const { return (static_cast<size_t>(k) * ny + j) * (nx + 1) + i; }
@@ -69,6 +69,9 @@ class PressureSolver {
   void periodicFaces(Level& L);
   void computeDiagonal(Level& L);
   void coarsen(const Level& f, Level& c);
+  /// One row's residual b - A x into rr[0, nx).
+  template <class T>
+  void residualRow(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b, int j, int k, T* rr) const;
   template <class T>
   void residual(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b, std::vector<T>& r) const;
   template <class T>
