@@ -340,6 +340,7 @@ class FluidSolver {
   }
   mutable std::vector<double> faceScratch_;  // a value per unknown (updateCellFields, updateStressDivergence)
   mutable std::vector<uint8_t> faceOk_;      // per unknown: faceScratch_ counts (updateStressDivergence)
+  mutable std::vector<double> viscF_;        // per unknown: the viscous force (updateStressDivergence)
   mutable std::vector<double> cellU_, cellG_, cellS_;
   mutable bool cellFieldsValid_ = false;    // cellG_ (and the stress's validity) of the current state
   mutable bool cellVelocityValid_ = false;  // cellU_ of that state

@@ -79,12 +79,16 @@ void FluidSolver::correctorStage(bool first, bool final, StepStats& st) {
         dext[cell] += C.cond[c];
       }
     }
-    // H = b - sum_nb a_nb u_nb by the row stencil (absent arms have zero coefficients), and
-    // in the same pass H/a_P and eps A H/a_P (branch-free: both sides evaluated, one selected).
-    M.offDiagonalThen(C.u, C.bNoP, [&C](size_t c, double h) {
-      const double hbya = C.kind[c] == Fixed ? C.fixed[c] : h * C.rAU[c];
-      C.hbya[c] = hbya;
-      C.flux[c] = C.epsF[c] * C.area[c] * hbya;
+    // H = b - sum_nb a_nb u_nb by the row stencil (absent arms have zero coefficients), then
+    // H/a_P and eps A H/a_P (a separate pass: fused into the stencil pass, the select below
+    // keeps the compiler from vectorising the stencil, which costs more than the pass).
+    M.offDiagonal(C.u, C.bNoP, C.hbya);
+    team_.range(n, kChunk, [&](size_t lo, size_t hi) {
+      for (size_t c = lo; c < hi; ++c) {  // branch-free (both sides evaluated, one selected)
+        const double hbya = C.kind[c] == Fixed ? C.fixed[c] : C.hbya[c] * C.rAU[c];
+        C.hbya[c] = hbya;
+        C.flux[c] = C.epsF[c] * C.area[c] * hbya;
+      }
     });
     for (const int32_t c : C.outlets) {  // in index order
       const int32_t cell = C.cellLo[c] >= 0 ? C.cellLo[c] : C.cellHi[c];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace cfddem::fluid {
 
@@ -86,9 +87,21 @@ void PressureSolver::computeDiagonal(Level& L) {
 
 void PressureSolver::coarsen(const Level& f, Level& c) {
   const int nx = (f.nx + 1) / 2, ny = (f.ny + 1) / 2, nz = (f.nz + 1) / 2;
-  initLevel(c, nx, ny, nz, f.per);
+  // The storage is set up when the level is new (or its size changed); the conductances are
+  // then zeroed plane by plane below, on the team. The upper boundary faces of the last
+  // plane (cz at nz) stay as initLevel left them (zero, or the periodic copy finishLevel
+  // writes each time).
+  if (c.nx != nx || c.ny != ny || c.nz != nz || c.cx.empty()) initLevel(c, nx, ny, nz, f.per);
   // Per coarse plane (its fine planes in order), so the planes can be shared.
   team_.each(nz, [&](int K) {
+    auto zeroPlane = [K](std::vector<double>& v, size_t perPlane) {
+      std::fill(v.begin() + static_cast<std::ptrdiff_t>(K * perPlane),
+                v.begin() + static_cast<std::ptrdiff_t>((K + 1) * perPlane), 0.0);
+    };
+    zeroPlane(c.cx, static_cast<size_t>(nx + 1) * ny);
+    zeroPlane(c.cy, static_cast<size_t>(nx) * (ny + 1));
+    zeroPlane(c.cz, static_cast<size_t>(nx) * ny);
+    zeroPlane(c.dext, static_cast<size_t>(nx) * ny);
     for (int k = 2 * K; k < std::min(f.nz, 2 * K + 2); ++k)
       for (int j = 0; j < f.ny; ++j)
         for (int i = 0; i < f.nx; ++i) {
@@ -111,15 +124,29 @@ void PressureSolver::rebuild() {
   // stands. (Later PISO correctors of a step do not call it: Piso.cpp.)
   Level& L0 = levels_[0];
   periodicFaces(L0);  // the caller fills the arrays without the wrap copies
-  if (nlev_ > 0 && L0.cx == lastCx_ && L0.cy == lastCy_ && L0.cz == lastCz_ && L0.dext == lastD_) return;
-  lastCx_ = L0.cx;
-  lastCy_ = L0.cy;
-  lastCz_ = L0.cz;
-  lastD_ = L0.dext;
+  // Compared with the last call's copy and copied over it in one pass on the team (the
+  // count of differing entries is exact in any order).
+  auto sync = [&](const std::vector<double>& now, std::vector<double>& last) {
+    bool sized = last.size() == now.size();
+    if (!sized) last.assign(now.size(), 0.0);
+    const double differing = team_.rangeSum<1>(now.size(), 4096, [&](size_t lo, size_t hi) {
+      double m = 0;
+      for (size_t q = lo; q < hi; ++q) {
+        m += now[q] == last[q] ? 0.0 : 1.0;
+        last[q] = now[q];
+      }
+      return std::array<double, 1>{m};
+    })[0];
+    return !sized || differing > 0;
+  };
+  bool changed = nlev_ == 0;
+  for (auto [now, last] : {std::pair{&L0.cx, &lastCx_}, {&L0.cy, &lastCy_}, {&L0.cz, &lastCz_}, {&L0.dext, &lastD_}})
+    changed = sync(*now, *last) || changed;  // every pair synced
+  if (!changed) return;
   finishLevel(levels_[0]);
-  double dsum = 0;
-  for (double d : levels_[0].dext) dsum += d;
-  singular_ = dsum == 0.0;
+  // No fixed-pressure face (the conductances to them are >= 0): p is defined up to a constant.
+  // Searched from the end, where the outlet's cells are.
+  singular_ = std::all_of(L0.dext.rbegin(), L0.dext.rend(), [](double d) { return d == 0.0; });
   // Coarse levels are rebuilt in place (their storage is reused from the last rebuild).
   size_t nl = 1;
   while (nl < 12) {

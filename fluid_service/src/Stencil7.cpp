@@ -45,8 +45,16 @@ void Stencil7::apply(const std::vector<double>& x, std::vector<double>& y) const
 }
 
 void Stencil7::offDiagonal(const std::vector<double>& x, const std::vector<double>& base, std::vector<double>& out) const {
+  const double *W = aW.data(), *E = aE.data(), *S = aS.data(), *N = aN.data(), *B = aB.data(), *T = aT.data();
+  const double* h0 = base.data();
   double* o = out.data();
-  offDiagonalThen(x, base, [o](size_t c, double v) { o[c] = v; });
+  team_.each(nz_, [&](int k) {
+    forEachCellInPlane(k, x, [&](const Row& r, int i, int iw, int ie) {
+      const size_t c = r.base + i;
+      o[c] =
+          h0[c] + W[c] * r.xc[iw] + E[c] * r.xc[ie] + S[c] * r.xs[i] + N[c] * r.xn[i] + B[c] * r.xb[i] + T[c] * r.xt[i];
+    });
+  });
 }
 
 void Stencil7::armDifferences(const std::vector<double>& x, const std::vector<double>& self,

@@ -33,20 +33,6 @@ class Stencil7 {
   LinearStats solve(std::vector<double>& x, double tol, double relTol, int maxIterations);
   /// out = base + sum_nb a_nb x_nb (the off-diagonal part of the row, arms W E S N B T).
   void offDiagonal(const std::vector<double>& x, const std::vector<double>& base, std::vector<double>& out) const;
-  /// The same value per unknown handed to post(c, value) instead of stored, in the same pass
-  /// (post writes only unknown c's own entries: the planes are shared between threads).
-  template <class Post>
-  void offDiagonalThen(const std::vector<double>& x, const std::vector<double>& base, Post&& post) const {
-    const double *W = aW.data(), *E = aE.data(), *S = aS.data(), *N = aN.data(), *B = aB.data(), *T = aT.data();
-    const double* h0 = base.data();
-    team_.each(nz_, [&](int k) {
-      forEachCellInPlane(k, x, [&](const Row& r, int i, int iw, int ie) {
-        const size_t c = r.base + i;
-        post(c, h0[c] + W[c] * r.xc[iw] + E[c] * r.xc[ie] + S[c] * r.xs[i] + N[c] * r.xn[i] + B[c] * r.xb[i] +
-                    T[c] * r.xt[i]);
-      });
-    });
-  }
   /// out = sum over the arms (W, E, S, N, B, T, in this order) of a_nb (x_nb - x) - self x:
   /// the operator's flux form (the viscous force of the momentum operator, ViscousStress.cpp).
   void armDifferences(const std::vector<double>& x, const std::vector<double>& self, std::vector<double>& out) const;

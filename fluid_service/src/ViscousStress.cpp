@@ -107,7 +107,7 @@ void FluidSolver::updateStressDivergence(const std::vector<uint8_t>* cells) cons
   if (viscousMatrixValid_) cells = nullptr;  // from the matrix the whole field costs less than a mask
   const size_t nc = grid_.cells();
   cellS_.resize(3 * nc);
-  std::vector<double> f;
+  std::vector<double>& f = viscF_;  // kept between calls (no allocation per step)
   for (int d = 0; d < 3; ++d) {
     const Comp& C = comp_[d];
     // Only the unknowns on the faces of the cells asked for (the particles' kernels): the
