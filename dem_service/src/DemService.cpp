@@ -126,7 +126,13 @@ uint64_t DemService::readState(const std::string& dir, const std::vector<std::st
     Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::ReadOnly);
     // The checkpoint's own setup, through the same factory as a fresh configure.
     pb::ConfigureDone ignored;
-    configure(protocol::readStateSetup(f, dir + "/dem.h5"), ignored);
+    pb::Configure setup = protocol::readStateSetup(f, dir + "/dem.h5");
+    // The thread count is the running configuration's, not the checkpoint's (how the run
+    // uses this machine; a state continues bit for bit with any count, DemSystemState.cpp).
+    // Without a configure first, the checkpoint's.
+    if (system_ && system_->configure().has_dem() && setup.has_dem())
+      setup.mutable_dem()->set_threads(system_->configure().dem().threads());
+    configure(setup, ignored);
     system_->readState(f);
     return protocol::readStateWindow(f);
   } catch (const Hdf5Error& e) {

@@ -317,6 +317,11 @@ uint64_t FluidService::readState(const std::string& dir, const std::vector<std::
     // A state from before protocol 1.4 ran every corrector from the previous one's pressure:
     // it continues so, bit for bit.
     if (setup.has_fluid() && !setup.fluid().has_pressure_guess_order()) setup.mutable_fluid()->set_pressure_guess_order(0);
+    // The thread count is the running configuration's, not the checkpoint's: it is how the
+    // run uses this machine (e.g. one thread each for two cases at once), and the state is
+    // the same bits for every count (FluidThreads), so a restart on fewer threads continues
+    // bit for bit. Without a configure first, the checkpoint's.
+    if (solver_ && cfg_.has_fluid() && setup.has_fluid()) setup.mutable_fluid()->set_threads(cfg_.fluid().threads());
     setUp(setup, ignored, false);
     solver_->readState(f);
     const auto m = f.readExact<double>("/momentum_exchanged", 3);

@@ -160,3 +160,32 @@ TEST(FluidService, AStateFromBeforeThePressureGuessIsRestoredNotRefused) {
   fluid::FluidService back;
   EXPECT_NO_THROW(back.readState(dir.path(), files));
 }
+
+// A restart runs on the thread count of the configuration it is started with, not the one
+// the checkpoint was written with (a sweep restarts a case on one thread to run two at once):
+// the count is how the run uses the machine, and the state is the same bits for every count
+// (FluidThreads). Restored without a configure first, the service takes the checkpoint's.
+TEST(FluidService, ARestoredStateRunsOnTheConfiguredThreadCount) {
+  auto written = orch::loadRunConfig(caseFile()).fluidConfigure;
+  written.mutable_fluid()->set_threads(2);
+  test::TempDir dir("fluid-threads-state");
+  std::vector<std::string> files;
+  {
+    fluid::FluidService svc;
+    protocol::pb::ConfigureDone done;
+    svc.configure(written, done);
+    ASSERT_EQ(svc.solver()->params().threads, 2);
+    files = svc.writeState(dir.path(), 0);
+  }
+  auto now = written;
+  now.mutable_fluid()->set_threads(1);
+  fluid::FluidService back;
+  protocol::pb::ConfigureDone done;
+  back.configure(now, done);
+  ASSERT_EQ(back.solver()->params().threads, 1);
+  back.readState(dir.path(), files);
+  EXPECT_EQ(back.solver()->params().threads, 1) << "the running configuration's count";
+  fluid::FluidService cold;
+  cold.readState(dir.path(), files);
+  EXPECT_EQ(cold.solver()->params().threads, 2) << "no configure: the checkpoint's count";
+}

@@ -97,3 +97,29 @@ TEST(DemServiceHandler, CohesionModelIsRefusedNamingTheKey) {
         << e.what();
   }
 }
+
+// A restart runs on the thread count of the configuration it is started with, not the
+// checkpoint's (a state continues bit for bit with any count: test_dem_threads); restored
+// without a configure first, the service takes the checkpoint's.
+TEST(DemServiceHandler, ARestoredStateRunsOnTheConfiguredThreadCount) {
+  auto written = baseConfigure();
+  written.mutable_dem()->set_threads(2);
+  cfddem::test::TempDir dir("dem-threads-state");
+  std::vector<std::string> files;
+  {
+    cfddem::dem::DemService svc;
+    cfddem::v1::ConfigureDone done;
+    svc.configure(written, done);
+    files = svc.writeState(dir.path(), 0);
+  }
+  auto now = written;
+  now.mutable_dem()->set_threads(1);
+  cfddem::dem::DemService back;
+  cfddem::v1::ConfigureDone done;
+  back.configure(now, done);
+  back.readState(dir.path(), files);
+  EXPECT_EQ(back.system()->configure().dem().threads(), 1u) << "the running configuration's count";
+  cfddem::dem::DemService cold;
+  cold.readState(dir.path(), files);
+  EXPECT_EQ(cold.system()->configure().dem().threads(), 2u) << "no configure: the checkpoint's count";
+}
