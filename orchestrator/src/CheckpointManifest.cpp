@@ -38,7 +38,7 @@ nlohmann::json newManifest(const RunConfig& cfg, uint64_t window) {
 void checkManifest(const CheckpointInfo& info, const RunConfig& cfg, bool force, bool fatal) {
   const auto& m = info.manifest;
   const std::string hash = m.value("config_hash", "");
-  if (hash != cfg.configHash) {
+  if (!cfg.matchesHash(hash)) {
     const std::string msg = strformat(
         "checkpoint '%s' was written with a different configuration (hash %s, this config %s)", info.path.c_str(),
         hash.substr(0, 12).c_str(), cfg.configHash.substr(0, 12).c_str());

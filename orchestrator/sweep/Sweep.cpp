@@ -157,7 +157,7 @@ bool sweepCaseComplete(const SweepConfig& c, const SweepCase& k, const std::stri
   try {
     const RunConfig rc = parseRunConfig(caseYaml(c, k.pp, k.pm), outDir + "/cases/" + k.name + ".yaml");
     const auto j = nlohmann::json::parse(readFile(sp));
-    return j.value(summary::kStatus, "") == "complete" && j.value(summary::kConfigHash, "") == rc.configHash &&
+    return j.value(summary::kStatus, "") == "complete" && rc.matchesHash(j.value(summary::kConfigHash, "")) &&
            j.contains(summary::kPorosityEq17);
   } catch (...) {
     return false;
@@ -283,7 +283,7 @@ int runSweep(const SweepConfig& c, const SweepOptions& o) {
     if (fs::exists(sp)) {
       try {
         const auto j = nlohmann::json::parse(readFile(sp));
-        if (j.value(summary::kStatus, "") == "complete" && j.value(summary::kConfigHash, "") == rc.configHash &&
+        if (j.value(summary::kStatus, "") == "complete" && rc.matchesHash(j.value(summary::kConfigHash, "")) &&
             j.contains(summary::kPorosityEq17))
           k.state = Case::Done;
       } catch (...) {

@@ -189,3 +189,29 @@ TEST(FluidService, ARestoredStateRunsOnTheConfiguredThreadCount) {
   cold.readState(dir.path(), files);
   EXPECT_EQ(cold.solver()->params().threads, 2) << "no configure: the checkpoint's count";
 }
+
+// The same end to end: a run on two fluid threads, restarted from its checkpoint with the
+// config changed to one thread, needs no --force (the thread count is not in the config
+// hash) and ends with the same state, bit for bit (the stored setup aside, which records the
+// count each run used).
+TEST(FluidService, ARestartOnOneThreadContinuesATwoThreadRunBitIdentically) {
+  test::TempDir dir("fluid-threads-restart");
+  const std::string two = dir / "two.yaml", one = dir / "one.yaml";
+  test::writeCase(caseFile(), {{"fluid.solver.threads", "2"}}, two);
+  test::writeCase(caseFile(), {{"fluid.solver.threads", "1"}}, one);
+  const std::string a = dir / "straight", b = dir / "restarted";
+  auto r = test::runProcess({test::bin("orchestrator"), "run", two, "--out", a, "--quiet"}, 240s);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  auto r2 = test::runProcess(
+      {test::bin("orchestrator"), "run", one, "--out", b, "--quiet", "--restart", a + "/checkpoints/200"}, 240s);
+  ASSERT_EQ(r2.exitCode, 0) << r2.output;
+  EXPECT_FALSE(test::contains(r2.output, "different configuration")) << r2.output;
+  auto d = test::runProcess({"/usr/bin/h5diff", "-r", "--exclude-path", "/setup", a + "/final/fluid.h5",
+                             b + "/final/fluid.h5"},
+                            60s);
+  EXPECT_EQ(d.exitCode, 0) << d.output;
+  protocol::pb::Configure stored;
+  Hdf5File f(b + "/final/fluid.h5", Hdf5File::Mode::ReadOnly);
+  ASSERT_TRUE(stored.ParseFromString(f.readBytes("/setup")));
+  EXPECT_EQ(stored.fluid().threads(), 1u) << "the restarted run ran on the count it was given";
+}

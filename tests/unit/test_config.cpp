@@ -219,6 +219,18 @@ TEST(Config, HashFollowsPhysicsNotRunControl) {
   EXPECT_NE(hashWith({{"fluid.viscosity", "1.467"}}, "b.yaml"), base.configHash);
   EXPECT_NE(hashWith({{"run.seed", "7"}}, "c.yaml"), base.configHash);
   EXPECT_NE(hashWith({{"coupling.scheme", "parallel"}}, "d.yaml"), base.configHash);
+  // The thread counts are run control (the states are the same bits for every count): a
+  // run resumes on another count without --force. The legacy hash, which has them in, is
+  // what checkpoints and summaries written before carry.
+  test::writeCase(baseCase(), {{"fluid.solver.threads", "2"}, {"dem.threads", "2"}}, dir / "e.yaml");
+  const RunConfig threads = loadRunConfig(dir / "e.yaml");
+  ASSERT_EQ(threads.fluidConfigure.fluid().threads(), 2u);
+  ASSERT_EQ(threads.demConfigure.dem().threads(), 2u);
+  EXPECT_EQ(threads.configHash, base.configHash);
+  EXPECT_NE(threads.legacyConfigHash, base.legacyConfigHash);
+  EXPECT_TRUE(threads.matchesHash(base.configHash));
+  EXPECT_TRUE(base.matchesHash(base.legacyConfigHash));
+  EXPECT_FALSE(threads.matchesHash(base.legacyConfigHash)) << "a legacy hash keeps its thread counts";
 }
 
 TEST(Config, ShippedConfigsAreValid) {
