@@ -11,7 +11,9 @@ sweep:
   mu_r_pm: [0.1, 1.0, 2.0, 3.0]
   # Dotted keys applied to every case, e.g. {run.end_time: 1.0e-3}. Two cases at a time on a
   # 2-core machine (--jobs 2), one core each: the fluid on one thread (the results are the
-  # same bits for any thread count; two single-thread cases outrun one two-thread case).
+  # same bits for any thread count). Measured 2026-12-17: two one-thread cases at once take
+  # 20.5-21.3 s per 1000 windows each, one two-thread case 10.5 s: the same throughput, so
+  # --jobs 1 without this override is as fast (about 16 h for the 24 cases either way).
   overrides: {fluid.solver.threads: 1}
   calibration:
     porosity: porosity_eq17        # porosity_eq17 | porosity_yang | porosity_geometric
