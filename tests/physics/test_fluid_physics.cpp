@@ -608,3 +608,57 @@ TEST(FluidPhysics, ParticlesLeavingThroughTheOutletChangeThePressureDropOnlyByTh
   EXPECT_EQ(b.ghostsLeft, 0u);
   EXPECT_LT(b.worst, 0.01);
 }
+
+// A particle that changes its velocity pushes the fluid it displaces: the mixture's
+// continuity (docs/physics.md §3, the void-fraction rate in the pressure equation) gives
+// sum_faces eps A u = Q - V_p v_p through every cross-section the particle is in, so the
+// fluid's momentum in the box, rho int eps u_z dV = rho (Q L - V_p v_z), changes by
+// -rho V_p dv when the particle's velocity jumps by dv, and the box's momentum balance
+// returns that change as a pressure impulse over the cross-section A:
+// sum_n (dp_n - dp_clean,n - F_in,n / A) dt = -rho V_p dv / A (the drag F_in subtracted
+// as in the tests above). This is the response seen in the study's pressure_drop.png at a
+// JKR snap-in (a particle accelerated to ~10 m/s within one window): one-window excursions
+// of -1400..+1500 Pa about 560 Pa. Here a particle upstream of the grain, moving with the
+// fluid, is given dv = +2 m/s along z for 40 steps and then moves with the fluid again.
+TEST(FluidPhysics, AJumpOfAParticlesVelocityGivesThePressureImpulseOfTheDisplacedFluid) {
+  FluidSolver s = studyBox(16, 16, 48, 1e-6);
+  const SpinUpStats su = s.spinUp(2e-7, 1e-7, 20000);
+  ASSERT_TRUE(su.converged);
+  FluidSolver clean = s;
+  const double dt = 1e-8, A = 20e-6 * 20e-6, r = 0.5e-6, rho = 1004.0, dv = 2.0;
+  const double vp = 4.0 / 3.0 * M_PI * r * r * r;
+  const uint64_t id = 7;
+  double x[3] = {6e-6, 14e-6, 8e-6}, v[3] = {0, 0, 0};
+  std::vector<double> us, gs, es, beta, e;
+  for (int n = 0; n < 160; ++n) {
+    s.setParticlesFrozen(1, &id, x, v, &r);
+    s.sample(us, gs, es, beta);
+    const bool pulse = n >= 60 && n < 100;
+    for (int q = 0; q < 3; ++q) v[q] = us[q] + (pulse && q == 2 ? dv : 0.0);
+    double drag[3];
+    for (int q = 0; q < 3; ++q) drag[q] = beta[0] * (us[q] - v[q]);
+    s.setParticles(1, &id, x, v, &r, drag, dt);
+    const double fIn = -(s.sourceForce()[2] + s.sourceLost()[2]);
+    s.step(dt);
+    clean.step(dt);
+    e.push_back(s.pressureDrop() - clean.pressureDrop() - fIn / A);
+    for (int q = 0; q < 3; ++q) x[q] += v[q] * dt;
+  }
+  // The jump's impulse arrives within one step (the incompressible fluid answers at once): the
+  // velocity set at step 60 moves the particle during that step, and the fluid sees the moved
+  // particle at step 61, as it sees the DEM's positions at the end of a window. So
+  // e_61 dt = -rho V_p dv / A and e_101 dt = +rho V_p dv / A. Every other step
+  // stays within 1 % of the clean bed (the bound of the momentum-balance tests above; what
+  // remains there is the particle's disturbance of the inlet pressure while it slips).
+  const double expected = rho * vp * dv / (A * dt);  // Pa
+  double others = 0;
+  for (int n = 0; n < 160; ++n)
+    if (n != 61 && n != 101) others = std::max(others, std::fabs(e[static_cast<size_t>(n)]));
+  const double dpClean = clean.pressureDrop();
+  std::printf("jump: %.2f Pa, return: %.2f Pa (rho V_p dv / (A dt) = %.2f Pa); other steps at most %.3f Pa "
+              "(clean bed %.1f Pa)\n",
+              e[61], e[101], expected, others, dpClean);
+  EXPECT_LT(relDiff(-e[61], expected), 0.01);
+  EXPECT_LT(relDiff(e[101], expected), 0.01);
+  EXPECT_LT(others, 0.01 * dpClean);
+}
