@@ -11,4 +11,10 @@ if [ -e "$OUT/checkpoints" ] || [ -e "$OUT/final" ]; then
   OUT="$OUT-$(date +%Y%m%d-%H%M%S)"   # never overwrite an earlier run
 fi
 build/bin/orchestrator run "$CASE" --out "$OUT" "$@"
+# An --out among the extra arguments is the orchestrator's last word: name that one.
+prev=""
+for a in "$@"; do
+  if [ "$prev" = "--out" ]; then OUT=$a; fi
+  prev=$a
+done
 echo "setup: outputs in $OUT (summary.json, diagnostics.h5, snapshots/*.xdmf, plots/)"
