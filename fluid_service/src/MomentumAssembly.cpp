@@ -23,46 +23,115 @@ struct MomentumRow {
   double *aP, *bNoP, *nbc[6], *viscSelf;
 };
 
-template <int D>
-void momentumRow(const MomentumRow& R, int i0, int i1) {
+template <int D, bool kConvect>
+void momentumRowT(const MomentumRow& R, int i0, int i1) {
+  // Branch-free (a Fixed unknown's values are computed like the others, then replaced in a
+  // second pass), the arms written out and the pointers restrict-qualified, so that the loop
+  // vectorises across i; each unknown's arithmetic is the general pass's, in its order.
+  const double* __restrict cvw0 = R.cvw0;
+  const double* __restrict invM0 = R.invM0;
+  const double* __restrict invP0 = R.invP0;
+  const double* __restrict u = R.u;
+  const double* __restrict uOld = R.uOld;
+  const double* __restrict epsF = R.epsF;
+  const double* __restrict epsFOld = R.epsFOld;
+  const double* __restrict flux = R.flux;
+  const double* __restrict kimp = R.kimp;
+  const double* __restrict src = R.src;
+  const double* __restrict eC0 = R.epsCell[0];
+  const double* __restrict eC1 = R.epsCell[1];
+  constexpr int A1 = D == 0 ? 1 : 0, A2 = D == 2 ? 1 : 2;  // the two axes across D
+  const double* __restrict t100 = R.fluxT[A1][0][0];
+  const double* __restrict t101 = R.fluxT[A1][0][1];
+  const double* __restrict t110 = R.fluxT[A1][1][0];
+  const double* __restrict t111 = R.fluxT[A1][1][1];
+  const double* __restrict t200 = R.fluxT[A2][0][0];
+  const double* __restrict t201 = R.fluxT[A2][0][1];
+  const double* __restrict t210 = R.fluxT[A2][1][0];
+  const double* __restrict t211 = R.fluxT[A2][1][1];
+  double* __restrict oP = R.aP;
+  double* __restrict oB = R.bNoP;
+  double* __restrict n0 = R.nbc[0];
+  double* __restrict n1 = R.nbc[1];
+  double* __restrict n2 = R.nbc[2];
+  double* __restrict n3 = R.nbc[3];
+  double* __restrict n4 = R.nbc[4];
+  double* __restrict n5 = R.nbc[5];
+  const double mu = R.mu, rdt = R.rdt, rho = R.rho, body = R.body;
+  const double cvw1 = R.cvw1, cvw2 = R.cvw2;
+  const int64_t s1 = R.st[1], s2 = R.st[2];
+  const double iM1 = R.invM1, iP1 = R.invP1, iM2 = R.invM2, iP2 = R.invP2;
+  // The outputs (coefficients, a_P, b) are other arrays than every input: no dependence.
+#pragma GCC ivdep
   for (int i = i0; i < i1; ++i) {
-    if (R.kind[i] == 1) {  // Fixed
+    const double V = cvw0[i] * cvw1 * cvw2;
+    const double e = epsF[i];
+    const double area0 = cvw1 * cvw2, area1 = cvw2 * cvw0[i], area2 = cvw0[i] * cvw1;
+    const double uc = u[i];
+    // ev of an arm: the cell's eps along D, the mean of the two face eps across.
+    const double ev0 = D == 0 ? eC0[i] : 0.5 * (e + epsF[i - 1]);
+    const double ev1 = D == 0 ? eC1[i] : 0.5 * (e + epsF[i + 1]);
+    const double ev2 = D == 1 ? eC0[i] : 0.5 * (e + epsF[i - s1]);
+    const double ev3 = D == 1 ? eC1[i] : 0.5 * (e + epsF[i + s1]);
+    const double ev4 = D == 2 ? eC0[i] : 0.5 * (e + epsF[i - s2]);
+    const double ev5 = D == 2 ? eC1[i] : 0.5 * (e + epsF[i + s2]);
+    const double c0 = mu * ev0 * (area0 * invM0[i]);
+    const double c1 = mu * ev1 * (area0 * invP0[i]);
+    const double c2 = mu * ev2 * (area1 * iM1);
+    const double c3 = mu * ev3 * (area1 * iP1);
+    const double c4 = mu * ev4 * (area2 * iM2);
+    const double c5 = mu * ev5 * (area2 * iP2);
+    double conv = 0;
+    if constexpr (kConvect) {
+      // F of an arm: along D the mean of the two fluxes, across it the mean of the two
+      // fluxes of that component on the arm's face.
+      auto across = [&](const double* __restrict f0, const double* __restrict f1) { return 0.5 * (f0[i] + f1[i]); };
+      const double fm0 = D == 0 ? 0.5 * (flux[i] + flux[i - 1]) : across(t100, t101);
+      const double fp0 = D == 0 ? 0.5 * (flux[i] + flux[i + 1]) : across(t110, t111);
+      const double fm1 = D == 1 ? 0.5 * (flux[i] + flux[i - s1]) : (D == 0 ? across(t100, t101) : across(t200, t201));
+      const double fp1 = D == 1 ? 0.5 * (flux[i] + flux[i + s1]) : (D == 0 ? across(t110, t111) : across(t210, t211));
+      const double fm2 = D == 2 ? 0.5 * (flux[i] + flux[i - s2]) : across(t200, t201);
+      const double fp2 = D == 2 ? 0.5 * (flux[i] + flux[i + s2]) : across(t210, t211);
+      conv += (-fm0) * (0.5 * (uc + u[i - 1]));
+      conv += fp0 * (0.5 * (uc + u[i + 1]));
+      conv += (-fm1) * (0.5 * (uc + u[i - s1]));
+      conv += fp1 * (0.5 * (uc + u[i + s1]));
+      conv += (-fm2) * (0.5 * (uc + u[i - s2]));
+      conv += fp2 * (0.5 * (uc + u[i + s2]));
+    }
+    const double tan = 0.0;
+    double aP = rdt * e * V + kimp[i] + mu * e * tan;
+    const double bb = rdt * epsFOld[i] * uOld[i] * V + kimp[i] * uOld[i] + src[i] + e * V * body - rho * conv;
+    n0[i] = c0;
+    n1[i] = c1;
+    n2[i] = c2;
+    n3[i] = c3;
+    n4[i] = c4;
+    n5[i] = c5;
+    aP += c0;
+    aP += c1;
+    aP += c2;
+    aP += c3;
+    aP += c4;
+    aP += c5;
+    oP[i] = aP;
+    oB[i] = bb;
+  }
+  // The Fixed unknowns of the span take their own row.
+  for (int i = i0; i < i1; ++i)
+    if (R.kind[i] == 1) {
       for (double* q : R.nbc) q[i] = 0.0;
       R.aP[i] = 1.0;
       R.bNoP[i] = R.fixed[i];
-      continue;
     }
-    const double V = R.cvw0[i] * R.cvw1 * R.cvw2;
-    const double e = R.epsF[i];
-    const double area[3] = {R.cvw1 * R.cvw2, R.cvw2 * R.cvw0[i], R.cvw0[i] * R.cvw1};
-    const double inv[3][2] = {{R.invM0[i], R.invP0[i]}, {R.invM1, R.invP1}, {R.invM2, R.invP2}};
-    double coef[6];
-    double conv = 0;
-    for (int a = 0; a < 3; ++a)
-      for (int s = 0; s < 2; ++s) {
-        const int arm = 2 * a + s;
-        const int64_t nb = i + (s ? R.st[a] : -R.st[a]);
-        const double g = area[a] * inv[a][s];
-        const double ev = a == D ? R.epsCell[s][i] : 0.5 * (e + R.epsF[nb]);
-        coef[arm] = R.mu * ev * g;
-        if (R.rho == 0.0) continue;
-        const double F = a == D ? 0.5 * (R.flux[i] + R.flux[nb]) : 0.5 * (R.fluxT[a][s][0][i] + R.fluxT[a][s][1][i]);
-        const double val = 0.5 * (R.u[i] + R.u[nb]);
-        conv += (s ? F : -F) * val;
-      }
-    const double tan = 0.0;
-    double aP = R.rdt * e * V + R.kimp[i] + R.mu * e * tan;
-    const double bb =
-        R.rdt * R.epsFOld[i] * R.uOld[i] * V + R.kimp[i] * R.uOld[i] + R.src[i] + e * V * R.body - R.rho * conv;
-    for (int arm = 0; arm < 6; ++arm) {
-      R.nbc[arm][i] = coef[arm];
-      aP += coef[arm];
-    }
-    R.aP[i] = aP;
-    R.bNoP[i] = bb;
-  }
   // No tangential wall and no cut in a row kernel's span: the viscous self term is zero.
   std::fill(R.viscSelf + i0, R.viscSelf + i1, 0.0);
+}
+
+template <int D>
+void momentumRow(const MomentumRow& R, int i0, int i1) {
+  if (R.rho == 0.0) momentumRowT<D, false>(R, i0, i1);
+  else momentumRowT<D, true>(R, i0, i1);
 }
 }  // namespace
 
