@@ -19,11 +19,41 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # x86-64-v3 (AVX2 + FMA): faster on machines that have it, and a different floating-point
 # rounding (fused multiply-adds), so results differ from a portable build at round-off.
 set(CFDDEM_ARCH "" CACHE STRING "-march for every target (empty: the compiler's portable default)")
+# CFDDEM_SIMD (when CFDDEM_ARCH is empty): auto (the default) adds AVX2 vectors when the
+# building machine has them, avx2 always, none never. AVX2 comes without FMA (-mno-fma): the
+# same IEEE operations per value as the portable build, only four doubles per instruction
+# instead of two, so the results are the same bits (fluid_bench fingerprints, the suite) and
+# a checkpoint moves between the two builds. A binary built with AVX2 stops at start-up with
+# a message on a CPU without it (common/src/CpuCheck.cpp).
+set(CFDDEM_SIMD "auto" CACHE STRING "auto | avx2 | none: AVX2 vectors without FMA when CFDDEM_ARCH is empty")
+set_property(CACHE CFDDEM_SIMD PROPERTY STRINGS auto avx2 none)
+set(CFDDEM_USE_AVX2 OFF)
 if(CFDDEM_ARCH)
   message(STATUS "cfddem: -march=${CFDDEM_ARCH}")
   add_compile_options(-march=${CFDDEM_ARCH})
-else()
-  message(STATUS "cfddem: portable instruction set (set CFDDEM_ARCH=native for this machine's)")
+elseif(CFDDEM_SIMD STREQUAL "avx2")
+  set(CFDDEM_USE_AVX2 ON)
+elseif(CFDDEM_SIMD STREQUAL "auto")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    include(CheckCXXSourceRuns)
+    check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }"
+                          CFDDEM_BUILD_CPU_HAS_AVX2)
+    if(CFDDEM_BUILD_CPU_HAS_AVX2)
+      set(CFDDEM_USE_AVX2 ON)
+    endif()
+  endif()
+elseif(NOT CFDDEM_SIMD STREQUAL "none")
+  message(FATAL_ERROR "CFDDEM_SIMD=${CFDDEM_SIMD}: expected auto, avx2 or none")
+endif()
+if(CFDDEM_USE_AVX2)
+  message(STATUS "cfddem: portable instruction set with AVX2 vectors, no FMA (CFDDEM_SIMD=none for the baseline)")
+  add_compile_options(-mavx2 -mno-fma)
+  # The start-up check, built for the baseline and linked into every target below.
+  add_library(cfddem_cpucheck OBJECT common/src/CpuCheck.cpp)
+  target_compile_options(cfddem_cpucheck PRIVATE -mno-avx2 -mno-avx)
+  link_libraries(cfddem_cpucheck)
+elseif(NOT CFDDEM_ARCH)
+  message(STATUS "cfddem: portable instruction set (CFDDEM_SIMD=${CFDDEM_SIMD}; CFDDEM_ARCH=native for this machine's)")
 endif()
 
 option(CFDDEM_BUILD_TESTS "Build the test suite" ON)
