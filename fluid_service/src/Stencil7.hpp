@@ -60,7 +60,8 @@ class Stencil7 {
   Team team_;
   /// Calls cell(row, i, iw, ie) for every unknown of plane k, row by row, in index order: the
   /// neighbour rows once per row, the wrap tables only at the row ends (apply, offDiagonal,
-  /// jacobi; the planes are shared between the team's threads).
+  /// jacobi; the planes are shared between the team's threads). `cell` must write no array
+  /// it reads (the row loop is vectorised without alias checks).
   template <class Cell>
   void forEachCellInPlane(int k, const std::vector<double>& x, Cell&& cell) const {
     for (int j = 0; j < ny_; ++j) {
@@ -72,6 +73,9 @@ class Stencil7 {
         continue;
       }
       cell(r, 0, im_[0], 1);
+      // Every pass writes an array none of its inputs is (apply, offDiagonal, jacobi,
+      // armDifferences): no dependence between the unknowns of a row.
+#pragma GCC ivdep
       for (int i = 1; i < nx_ - 1; ++i) cell(r, i, i - 1, i + 1);
       cell(r, nx_ - 1, nx_ - 2, ip_[nx_ - 1]);
     }
