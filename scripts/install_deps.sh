@@ -18,6 +18,8 @@ PKGS=(
   slurmctld slurmd munge slurm-client iproute2 time
   # dem_liggghts, the LIGGGHTS-backed DEM service (issue 12)
   liggghts libliggghts-dev libopenmpi-dev
+  # the AVX2 build's start-up check, run on emulated CPUs (tests/CMakeLists.txt, CpuCheck.*)
+  qemu-user
 )
 missing=()
 for p in "${PKGS[@]}"; do

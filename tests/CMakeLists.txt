@@ -212,3 +212,23 @@ if(CFDDEM_HAVE_LIGGGHTS)
   target_compile_definitions(test_dem_liggghts PRIVATE CFDDEM_HAVE_LIGGGHTS)
   add_dependencies(test_dem_liggghts dem_liggghts)
 endif()
+
+# ---- The AVX2 build's start-up check (CMakeLists.txt, CFDDEM_SIMD; common/src/CpuCheck.cpp),
+# under qemu's user-mode emulation (Debian qemu-user): on a CPU without AVX2 (Westmere) a
+# program of this build stops with the message and status 70; on one with AVX2 (Haswell) it
+# reaches its main (the orchestrator's usage).
+if(CFDDEM_USE_AVX2)
+  find_program(CFDDEM_QEMU qemu-x86_64)
+  if(CFDDEM_QEMU)
+    add_test(NAME CpuCheck.AnAvx2BuildStopsWithAMessageOnACpuWithoutAvx2
+      COMMAND bash -c "out=$(\"$0\" -cpu Westmere \"$1\" 2>&1); rc=$?; echo \"$out (status $rc)\"; [ $rc -eq 70 ] && grep -q 'this CPU has no AVX2; rebuild with -DCFDDEM_SIMD=none' <<<\"$out\""
+              ${CFDDEM_QEMU} $<TARGET_FILE:orchestrator>)
+    add_test(NAME CpuCheck.AnAvx2BuildRunsOnACpuWithAvx2
+      COMMAND ${CFDDEM_QEMU} -cpu Haswell $<TARGET_FILE:orchestrator>)
+    set_tests_properties(CpuCheck.AnAvx2BuildStopsWithAMessageOnACpuWithoutAvx2 PROPERTIES LABELS unit TIMEOUT 60)
+    set_tests_properties(CpuCheck.AnAvx2BuildRunsOnACpuWithAvx2 PROPERTIES LABELS unit TIMEOUT 60
+                         PASS_REGULAR_EXPRESSION "orchestrator: missing command")
+  else()
+    message(STATUS "cfddem: qemu-x86_64 not found: the CPU check tests are not built (scripts/install_deps.sh installs qemu-user)")
+  endif()
+endif()
