@@ -14,8 +14,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-# Instruction set. Default: the compiler's portable baseline (x86-64 here), so a build made
-# on one machine runs on any other. CFDDEM_ARCH picks another -march, e.g. native or
+# Instruction set. Default: the compiler's portable baseline (x86-64 here), with AVX2 vectors
+# where the building machine has them (CFDDEM_SIMD below; the same bits either way).
+# CFDDEM_ARCH picks another -march, e.g. native or
 # x86-64-v3 (AVX2 + FMA): faster on machines that have it, and a different floating-point
 # rounding (fused multiply-adds), so results differ from a portable build at round-off.
 set(CFDDEM_ARCH "" CACHE STRING "-march for every target (empty: the compiler's portable default)")

@@ -26,7 +26,7 @@ struct MomentumRow {
 template <int D, bool kConvect>
 void momentumRowT(const MomentumRow& R, int i0, int i1) {
   // Branch-free (a Fixed unknown's values are computed like the others, then replaced in a
-  // second pass), the arms written out and the pointers restrict-qualified, so that the loop
+  // second pass), the arms written out and no alias checks (ivdep below), so that the loop
   // vectorises across i; each unknown's arithmetic is the general pass's, in its order.
   const double* __restrict cvw0 = R.cvw0;
   const double* __restrict invM0 = R.invM0;
