@@ -8,6 +8,11 @@ add_executable(dem_bench dem_bench.cpp)
 target_link_libraries(dem_bench PRIVATE dem_core cfddem_config cfddem_warnings)
 target_compile_definitions(dem_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# The machine's ceiling for two threads in lock-step (the DEM's spin barrier, no shared data).
+add_executable(lockstep_bench lockstep_bench.cpp)
+target_include_directories(lockstep_bench PRIVATE ${PROJECT_SOURCE_DIR}/dem_service/src)
+target_link_libraries(lockstep_bench PRIVATE Threads::Threads cfddem_warnings)
+
 add_executable(fluid_bench fluid_bench.cpp)
 target_link_libraries(fluid_bench PRIVATE fluid_core cfddem_config cfddem_warnings)
 target_compile_definitions(fluid_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
