@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 namespace cfddem::fluid {
@@ -11,12 +12,12 @@ namespace {
 constexpr size_t kSerialCells = 32768;
 // Planes per slab of the smoother's colouring (smooth()).
 constexpr int kSlabPlanes = 4;
-// Values per thread in the smoother's scratch: four rows, rounded up to whole cache lines
-// plus one, so no two threads write the same line.
+// Values per thread in the smoother's scratch: two arrays for each of four rows, rounded up
+// to whole cache lines plus one, so no two threads write the same line.
 template <class T>
 size_t rowBufStride(int nx) {
   const size_t line = 64 / sizeof(T);
-  return (4 * static_cast<size_t>(nx) + line - 1) / line * line + line;
+  return (8 * static_cast<size_t>(nx) + line - 1) / line * line + line;
 }
 }  // namespace
 
@@ -307,92 +308,127 @@ void PressureSolver::smooth(Lvl<T>& L, bool forward) const {
   }
 }
 
+namespace {
+/// The smoother's row preparation (sweepSlab): t_i = (b_i + the four cross-row arms + c_o x_o)
+/// / a_P and w_i = c_r / a_P for i in [begin, end), o the old in-row neighbour (x at i + o)
+/// and r the face of the recurrence's neighbour (conductance at i + r). A function with
+/// restrict parameters so that the loop vectorises without alias checks.
+template <class T>
+void smootherRow(int begin, int end, int o, int r, const T* __restrict bb, const T* __restrict cs,
+                 const T* __restrict xs, const T* __restrict cn, const T* __restrict xn, const T* __restrict cb,
+                 const T* __restrict xb, const T* __restrict ct, const T* __restrict xt, const T* __restrict cw,
+                 const T* __restrict xc, const T* __restrict inv, T* __restrict t, T* __restrict w) {
+  // o = 1, r = 0 (forward) or o = -1, r = 1 (backward); the face of the old neighbour is
+  // i + 1 forward and i backward, i.e. i + (o + 1) / 2 = i + 1 - r.
+  const int fo = 1 - r;
+  for (int i = begin; i < end; ++i) {
+    t[i] = (bb[i] + cs[i] * xs[i] + cn[i] * xn[i] + cb[i] * xb[i] + ct[i] * xt[i] + cw[i + fo] * xc[i + o]) * inv[i];
+    w[i] = cw[i + r] * inv[i];
+  }
+}
+}  // namespace
+
 template <class T>
 void PressureSolver::sweepSlab(Lvl<T>& L, int k0, int k1, bool forward) const {
   // Lexicographic Gauss-Seidel over the planes [k0, k1). Per row, everything but the
-  // in-row predecessor is summed first (vectorisable), leaving the short recurrence
-  // x_i = (t_i + c x_{i-1}) / d_i; the arithmetic is the same as the textbook sweep.
+  // in-row predecessor is summed and scaled by 1/a_P first (vectorisable), leaving the
+  // short recurrence x_i = t_i + w_i x_{i-1} with w_i = c_{i,i-1} / a_P (one multiply-add
+  // on the chain instead of three operations; the same iterate in exact arithmetic).
   // Rows are visited by hyperplanes j + (k - k0) = h (a wavefront, Trottenberg et al. 2001
   // §7.6): a row's neighbours inside the slab lie on the hyperplanes h - 1 and h + 1
   // (periodic wraps included), so every row sees exactly the values the lexicographic order
-  // gives it (the same iterate, bit for bit), and the rows of one hyperplane are
-  // independent: their recurrences run four at a time, interleaved, instead of one
-  // latency-bound chain. Rows outside the slab belong to another colour and stay fixed.
+  // gives it, and the rows of one hyperplane are independent: their recurrences run four at
+  // a time, interleaved, instead of one latency-bound chain. Rows outside the slab belong to
+  // another colour and stay fixed.
   std::vector<T>& x = L.x;
   const int n = L.nx;
   T* buf = L.rowBuf.data() + static_cast<size_t>(Team::thread()) * rowBufStride<T>(n);
-  auto rowT = [&](int j, int k, T* t) {
-    CFDDEM_PS_ROW(L, x, j, k, R);
-    const T* bb = &L.b[L.fz(0, j, k)];
-    for (int i = 0; i < n; ++i)
-      t[i] = bb[i] + R.cs[i] * R.xs[i] + R.cn[i] * R.xn[i] + R.cb[i] * R.xb[i] + R.ct[i] * R.xt[i];
-  };
-  auto row = [&](int j, int k) {
+  // t_i and w_i of row (j, k) for the sweep's direction: forward, t_i takes the (old) east
+  // neighbour and w_i the west conductance; backward the mirror image. The end cell whose
+  // outer neighbour may be the wrap (already new) is not taken from here: its bare sum is
+  // returned and the caller updates it by the textbook formula. The loop runs over the
+  // whole row (whole vectors) where the neighbour one past the row's end is in the array
+  // (the next row's cell: a finite value, its result overwritten).
+  const size_t total = L.n();
+  auto prep = [&](int j, int k, T* t, T* w) {
     CFDDEM_PS_ROW(L, x, j, k, R);
     const size_t base = L.fz(0, j, k);
-    T* xc = &x[base];
-    const T* inv = &L.invDiag[base];
     const T* bb = &L.b[base];
-    if (n == 1) {
-      xc[0] = (bb[0] + R.cs[0] * R.xs[0] + R.cn[0] * R.xn[0] + R.cb[0] * R.xb[0] + R.ct[0] * R.xt[0] +
-               R.cw[0] * xc[0] + R.cw[1] * xc[0]) *
-              inv[0];
-      return;
-    }
-    T* t = buf;
-    rowT(j, k, t);
+    const T* xc = &x[base];
+    const T* inv = &L.invDiag[base];
+    auto arms = [&](int i) {
+      return bb[i] + R.cs[i] * R.xs[i] + R.cn[i] * R.xn[i] + R.cb[i] * R.xb[i] + R.ct[i] * R.xt[i];
+    };
     if (forward) {
-      // i = 0 sees its west neighbour before the sweep (wrap or none).
-      xc[0] = (t[0] + R.cw[0] * xc[L.im[0]] + R.cw[1] * xc[1]) * inv[0];
-      for (int i = 1; i < n - 1; ++i) xc[i] = (t[i] + R.cw[i + 1] * xc[i + 1] + R.cw[i] * xc[i - 1]) * inv[i];
-      xc[n - 1] = (t[n - 1] + R.cw[n - 1] * xc[n - 2] + R.cw[n] * xc[L.ip[n - 1]]) * inv[n - 1];
-    } else {
-      xc[n - 1] = (t[n - 1] + R.cw[n] * xc[L.ip[n - 1]] + R.cw[n - 1] * xc[n - 2]) * inv[n - 1];
-      for (int i = n - 2; i >= 1; --i) xc[i] = (t[i] + R.cw[i] * xc[i - 1] + R.cw[i + 1] * xc[i + 1]) * inv[i];
-      xc[0] = (t[0] + R.cw[1] * xc[1] + R.cw[0] * xc[L.im[0]]) * inv[0];
+      smootherRow<T>(0, base + n < total ? n : n - 1, 1, 0, bb, R.cs, R.xs, R.cn, R.xn, R.cb, R.xb, R.ct, R.xt, R.cw,
+                     xc, inv, t, w);
+      return arms(n - 1);
     }
+    smootherRow<T>(base > 0 ? 0 : 1, n, -1, 1, bb, R.cs, R.xs, R.cn, R.xn, R.cb, R.xb, R.ct, R.xt, R.cw, xc, inv, t,
+                   w);
+    return arms(0);
   };
-  // Four independent rows (j0 + g, kj - j0 - g): the same per-row arithmetic, interleaved.
-  auto rows4 = [&](int j0, int kj) {
-    T* xc[4];
-    const T *cw[4], *inv[4], *t[4];
-    for (int g = 0; g < 4; ++g) {
+  // Rows (j0 + g, kj - j0 - g), g < G: the same per-row arithmetic, interleaved.
+  auto rowsG = [&](auto G, int j0, int kj) {
+    constexpr int kG = decltype(G)::value;
+    T* xc[kG];
+    const T *cw[kG], *inv[kG], *t[kG], *w[kG];
+    T end[kG];  // the bare sum of the row's last cell in the sweep
+    for (int g = 0; g < kG; ++g) {
       const int j = j0 + g, k = kj - j;
       const size_t base = L.fz(0, j, k);
       xc[g] = &x[base];
       inv[g] = &L.invDiag[base];
       cw[g] = &L.cx[L.fx(0, j, k)];
-      T* tg = buf + static_cast<size_t>(g) * n;
-      rowT(j, k, tg);
+      T* tg = buf + static_cast<size_t>(2 * g) * n;
+      T* wg = tg + n;
+      end[g] = prep(j, k, tg, wg);
       t[g] = tg;
+      w[g] = wg;
     }
-    T prev[4];
+    T prev[kG];
     if (forward) {
-      for (int g = 0; g < 4; ++g)
-        prev[g] = xc[g][0] = (t[g][0] + cw[g][0] * xc[g][L.im[0]] + cw[g][1] * xc[g][1]) * inv[g][0];
-      for (int i = 1; i < n - 1; ++i)
-        for (int g = 0; g < 4; ++g)
-          prev[g] = xc[g][i] = (t[g][i] + cw[g][i + 1] * xc[g][i + 1] + cw[g][i] * prev[g]) * inv[g][i];
-      for (int g = 0; g < 4; ++g)
-        xc[g][n - 1] = (t[g][n - 1] + cw[g][n - 1] * prev[g] + cw[g][n] * xc[g][L.ip[n - 1]]) * inv[g][n - 1];
+      // i = 0 sees its west neighbour before the sweep (wrap or itself, with c = 0).
+      for (int g = 0; g < kG; ++g) prev[g] = xc[g][L.im[0]];
+      for (int i = 0; i < n - 1; ++i)
+        for (int g = 0; g < kG; ++g) prev[g] = xc[g][i] = t[g][i] + w[g][i] * prev[g];
+      for (int g = 0; g < kG; ++g)
+        xc[g][n - 1] = (end[g] + cw[g][n - 1] * prev[g] + cw[g][n] * xc[g][L.ip[n - 1]]) * inv[g][n - 1];
     } else {
-      for (int g = 0; g < 4; ++g)
-        prev[g] = xc[g][n - 1] =
-            (t[g][n - 1] + cw[g][n] * xc[g][L.ip[n - 1]] + cw[g][n - 1] * xc[g][n - 2]) * inv[g][n - 1];
-      for (int i = n - 2; i >= 1; --i)
-        for (int g = 0; g < 4; ++g)
-          prev[g] = xc[g][i] = (t[g][i] + cw[g][i] * xc[g][i - 1] + cw[g][i + 1] * prev[g]) * inv[g][i];
-      for (int g = 0; g < 4; ++g) xc[g][0] = (t[g][0] + cw[g][1] * prev[g] + cw[g][0] * xc[g][L.im[0]]) * inv[g][0];
+      for (int g = 0; g < kG; ++g) prev[g] = xc[g][L.ip[n - 1]];
+      for (int i = n - 1; i >= 1; --i)
+        for (int g = 0; g < kG; ++g) prev[g] = xc[g][i] = t[g][i] + w[g][i] * prev[g];
+      for (int g = 0; g < kG; ++g) xc[g][0] = (end[g] + cw[g][1] * prev[g] + cw[g][0] * xc[g][L.im[0]]) * inv[g][0];
+    }
+  };
+  // A row of fewer than two cells: the textbook update.
+  auto rowShort = [&](int j, int k) {
+    CFDDEM_PS_ROW(L, x, j, k, R);
+    const size_t base = L.fz(0, j, k);
+    T* xc = &x[base];
+    const T* inv = &L.invDiag[base];
+    const T* bb = &L.b[base];
+    auto upd = [&](int i, int iw, int ie) {
+      xc[i] = (bb[i] + R.cs[i] * R.xs[i] + R.cn[i] * R.xn[i] + R.cb[i] * R.xb[i] + R.ct[i] * R.xt[i] +
+               R.cw[i] * xc[iw] + R.cw[i + 1] * xc[ie]) *
+              inv[i];
+    };
+    if (n == 1) {
+      upd(0, 0, 0);
+    } else if (forward) {
+      for (int i = 0; i < n; ++i) upd(i, L.im[i], L.ip[i]);
+    } else {
+      for (int i = n - 1; i >= 0; --i) upd(i, L.im[i], L.ip[i]);
     }
   };
   const int ny = L.ny, depth = k1 - k0;
-  if (n < 3) {
+  if (n < 2) {
     if (forward) {
       for (int k = k0; k < k1; ++k)
-        for (int j = 0; j < ny; ++j) row(j, k);
+        for (int j = 0; j < ny; ++j) rowShort(j, k);
     } else {
       for (int k = k1 - 1; k >= k0; --k)
-        for (int j = ny - 1; j >= 0; --j) row(j, k);
+        for (int j = ny - 1; j >= 0; --j) rowShort(j, k);
     }
     return;
   }
@@ -401,8 +437,8 @@ void PressureSolver::sweepSlab(Lvl<T>& L, int k0, int k1, bool forward) const {
     const int h = forward ? q : hmax - q;
     const int jlo = std::max(0, h - (depth - 1)), jhi = std::min(ny - 1, h);
     int j = jlo;
-    for (; j + 3 <= jhi; j += 4) rows4(j, k0 + h);
-    for (; j <= jhi; ++j) row(j, k0 + h - j);
+    for (; j + 3 <= jhi; j += 4) rowsG(std::integral_constant<int, 4>{}, j, k0 + h);
+    for (; j <= jhi; ++j) rowsG(std::integral_constant<int, 1>{}, j, k0 + h);
   }
 }
 #undef CFDDEM_PS_ROW
