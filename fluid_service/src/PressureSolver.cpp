@@ -225,6 +225,55 @@ inline void rowCells(int n, int westOfFirst, int eastOfLast, Cell&& cell) {
 }  // namespace
 
 
+namespace {
+/// y_i = (A x)_i along one row for i in [begin, end), the in-row neighbours at i - 1 and
+/// i + 1 (the row ends, where they may be the wrap, are the caller's); with kB, y_i =
+/// b_i - (A x)_i. Restrict parameters: the loop vectorises without alias checks.
+template <bool kB, class T>
+void stencilRow(int begin, int end, const T* __restrict bb, const T* __restrict dg, const T* __restrict cw,
+                const T* __restrict xc, const T* __restrict cs, const T* __restrict xs, const T* __restrict cn,
+                const T* __restrict xn, const T* __restrict cb, const T* __restrict xb, const T* __restrict ct,
+                const T* __restrict xt, T* __restrict y) {
+  for (int i = begin; i < end; ++i) {
+    const T a = dg[i] * xc[i] - cw[i] * xc[i - 1] - cw[i + 1] * xc[i + 1] - cs[i] * xs[i] - cn[i] * xn[i] -
+                cb[i] * xb[i] - ct[i] * xt[i];
+    y[i] = kB ? bb[i] - a : a;
+  }
+}
+
+/// sum_{c in [lo, hi)} term(c) in eight interleaved partial sums combined in a fixed order
+/// (the same bits for any thread count; the chain of additions no longer bounds the loop).
+template <class Term>
+double laneSum(size_t lo, size_t hi, Term&& term) {
+  constexpr int kLanes = 8;
+  double acc[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0};
+  size_t c = lo;
+  for (; c + kLanes <= hi; c += kLanes)
+    for (int l = 0; l < kLanes; ++l) acc[l] += term(c + static_cast<size_t>(l));
+  for (int l = 0; c < hi; ++c, ++l) acc[l] += term(c);
+  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+}
+
+/// Two such sums at once: {sum a(c), sum b(c)}.
+template <class TermA, class TermB>
+std::array<double, 2> laneSum2(size_t lo, size_t hi, TermA&& a, TermB&& b) {
+  constexpr int kLanes = 8;
+  double s[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0}, t[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0};
+  size_t c = lo;
+  for (; c + kLanes <= hi; c += kLanes)
+    for (int l = 0; l < kLanes; ++l) {
+      s[l] += a(c + static_cast<size_t>(l));
+      t[l] += b(c + static_cast<size_t>(l));
+    }
+  for (int l = 0; c < hi; ++c, ++l) {
+    s[l] += a(c);
+    t[l] += b(c);
+  }
+  auto combine = [](const double* v) { return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7])); };
+  return {combine(s), combine(t)};
+}
+}  // namespace
+
 template <class T>
 void PressureSolver::residualRow(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b, int j, int k,
                                  T* rr) const {
@@ -237,7 +286,17 @@ void PressureSolver::residualRow(const Lvl<T>& L, const std::vector<T>& x, const
     rr[i] = bb[i] - (dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] -
                      R.cn[i] * R.xn[i] - R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i]);
   };
-  rowCells(L.nx, L.im[0], L.ip[L.nx - 1], cell);
+  const int n = L.nx;
+  if (n < 2) {
+    rowCells(n, L.im[0], L.ip[n - 1], cell);
+    return;
+  }
+  // The whole row in one vector loop where the cells one before and one past it are in the
+  // array (their values enter the ends only, which are then redone with the row's wraps).
+  stencilRow<true, T>(base > 0 ? 0 : 1, base + n < L.n() ? n : n - 1, bb, dg, R.cw, xc, R.cs, R.xs, R.cn, R.xn, R.cb,
+                      R.xb, R.ct, R.xt, rr);
+  cell(0, L.im[0], 1);
+  cell(n - 1, n - 2, L.ip[n - 1]);
 }
 
 template <class T>
@@ -261,9 +320,11 @@ void PressureSolver::apply(const std::vector<double>& x, std::vector<double>& y)
 double PressureSolver::applyDot(const std::vector<double>& x, std::vector<double>& y) const {
   using T = double;
   const Level& L = levels_[0];
-  // x . y summed plane by plane, the planes in order (Team.hpp).
+  // y = A x row by row (the vector loop and the two ends, as residualRow), then x . y over
+  // the plane in lane sums; the planes summed in order (Team.hpp).
+  const size_t plane = static_cast<size_t>(L.nx) * L.ny;
+  const int n = L.nx;
   return team_.eachSum<1>(L.nz, [&](int k) {
-    double dot = 0;
     for (int j = 0; j < L.ny; ++j) {
       CFDDEM_PS_ROW(L, x, j, k, R);
       const size_t base = L.fz(0, j, k);
@@ -273,11 +334,18 @@ double PressureSolver::applyDot(const std::vector<double>& x, std::vector<double
       auto cell = [&](int i, int iw, int ie) {
         yy[i] = dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] - R.cn[i] * R.xn[i] -
                 R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i];
-        dot += xc[i] * yy[i];
       };
-      rowCells(L.nx, L.im[0], L.ip[L.nx - 1], cell);
+      if (n < 2) {
+        rowCells(n, L.im[0], L.ip[n - 1], cell);
+        continue;
+      }
+      stencilRow<false, T>(base > 0 ? 0 : 1, base + n < L.n() ? n : n - 1, nullptr, dg, R.cw, xc, R.cs, R.xs, R.cn,
+                           R.xn, R.cb, R.xb, R.ct, R.xt, yy);
+      cell(0, L.im[0], 1);
+      cell(n - 1, n - 2, L.ip[n - 1]);
     }
-    return std::array<double, 1>{dot};
+    const size_t lo = static_cast<size_t>(k) * plane;
+    return std::array<double, 1>{laneSum(lo, lo + plane, [&](size_t c) { return x[c] * y[c]; })};
   })[0];
 }
 
@@ -506,12 +574,10 @@ double PressureSolver::normFactor(const std::vector<double>& x, const std::vecto
   const double mean = activeMean(x);
   const size_t plane = static_cast<size_t>(L.nx) * L.ny;
   const double s = team_.rangeSum<1>(L.n(), plane, [&](size_t lo, size_t hi) {
-    double t = 0;
-    for (size_t c = lo; c < hi; ++c) {
+    return std::array<double, 1>{laneSum(lo, hi, [&](size_t c) {
       const double axbar = mean * L.dext[c];  // A applied to a constant field
-      t += std::fabs(Ax[c] - axbar) + std::fabs(b[c] - axbar);
-    }
-    return std::array<double, 1>{t};
+      return std::fabs(Ax[c] - axbar) + std::fabs(b[c] - axbar);
+    })};
   })[0];
   return s + 1e-300;
 }
@@ -567,9 +633,7 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
   double nf = normFactor(p, b, Ax_);
   auto resNorm = [&]() {
     return team_.rangeSum<1>(n, plane, [&](size_t lo, size_t hi) {
-      double t = 0;
-      for (size_t c = lo; c < hi; ++c) t += std::fabs(r_[c]);
-      return std::array<double, 1>{t};
+      return std::array<double, 1>{laneSum(lo, hi, [&](size_t c) { return std::fabs(r_[c]); })};
     })[0] / nf;
   };
   st.initialResidual = resNorm();
@@ -592,26 +656,15 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
       for (size_t c = 0; c < n; ++c) z_[c] = static_cast<double>(F0.x[c]);
       removeMean(z_);
       const auto s2 = team_.rangeSum<2>(n, plane, [&](size_t lo, size_t hi) {
-        double a = 0, b2 = 0;
-        for (size_t c = lo; c < hi; ++c) {
-          a += r_[c] * z_[c];
-          b2 += rOld_[c] * z_[c];
-        }
-        return std::array<double, 2>{a, b2};
+        return laneSum2(lo, hi, [&](size_t c) { return r_[c] * z_[c]; }, [&](size_t c) { return rOld_[c] * z_[c]; });
       });
       rzNew = s2[0];
       rzOld = s2[1];
       rOld_ = r_;
     } else {
       const auto s2 = team_.rangeSum<2>(n, plane, [&](size_t lo, size_t hi) {
-        double a = 0, b2 = 0;
-        for (size_t c = lo; c < hi; ++c) {
-          const double z = static_cast<double>(F0.x[c]);
-          z_[c] = z;
-          a += r_[c] * z;
-          b2 += q_[c] * z;
-        }
-        return std::array<double, 2>{a, b2};
+        for (size_t c = lo; c < hi; ++c) z_[c] = static_cast<double>(F0.x[c]);
+        return laneSum2(lo, hi, [&](size_t c) { return r_[c] * z_[c]; }, [&](size_t c) { return q_[c] * z_[c]; });
       });
       rzNew = s2[0];
       rzOld = rzNew + alphaPrev * s2[1];
@@ -630,15 +683,13 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
     const double alpha = rz / dq;
     alphaPrev = alpha;
     const double rs = team_.rangeSum<1>(n, plane, [&](size_t lo, size_t hi) {
-      double t = 0;
       for (size_t c = lo; c < hi; ++c) {
         p[c] += alpha * d_[c];
         r_[c] -= alpha * q_[c];
-        t += std::fabs(r_[c]);
       }
       if (fuseCast)
         for (size_t c = lo; c < hi; ++c) F0.b[c] = static_cast<float>(r_[c]);
-      return std::array<double, 1>{t};
+      return std::array<double, 1>{laneSum(lo, hi, [&](size_t c) { return std::fabs(r_[c]); })};
     })[0];
     st.iterations = it + 1;
     if (singular_) {
