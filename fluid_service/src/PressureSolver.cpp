@@ -241,37 +241,6 @@ void stencilRow(int begin, int end, const T* __restrict bb, const T* __restrict 
   }
 }
 
-/// sum_{c in [lo, hi)} term(c) in eight interleaved partial sums combined in a fixed order
-/// (the same bits for any thread count; the chain of additions no longer bounds the loop).
-template <class Term>
-double laneSum(size_t lo, size_t hi, Term&& term) {
-  constexpr int kLanes = 8;
-  double acc[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0};
-  size_t c = lo;
-  for (; c + kLanes <= hi; c += kLanes)
-    for (int l = 0; l < kLanes; ++l) acc[l] += term(c + static_cast<size_t>(l));
-  for (int l = 0; c < hi; ++c, ++l) acc[l] += term(c);
-  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
-}
-
-/// Two such sums at once: {sum a(c), sum b(c)}.
-template <class TermA, class TermB>
-std::array<double, 2> laneSum2(size_t lo, size_t hi, TermA&& a, TermB&& b) {
-  constexpr int kLanes = 8;
-  double s[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0}, t[kLanes] = {0, 0, 0, 0, 0, 0, 0, 0};
-  size_t c = lo;
-  for (; c + kLanes <= hi; c += kLanes)
-    for (int l = 0; l < kLanes; ++l) {
-      s[l] += a(c + static_cast<size_t>(l));
-      t[l] += b(c + static_cast<size_t>(l));
-    }
-  for (int l = 0; c < hi; ++c, ++l) {
-    s[l] += a(c);
-    t[l] += b(c);
-  }
-  auto combine = [](const double* v) { return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7])); };
-  return {combine(s), combine(t)};
-}
 }  // namespace
 
 template <class T>
@@ -587,13 +556,8 @@ double PressureSolver::activeMean(const std::vector<double>& v) const {
   // Summed plane by plane, the planes in order (Team.hpp).
   const size_t plane = static_cast<size_t>(L.nx) * L.ny;
   const auto s = team_.rangeSum<2>(L.n(), plane, [&](size_t lo, size_t hi) {
-    double mean = 0, count = 0;
-    for (size_t c = lo; c < hi; ++c)
-      if (L.diag[c] > 0) {
-        mean += v[c];
-        count += 1;
-      }
-    return std::array<double, 2>{mean, count};
+    return laneSum2(lo, hi, [&](size_t c) { return L.diag[c] > 0 ? v[c] : 0.0; },
+                    [&](size_t c) { return L.diag[c] > 0 ? 1.0 : 0.0; });
   });
   return s[1] > 0 ? s[0] / s[1] : 0.0;
 }
