@@ -131,12 +131,11 @@ void PressureSolver::rebuild() {
     bool sized = last.size() == now.size();
     if (!sized) last.assign(now.size(), 0.0);
     const double differing = team_.rangeSum<1>(now.size(), 4096, [&](size_t lo, size_t hi) {
-      double m = 0;
-      for (size_t q = lo; q < hi; ++q) {
-        m += now[q] == last[q] ? 0.0 : 1.0;
+      return std::array<double, 1>{laneSum(lo, hi, [&](size_t q) {
+        const double d = now[q] == last[q] ? 0.0 : 1.0;
         last[q] = now[q];
-      }
-      return std::array<double, 1>{m};
+        return d;
+      })};
     })[0];
     return !sized || differing > 0;
   };
@@ -222,10 +221,7 @@ inline void rowCells(int n, int westOfFirst, int eastOfLast, Cell&& cell) {
   for (int i = 1; i < n - 1; ++i) cell(i, i - 1, i + 1);
   cell(n - 1, n - 2, eastOfLast);
 }
-}  // namespace
 
-
-namespace {
 /// y_i = (A x)_i along one row for i in [begin, end), the in-row neighbours at i - 1 and
 /// i + 1 (the row ends, where they may be the wrap, are the caller's); with kB, y_i =
 /// b_i - (A x)_i. Restrict parameters: the loop vectorises without alias checks.
@@ -240,7 +236,6 @@ void stencilRow(int begin, int end, const T* __restrict bb, const T* __restrict 
     y[i] = kB ? bb[i] - a : a;
   }
 }
-
 }  // namespace
 
 template <class T>

@@ -170,12 +170,10 @@ double Stencil7::normFactor(const std::vector<double>& x) const {
 
 LinearStats Stencil7::solve(std::vector<double>& x, double tol, double relTol, int maxIterations) {
   LinearStats st;
-  // The mean summed plane by plane, the planes in order (Team.hpp).
+  // The mean summed plane by plane in lane sums, the planes in order (Team.hpp).
   const size_t plane = static_cast<size_t>(nx_) * ny_;
   double mean = team_.rangeSum<1>(x.size(), std::max<size_t>(1, plane), [&](size_t lo, size_t hi) {
-    double t = 0;
-    for (size_t c = lo; c < hi; ++c) t += x[c];
-    return std::array<double, 1>{t};
+    return std::array<double, 1>{laneSum(lo, hi, [&](size_t c) { return x[c]; })};
   })[0];
   mean /= static_cast<double>(std::max<size_t>(1, x.size()));
   // The first pass gives the initial residual only (at the small steps of the study the
