@@ -328,8 +328,9 @@ void DemSystem::computeChunk(size_t c) {
   // The forces on chunk c's particles from its own pairs (a pair is listed under one of its
   // particles); the reaction on a partner in another chunk goes to the pair's slot.
   const size_t b = chunkBegin(c), e = chunkEnd(c);
-  auto& rollingPairs = rolling_[c];
-  rollingPairs.clear();
+  // The contacts' rolling limits are kept only for cdt_relative (applyRelativeRolling).
+  std::vector<RollingPair>* rollingPairs = law_.rolling == RollingKind::CdtRelative ? &rolling_[c] : nullptr;
+  if (rollingPairs) rollingPairs->clear();
   const Vec3 mg = mass_ * gravity_;
   for (size_t i = b; i < e; ++i) {
     parts_.f[i] = mg + parts_.fp[i];
@@ -360,7 +361,8 @@ void DemSystem::computeChunk(size_t c) {
       }
       const double dist = std::sqrt(r2);
       if (!law_.evaluate(pp_, r, dist, vi - parts_.v[j], wi, parts_.w[j], dt_, h, out)) continue;
-      if (out.rollLimit > 0) rollingPairs.push_back({static_cast<uint32_t>(i), j, out.normal, out.rollLimit, pp_.Ii, pp_.Ij});
+      if (rollingPairs && out.rollLimit > 0)
+        rollingPairs->push_back({static_cast<uint32_t>(i), j, out.normal, out.rollLimit, pp_.Ii, pp_.Ij});
       fi += out.force;
       ti += out.torqueI;
       ri += out.rollI;
@@ -393,8 +395,8 @@ void DemSystem::computeChunk(size_t c) {
       }
       const double dist = std::sqrt(r2);
       if (!law_.evaluate(p, r, dist, vi, wi, zero, dt_, h, out)) continue;
-      if (out.rollLimit > 0)
-        rollingPairs.push_back({static_cast<uint32_t>(i), kFixedPartner, out.normal, out.rollLimit, p.Ii, 0.0});
+      if (rollingPairs && out.rollLimit > 0)
+        rollingPairs->push_back({static_cast<uint32_t>(i), kFixedPartner, out.normal, out.rollLimit, p.Ii, 0.0});
       fi += out.force;
       ti += out.torqueI;
       ri += out.rollI;
