@@ -239,16 +239,17 @@ void stencilRow(int begin, int end, const T* __restrict bb, const T* __restrict 
 }  // namespace
 
 template <class T>
-void PressureSolver::residualRow(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b, int j, int k,
+void PressureSolver::residualRow(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>* b, int j, int k,
                                  T* rr) const {
   CFDDEM_PS_ROW(L, x, j, k, R);
   const size_t base = L.fz(0, j, k);
   const T* xc = &x[base];
   const T* dg = &L.diag[base];
-  const T* bb = &b[base];
+  const T* bb = b ? &(*b)[base] : nullptr;
   auto cell = [&](int i, int iw, int ie) {
-    rr[i] = bb[i] - (dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] -
-                     R.cn[i] * R.xn[i] - R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i]);
+    const T a = dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] - R.cn[i] * R.xn[i] -
+                R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i];
+    rr[i] = bb ? bb[i] - a : a;
   };
   const int n = L.nx;
   if (n < 2) {
@@ -257,8 +258,11 @@ void PressureSolver::residualRow(const Lvl<T>& L, const std::vector<T>& x, const
   }
   // The whole row in one vector loop where the cells one before and one past it are in the
   // array (their values enter the ends only, which are then redone with the row's wraps).
-  stencilRow<true, T>(base > 0 ? 0 : 1, base + n < L.n() ? n : n - 1, bb, dg, R.cw, xc, R.cs, R.xs, R.cn, R.xn, R.cb,
-                      R.xb, R.ct, R.xt, rr);
+  const int lo = base > 0 ? 0 : 1, hi = base + n < L.n() ? n : n - 1;
+  if (bb)
+    stencilRow<true, T>(lo, hi, bb, dg, R.cw, xc, R.cs, R.xs, R.cn, R.xn, R.cb, R.xb, R.ct, R.xt, rr);
+  else
+    stencilRow<false, T>(lo, hi, nullptr, dg, R.cw, xc, R.cs, R.xs, R.cn, R.xn, R.cb, R.xb, R.ct, R.xt, rr);
   cell(0, L.im[0], 1);
   cell(n - 1, n - 2, L.ip[n - 1]);
 }
@@ -269,45 +273,27 @@ void PressureSolver::residual(const Lvl<T>& L, const std::vector<T>& x, const st
   team_.each(
       L.nz,
       [&](int k) {
-        for (int j = 0; j < L.ny; ++j) residualRow(L, x, b, j, k, &r[L.fz(0, j, k)]);
+        for (int j = 0; j < L.ny; ++j) residualRow(L, x, &b, j, k, &r[L.fz(0, j, k)]);
       },
       L.n() < kSerialCells);
 }
 
 void PressureSolver::apply(const std::vector<double>& x, std::vector<double>& y) const {
   const Level& L = levels_[0];
-  zero_.resize(L.n(), 0.0);
-  residual(L, x, zero_, y);
-  for (auto& v : y) v = -v;
+  team_.each(L.nz, [&](int k) {
+    for (int j = 0; j < L.ny; ++j) residualRow(L, x, static_cast<const std::vector<double>*>(nullptr), j, k,
+                                               &y[L.fz(0, j, k)]);
+  });
 }
 
 double PressureSolver::applyDot(const std::vector<double>& x, std::vector<double>& y) const {
-  using T = double;
   const Level& L = levels_[0];
-  // y = A x row by row (the vector loop and the two ends, as residualRow), then x . y over
-  // the plane in lane sums; the planes summed in order (Team.hpp).
+  // y = A x row by row, then x . y over the plane in lane sums; the planes summed in order
+  // (Team.hpp).
   const size_t plane = static_cast<size_t>(L.nx) * L.ny;
-  const int n = L.nx;
   return team_.eachSum<1>(L.nz, [&](int k) {
-    for (int j = 0; j < L.ny; ++j) {
-      CFDDEM_PS_ROW(L, x, j, k, R);
-      const size_t base = L.fz(0, j, k);
-      const double* xc = &x[base];
-      const double* dg = &L.diag[base];
-      double* yy = &y[base];
-      auto cell = [&](int i, int iw, int ie) {
-        yy[i] = dg[i] * xc[i] - R.cw[i] * xc[iw] - R.cw[i + 1] * xc[ie] - R.cs[i] * R.xs[i] - R.cn[i] * R.xn[i] -
-                R.cb[i] * R.xb[i] - R.ct[i] * R.xt[i];
-      };
-      if (n < 2) {
-        rowCells(n, L.im[0], L.ip[n - 1], cell);
-        continue;
-      }
-      stencilRow<false, T>(base > 0 ? 0 : 1, base + n < L.n() ? n : n - 1, nullptr, dg, R.cw, xc, R.cs, R.xs, R.cn,
-                           R.xn, R.cb, R.xb, R.ct, R.xt, yy);
-      cell(0, L.im[0], 1);
-      cell(n - 1, n - 2, L.ip[n - 1]);
-    }
+    for (int j = 0; j < L.ny; ++j) residualRow(L, x, static_cast<const std::vector<double>*>(nullptr), j, k,
+                                               &y[L.fz(0, j, k)]);
     const size_t lo = static_cast<size_t>(k) * plane;
     return std::array<double, 1>{laneSum(lo, lo + plane, [&](size_t c) { return x[c] * y[c]; })};
   })[0];
@@ -503,7 +489,7 @@ void PressureSolver::vcycle(size_t l) {
         float* r = L.rowBuf.data() + static_cast<size_t>(Team::thread()) * rowBufStride<float>(L.nx);
         for (int k = 2 * K; k < std::min(L.nz, 2 * K + 2); ++k)
           for (int j = 0; j < L.ny; ++j) {
-            residualRow(L, L.x, L.b, j, k, r);
+            residualRow(L, L.x, &L.b, j, k, r);
             float* cb = &C.b[C.fz(0, j / 2, K)];
             // cb[I] += r[2I], then += r[2I+1]: the order of the plain loop over i, by pairs.
             const int pairs = L.nx / 2;

@@ -69,9 +69,9 @@ class PressureSolver {
   void periodicFaces(Level& L);
   void computeDiagonal(Level& L);
   void coarsen(const Level& f, Level& c);
-  /// One row's residual b - A x into rr[0, nx).
+  /// One row's residual b - A x into rr[0, nx); without b (nullptr), A x.
   template <class T>
-  void residualRow(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b, int j, int k, T* rr) const;
+  void residualRow(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>* b, int j, int k, T* rr) const;
   template <class T>
   void residual(const Lvl<T>& L, const std::vector<T>& x, const std::vector<T>& b, std::vector<T>& r) const;
   template <class T>
@@ -97,7 +97,6 @@ class PressureSolver {
   size_t nlev_ = 0;
   bool singular_ = false;
   std::vector<double> r_, z_, d_, q_, Ax_, rOld_;
-  mutable std::vector<double> zero_;
   std::vector<double> lastCx_, lastCy_, lastCz_, lastD_;
 };
 
