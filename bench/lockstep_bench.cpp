@@ -5,12 +5,17 @@
 // so that they see the same machine: one thread alone (core 0), two threads without the
 // barriers (free), two threads with them (lock-step). The DEM cannot scale better than the
 // lock-step figure: whatever it loses beyond it is the DEM's own.
+// It also times a cache line passed between the two cores (a ping-pong on one atomic): the
+// price of every line the DEM's threads share (the barriers, the particles at the threads'
+// boundary), which this machine's placement of its two virtual cores can change from hour to
+// hour.
 //
 // usage: lockstep_bench [--step-us MICROSECONDS] [--rounds N] [--seconds PER_MODE]
 #include <pthread.h>
 #include <sched.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -75,6 +80,32 @@ double runMode(Mode mode, int shortWork, int longWork, int steps) {
   return sum / nt;
 }
 
+/// Nanoseconds for one line to go from one core to the other and back (a round trip of a
+/// ping-pong on one atomic between threads pinned to cores 0 and 1).
+double roundTripNs(int trips) {
+  alignas(64) std::atomic<int> ball{0};
+  std::thread other([&] {
+    pinTo(1);
+    for (int k = 0; k < trips; ++k) {
+      while (ball.load(std::memory_order_acquire) != 2 * k + 1) _mm_pause();
+      ball.store(2 * k + 2, std::memory_order_release);
+    }
+  });
+  double ns = 0;
+  std::thread self([&] {
+    pinTo(0);
+    const auto t0 = Clock::now();
+    for (int k = 0; k < trips; ++k) {
+      ball.store(2 * k + 1, std::memory_order_release);
+      while (ball.load(std::memory_order_acquire) != 2 * k + 2) _mm_pause();
+    }
+    ns = 1e9 * std::chrono::duration<double>(Clock::now() - t0).count() / trips;
+  });
+  self.join();
+  other.join();
+  return ns;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -123,7 +154,7 @@ int main(int argc, char** argv) {
   const int steps = std::max(10, static_cast<int>(perMode / (stepUs * 1e-6)));
   std::printf("lockstep_bench: step of %d + %d updates (%.1f us alone), %d steps per mode, %d rounds\n", shortWork,
               longWork, 1e6 * (shortWork + longWork) * updateSeconds, steps, rounds);
-  std::vector<double> freeUp, lockUp, lockOverFree;
+  std::vector<double> freeUp, lockUp, lockOverFree, trip;
   for (int r = 0; r < rounds; ++r) {
     const double alone = runMode(Mode::Alone, shortWork, longWork, steps);
     const double free = runMode(Mode::Free, shortWork, longWork, steps);
@@ -132,8 +163,10 @@ int main(int argc, char** argv) {
     freeUp.push_back(2 * alone / free);
     lockUp.push_back(2 * alone / lock);
     lockOverFree.push_back(free / lock);
-    std::printf("round %d: alone %.1f us/step, free %.1f, lock-step %.1f: two threads free %.2fx, lock-step %.2fx\n",
-                r, 1e6 * alone, 1e6 * free, 1e6 * lock, freeUp.back(), lockUp.back());
+    trip.push_back(roundTripNs(200000));
+    std::printf("round %d: alone %.1f us/step, free %.1f, lock-step %.1f: two threads free %.2fx, lock-step %.2fx; a line's round trip between "
+                "the cores %.0f ns\n",
+                r, 1e6 * alone, 1e6 * free, 1e6 * lock, freeUp.back(), lockUp.back(), trip.back());
   }
   auto lo = [](std::vector<double> v) { return *std::min_element(v.begin(), v.end()); };
   auto hi = [](std::vector<double> v) { return *std::max_element(v.begin(), v.end()); };
@@ -141,5 +174,6 @@ int main(int argc, char** argv) {
   std::printf("lockstep_speedup median %.3f (%.2f-%.2f)\n", median(lockUp), lo(lockUp), hi(lockUp));
   std::printf("lockstep_over_free median %.3f (%.2f-%.2f)\n", median(lockOverFree), lo(lockOverFree),
               hi(lockOverFree));
+  std::printf("core_round_trip_ns median %.0f (%.0f-%.0f)\n", median(trip), lo(trip), hi(trip));
   return 0;
 }
