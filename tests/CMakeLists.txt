@@ -169,6 +169,11 @@ if(CFDDEM_CLANGXX_FOR_TSAN AND NOT CFDDEM_TSAN_SUBBUILD)
     COMMAND ${CMAKE_COMMAND} -E env "TSAN_OPTIONS=halt_on_error=1 exitcode=66 ignore_noninstrumented_modules=1" ${_archer}
             ${TSAN_BIN}/bin/tsan_dem_threads ${CMAKE_CURRENT_SOURCE_DIR}/tsan/threads.yaml 6000)
   set_tests_properties(tsan_dem_threads PROPERTIES LABELS unit TIMEOUT 600)
+  # The study's rolling law (cdt): no serial part each step, the ghosts written after the kick.
+  add_test(NAME tsan_dem_threads_cdt
+    COMMAND ${CMAKE_COMMAND} -E env "TSAN_OPTIONS=halt_on_error=1 exitcode=66 ignore_noninstrumented_modules=1" ${_archer}
+            ${TSAN_BIN}/bin/tsan_dem_threads ${CMAKE_CURRENT_SOURCE_DIR}/tsan/threads.yaml 9000 cdt)
+  set_tests_properties(tsan_dem_threads_cdt PROPERTIES LABELS unit TIMEOUT 600)
   add_test(NAME tsan_fluid_threads
     COMMAND ${CMAKE_COMMAND} -E env "TSAN_OPTIONS=halt_on_error=1 exitcode=66 ignore_noninstrumented_modules=1" ${_archer}
             ${TSAN_BIN}/bin/tsan_fluid_threads ${PROJECT_SOURCE_DIR}/configs/study.yaml 4)

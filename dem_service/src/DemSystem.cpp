@@ -290,38 +290,154 @@ void DemSystem::ensureNeighbors() {
 
 void DemSystem::indexCrossPairs() {
   const size_t n = parts_.size();
+  const size_t chunks = chunkCount();
   const uint32_t pairs = n > 0 ? nl_.pairEnd(n - 1) : 0;
+  // The home ranges, balanced by each chunk's particles and pairs.
+  const size_t nt = static_cast<size_t>(std::max(threads_, 1));
+  home_.assign(nt + 1, 0);
+  if (nt > 1 && chunks > 0) {
+    std::vector<uint64_t> cum(chunks + 1, 0);
+    for (size_t c = 0; c < chunks; ++c) {
+      const size_t b = chunkBegin(c), e = chunkEnd(c);
+      cum[c + 1] = cum[c] + 2 * (e - b) + (nl_.pairEnd(e - 1) - nl_.pairBegin(b)) +
+                   (nl_.staticEnd(e - 1) - nl_.staticBegin(b));
+    }
+    for (size_t t = 1; t < nt; ++t) {
+      const uint64_t target = cum[chunks] * t / nt;
+      const size_t c = static_cast<size_t>(std::lower_bound(cum.begin(), cum.end(), target) - cum.begin());
+      home_[t] = static_cast<uint32_t>(std::clamp(c, static_cast<size_t>(home_[t - 1]), chunks));
+    }
+  }
+  home_[nt] = static_cast<uint32_t>(chunks);
+  std::vector<uint32_t> homeOfChunk(chunks, 0);
+  for (size_t t = 0; t < nt; ++t)
+    for (uint32_t c = home_[t]; c < home_[t + 1]; ++c) homeOfChunk[c] = static_cast<uint32_t>(t);
+  auto homeOf = [&](size_t particle) { return homeOfChunk[particle / kChunkParticles]; };
+  // Slots of the cross-chunk pairs: those within one home first, then those whose partner
+  // lies in another home, grouped by the partner's home (the range its thread gathers from
+  // and prefetches), each group in pair order.
   crossSlot_.assign(pairs, kNoSlot);
   inStart_.assign(n + 1, 0);
+  std::vector<uint32_t> perHome(nt + 1, 0);
   uint32_t slots = 0;
   for (size_t i = 0; i < n; ++i)
     for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
       const uint32_t j = nl_.partner(k);
       if (i / kChunkParticles == j / kChunkParticles) continue;
-      crossSlot_[k] = slots++;
+      ++slots;
       ++inStart_[j + 1];
+      if (homeOf(j) != homeOf(i)) ++perHome[homeOf(j) + 1];
+    }
+  crossHomeStart_.assign(nt + 1, 0);
+  uint32_t next = slots;
+  for (size_t t = nt; t-- > 0;) next -= perHome[t + 1];
+  for (size_t t = 0; t < nt; ++t) {
+    crossHomeStart_[t] = next;
+    next += perHome[t + 1];
+  }
+  crossHomeStart_[nt] = next;
+  std::vector<uint32_t> fillHome(crossHomeStart_.begin(), crossHomeStart_.end() - 1);
+  uint32_t within = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
+      const uint32_t j = nl_.partner(k);
+      if (i / kChunkParticles == j / kChunkParticles) continue;
+      crossSlot_[k] = homeOf(j) == homeOf(i) ? within++ : fillHome[homeOf(j)]++;
     }
   for (size_t j = 0; j < n; ++j) inStart_[j + 1] += inStart_[j];
   inSlot_.resize(slots);
   std::vector<uint32_t> fill(inStart_.begin(), inStart_.end() - 1);
-  // Pairs in list order, so each particle's slots ascend: the order gatherChunk adds them.
+  // Each particle's slots in pair order: the order gatherChunk adds them (the same for every
+  // thread count, whatever numbers the slots have).
   for (size_t i = 0; i < n; ++i)
     for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
       if (crossSlot_[k] != kNoSlot) inSlot_[fill[nl_.partner(k)]++] = crossSlot_[k];
   // Per chunk, the particles that receive any slot (gatherChunk visits only these).
-  recvStart_.assign(chunkCount() + 1, 0);
+  recvStart_.assign(chunks + 1, 0);
   receivers_.clear();
-  for (size_t c = 0; c < chunkCount(); ++c) {
+  for (size_t c = 0; c < chunks; ++c) {
     for (size_t j = chunkBegin(c); j < chunkEnd(c); ++j)
       if (inStart_[j + 1] > inStart_[j]) receivers_.push_back(static_cast<uint32_t>(j));
     recvStart_[c + 1] = static_cast<uint32_t>(receivers_.size());
   }
-  crossForce_.resize(slots);
-  crossTorque_.resize(slots);
-  crossRoll_.resize(slots);
-  crossOn_.assign(slots, 0);
-  rolling_.resize(chunkCount());
+  cross_.assign(slots, Reaction{});
+  rolling_.resize(chunks);
+  // The ghosts: the particles that a pair of another home reads, in index order.
+  pairGhost_.assign(nt > 1 ? pairs : 0, kNoSlot);
+  std::vector<uint32_t> ghostIndex(nt > 1 ? n : 0, kNoSlot);
+  if (nt > 1)
+    for (size_t i = 0; i < n; ++i)
+      for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
+        if (homeOf(nl_.partner(k)) != homeOf(i)) ghostIndex[nl_.partner(k)] = 0;
+  ghostOf_.clear();
+  ghostStart_.assign(chunks + 1, 0);
+  for (size_t j = 0; j < ghostIndex.size(); ++j)
+    if (ghostIndex[j] != kNoSlot) {
+      ghostIndex[j] = static_cast<uint32_t>(ghostOf_.size());
+      ghostOf_.push_back(static_cast<uint32_t>(j));
+      ++ghostStart_[j / kChunkParticles + 1];
+    }
+  for (size_t c = 0; c < chunks; ++c) ghostStart_[c + 1] += ghostStart_[c];
+  if (nt > 1)
+    for (size_t i = 0; i < n; ++i)
+      for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
+        if (homeOf(nl_.partner(k)) != homeOf(i)) pairGhost_[k] = ghostIndex[nl_.partner(k)];
+  ghost_.resize(ghostOf_.size());
+  exportGhosts(0, chunks);
   crossStale_ = false;
+}
+
+void DemSystem::prefetchShared(int tid, bool kickPhase) const {
+  // The lines another core wrote since this core last read them, requested all at once
+  // (instead of one miss after another where the loop meets them): at the kick, the reactions
+  // other homes left for this home's particles and, for writing, this home's ghosts; at the
+  // forces, the ghosts of other homes and, for writing, the slots this home's pairs fill for
+  // other homes.
+  if (ghost_.empty()) return;
+  const size_t t = static_cast<size_t>(tid);
+  auto lines = [](const void* begin, const void* end, bool write) {
+    for (const char* p = static_cast<const char*>(begin); p < static_cast<const char*>(end); p += 64) {
+      if (write) __builtin_prefetch(p, 1, 3);
+      else __builtin_prefetch(p, 0, 3);
+    }
+  };
+  const Reaction* r = cross_.data();
+  const Kinematics* g = ghost_.data();
+  const uint32_t g0 = ghostStart_[home_[t]], g1 = ghostStart_[home_[t + 1]];
+  if (kickPhase) {
+    lines(r + crossHomeStart_[t], r + crossHomeStart_[t + 1], false);
+    lines(g + g0, g + g1, true);  // this home's ghosts, which the kick rewrites
+    return;
+  }
+  lines(g, g + g0, false);
+  lines(g + g1, g + ghost_.size(), false);
+  lines(r + crossHomeStart_.front(), r + crossHomeStart_[t], true);
+  lines(r + crossHomeStart_[t + 1], r + crossHomeStart_.back(), true);
+}
+
+void DemSystem::ensureHomes() {
+  const size_t chunks = chunkCount(), nt = static_cast<size_t>(std::max(threads_, 1));
+  const bool indexed = !crossStale_ && nl_.valid() && nl_.particles() == parts_.size();
+  if (indexed && home_.size() == nt + 1 && home_.back() == chunks) return;
+  // Not indexed for these particles (no valid neighbour list yet): uniform shares and no
+  // ghosts (the force pass runs only after a build, which indexes the pairs).
+  home_.assign(nt + 1, 0);
+  for (size_t t = 0; t <= nt; ++t) home_[t] = static_cast<uint32_t>(chunks * t / nt);
+  pairGhost_.clear();
+  ghostOf_.clear();
+  ghostStart_.assign(chunks + 1, 0);
+  ghost_.clear();
+  crossHomeStart_.clear();
+}
+
+void DemSystem::exportGhosts(size_t c0, size_t c1) {
+  if (ghost_.empty()) return;
+  c1 = std::min(c1, ghostStart_.size() - 1);
+  for (size_t c = c0; c < c1; ++c)
+    for (uint32_t g = ghostStart_[c]; g < ghostStart_[c + 1]; ++g) {
+      const uint32_t j = ghostOf_[g];
+      ghost_[g] = Kinematics{parts_.x[j], parts_.v[j], parts_.w[j]};
+    }
 }
 
 void DemSystem::computeChunk(size_t c) {
@@ -342,6 +458,8 @@ void DemSystem::computeChunk(size_t c) {
   const double reach2 = pp_.reach * pp_.reach;
   ContactResult out;
   const Vec3 zero{};
+  // A partner of another home is read from its ghost (the same values).
+  const bool ghosts = !pairGhost_.empty();
   for (size_t i = b; i < e; ++i) {
     const Vec3 xi = parts_.x[i], vi = parts_.v[i], wi = parts_.w[i];
     // Reactions from earlier particles of this chunk are already in parts_.f[i].
@@ -350,9 +468,11 @@ void DemSystem::computeChunk(size_t c) {
     for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
       const uint32_t j = nl_.partner(k);
       const uint32_t slot = crossSlot_[k];
-      if (slot != kNoSlot) crossOn_[slot] = 0;
+      if (slot != kNoSlot) cross_[slot].on = 0;
+      const uint32_t g = ghosts ? pairGhost_[k] : kNoSlot;
+      const Vec3& xj = g == kNoSlot ? parts_.x[j] : ghost_[g].x;
       ContactHistory& h = nl_.history(k);
-      const Vec3 r = box_.minimumImage(parts_.x[j] - xi);
+      const Vec3 r = box_.minimumImage(xj - xi);
       const double r2 = norm2(r);
       // Cheap rejection before the square root: not within forming range, not held by adhesion.
       if (r2 >= (h.alive != 0.0 ? reach2 : touch2)) {
@@ -360,7 +480,9 @@ void DemSystem::computeChunk(size_t c) {
         continue;
       }
       const double dist = std::sqrt(r2);
-      if (!law_.evaluate(pp_, r, dist, vi - parts_.v[j], wi, parts_.w[j], dt_, h, out)) continue;
+      const Vec3& vj = g == kNoSlot ? parts_.v[j] : ghost_[g].v;
+      const Vec3& wj = g == kNoSlot ? parts_.w[j] : ghost_[g].w;
+      if (!law_.evaluate(pp_, r, dist, vi - vj, wi, wj, dt_, h, out)) continue;
       if (rollingPairs && out.rollLimit > 0)
         rollingPairs->push_back({static_cast<uint32_t>(i), j, out.normal, out.rollLimit, pp_.Ii, pp_.Ij});
       fi += out.force;
@@ -373,10 +495,11 @@ void DemSystem::computeChunk(size_t c) {
         parts_.roll[j] += out.rollJ;
         if (parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
       } else {
-        crossForce_[slot] = -out.force;
-        crossTorque_[slot] = out.torqueJ;
-        crossRoll_[slot] = out.rollJ;
-        crossOn_[slot] = 1;
+        Reaction& q = cross_[slot];
+        q.force = -out.force;
+        q.torque = out.torqueJ;
+        q.roll = out.rollJ;
+        q.on = 1;
       }
     }
     for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k) {
@@ -415,11 +538,11 @@ void DemSystem::gatherChunk(size_t c) {
     double r = parts_.roll[j];
     bool touched = false;
     for (uint32_t q = inStart_[j]; q < inStart_[j + 1]; ++q) {
-      const uint32_t slot = inSlot_[q];
-      if (!crossOn_[slot]) continue;
-      f += crossForce_[slot];
-      t += crossTorque_[slot];
-      r += crossRoll_[slot];
+      const Reaction& in = cross_[inSlot_[q]];
+      if (!in.on) continue;
+      f += in.force;
+      t += in.torque;
+      r += in.roll;
       touched = true;
     }
     parts_.f[j] = f;
@@ -437,51 +560,38 @@ struct alignas(64) Segment {
   void reset(size_t lo, size_t hi) { range.store((static_cast<uint64_t>(hi) << 32) | lo, std::memory_order_relaxed); }
 };
 
-/// The segments of a phase: the chunks are split into one segment per pair of threads (a lone
-/// last thread has its own), in proportion to the threads of each. Of a pair, the even thread takes chunks upward from the
-/// segment's start and the odd one downward from its end, until they meet: the meeting point
-/// follows the two cores' speeds, and from step to step each thread keeps nearly the same
-/// chunks (its particles stay in its core's cache). Which thread runs a chunk changes no bit.
+/// The force phase's chunks, in one segment per pair of threads (a lone last thread has its
+/// own): the home ranges of threads 2p and 2p + 1. The even thread takes chunks upward from
+/// the segment's start and the odd one downward from its end until they meet, each first
+/// taking its whole home range at once: a thread computes its own chunks (their particles
+/// stay in its core's cache), and one that comes free early takes its partner's last ones,
+/// one at a time, instead of waiting. Which thread runs a chunk changes no bit.
 class Phase {
  public:
-  explicit Phase(int threads) : nt_(threads), seg_(static_cast<size_t>((threads + 1) / 2)) {}
+  Phase(int threads, const std::vector<uint32_t>& home)
+      : nt_(threads), home_(home), seg_(static_cast<size_t>((threads + 1) / 2)) {}
   /// By the segment's even thread, while no thread takes from this phase.
-  void reset(int tid, size_t chunks) {
+  void reset(int tid) {
     if (tid % 2 != 0) return;
-    const auto [lo, hi] = bounds(tid, chunks);
+    const auto [lo, hi] = bounds(tid);
     seg_[static_cast<size_t>(tid / 2)].reset(lo, hi);
   }
-  void resetAll(size_t chunks) {
-    for (int t = 0; t < nt_; t += 2) reset(t, chunks);
+  void resetAll() {
+    for (int t = 0; t < nt_; t += 2) reset(t);
   }
-  /// The chunks [first, second) of tid's segment below (even thread) or above (odd) `split`.
-  std::pair<size_t, size_t> share(int tid, size_t chunks, size_t split) const {
-    const auto [lo, hi] = bounds(tid, chunks);
-    if (tid + 1 == nt_ && tid % 2 == 0) return {lo, hi};  // a lone last thread
-    split = std::min(std::max(split, lo), hi);
-    return tid % 2 == 0 ? std::make_pair(lo, split) : std::make_pair(split, hi);
-  }
-  /// The middle of tid's segment.
-  size_t middle(int tid, size_t chunks) const {
-    const auto [lo, hi] = bounds(tid, chunks);
-    return (lo + hi) / 2;
-  }
-  /// The chunks of tid's segment as the thread's own end gives them; returns the meeting point.
-  /// `hint`: where the two threads met last time. The first take is the thread's side of it but
-  /// the chunk next to it, the next ones single chunks: one take on the shared word for most
-  /// of the work, and the meeting point moves by about a chunk a step, so that few particles
-  /// change cores.
+  /// The chunks of tid's segment, its own end first.
   template <class Work>
-  size_t take(int tid, size_t hint, Work&& work) {
+  void take(int tid, Work&& work) {
     std::atomic<uint64_t>& r = seg_[static_cast<size_t>(tid / 2)].range;
     const bool up = tid % 2 == 0;
+    const size_t homeEnd = home_[static_cast<size_t>(tid) + (up ? 1 : 0)];  // the home bound inside the segment
     uint64_t cur = r.load(std::memory_order_relaxed);
     bool first = true;
     for (;;) {
       const uint64_t lo = cur & 0xffffffffu, hi = cur >> 32;
-      if (lo >= hi) return static_cast<size_t>(lo);
+      if (lo >= hi) return;
       uint64_t n = 1;
-      if (first && hint > lo && hint < hi) n = std::max<uint64_t>(1, (up ? hint - lo : hi - hint) - 1);
+      if (first) n = std::max<uint64_t>(1, up ? (homeEnd > lo ? homeEnd - lo : 0) : (hi > homeEnd ? hi - homeEnd : 0));
       n = std::min<uint64_t>(n, hi - lo);
       const uint64_t next = up ? (hi << 32) | (lo + n) : ((hi - n) << 32) | lo;
       if (!r.compare_exchange_weak(cur, next, std::memory_order_relaxed)) continue;
@@ -496,12 +606,13 @@ class Phase {
   }
 
  private:
-  /// The chunks of tid's segment: those of threads 2p and 2p + 1 (p = tid / 2).
-  std::pair<size_t, size_t> bounds(int tid, size_t chunks) const {
+  /// The chunks of tid's segment: the home ranges of threads 2p and 2p + 1 (p = tid / 2).
+  std::pair<size_t, size_t> bounds(int tid) const {
     const size_t first = static_cast<size_t>(tid / 2 * 2), nt = static_cast<size_t>(nt_);
-    return {chunks * first / nt, chunks * std::min(first + 2, nt) / nt};
+    return {home_[first], home_[std::min(first + 2, nt)]};
   }
   int nt_;
+  const std::vector<uint32_t>& home_;
   std::vector<Segment> seg_;
 };
 }  // namespace
@@ -509,21 +620,25 @@ class Phase {
 void DemSystem::run(uint64_t steps) {
   if (steps == 0) return;
   const int nt = threads_;
-  if (crossStale_ && nl_.valid() && nl_.particles() == parts_.size()) indexCrossPairs();
+  if ((crossStale_ || home_.size() != static_cast<size_t>(nt) + 1) && nl_.valid() && nl_.particles() == parts_.size())
+    indexCrossPairs();
+  ensureHomes();
+  // The particles may have been set between runs (a restore, a test): the ghosts from them.
+  exportGhosts(0, chunkCount());
   if (!forcesValid_) {
     ensureNeighbors();
+    ensureHomes();
     for (size_t c = 0; c < chunkCount(); ++c) computeChunk(c);
     for (size_t c = 0; c < chunkCount(); ++c) gatherChunk(c);
     forcesValid_ = true;
   }
   std::vector<ThreadSlot> slots(static_cast<size_t>(nt));
   SpinBarrier barrier(nt);
-  // The chunks of the force phase, taken as the threads come free; its segments are reset
-  // during the kick phase (between two barriers that no thread crosses while it takes from
-  // them) and again after the serial part (which may change the particle count). The kick
-  // phase (the reactions gathered, kick and drift) splits each segment where the last force
-  // phase's two threads met: a particle is kicked on the core that computed its force.
-  Phase forcePhase(nt);
+  // The chunks of the force phase (home ranges first, then whatever a free thread can take);
+  // its segments are reset during the kick phase (between two barriers that no thread
+  // crosses while it takes from them) and again after the serial part (which may change the
+  // particle count and the homes). Each thread kicks its home range.
+  Phase forcePhase(nt, home_);
   const uint64_t first = step_;
   const bool relativeRolling = law_.rolling == RollingKind::CdtRelative;
   // Velocity Verlet in leapfrog form inside a run: the closing half-kick of a step and the
@@ -534,17 +649,18 @@ void DemSystem::run(uint64_t steps) {
   {
     const int tid = omp_get_thread_num();
     int sense = 0;
-    size_t split = forcePhase.middle(tid, chunkCount());
     for (uint64_t s = 0; s < steps; ++s) {
-      forcePhase.reset(tid, chunkCount());
-      // Gather the last forces' reactions, kick and drift, chunk by chunk; note whether the
-      // serial part must run.
+      forcePhase.reset(tid);
+      // Gather the last forces' reactions, kick and drift, chunk by chunk, and write the
+      // ghosts; note whether the serial part must run.
       double md = 0;
       int outside = 0;
-      const auto mine = forcePhase.share(tid, chunkCount(), split);
-      for (size_t c = mine.first; c < mine.second; ++c) {
+      const size_t h0 = home_[static_cast<size_t>(tid)], h1 = home_[static_cast<size_t>(tid) + 1];
+      if (s > 0) prefetchShared(tid, true);
+      for (size_t c = h0; c < h1; ++c) {
         if (s > 0) gatherChunk(c);
         const auto [m, o] = kickDrift(chunkBegin(c), chunkEnd(c), s == 0 ? 0.5 * dt_ : dt_);
+        exportGhosts(c, c + 1);
         md = std::max(md, m);
         outside |= o;
       }
@@ -569,20 +685,23 @@ void DemSystem::run(uint64_t steps) {
           // boundaries() may renumber the particles the contacts name.
           if (relativeRolling) applyRelativeRolling(s == 0 ? 0.5 * dt_ : dt_);
           if (serial) {
-          boundaries();
-          insertion_.insert(first + s, parts_.x, statics_,
-                            [this](const Vec3& x, const Vec3& v) { addParticle(x, v); });
-          ensureNeighbors();
-          forcePhase.resetAll(chunkCount());
+            boundaries();
+            insertion_.insert(first + s, parts_.x, statics_,
+                              [this](const Vec3& x, const Vec3& v) { addParticle(x, v); });
+            ensureNeighbors();
+            ensureHomes();
+            forcePhase.resetAll();
           }
+          // Both may have changed particles after their kick: the ghosts again.
+          exportGhosts(0, chunkCount());
         }
         barrier.wait(sense);
       }
-      split = forcePhase.take(tid, split, [&](size_t c) { computeChunk(c); });
+      prefetchShared(tid, false);
+      forcePhase.take(tid, [&](size_t c) { computeChunk(c); });
       barrier.wait(sense);
     }
-    const auto mine = forcePhase.share(tid, chunkCount(), split);
-    for (size_t c = mine.first; c < mine.second; ++c) {
+    for (size_t c = home_[static_cast<size_t>(tid)]; c < home_[static_cast<size_t>(tid) + 1]; ++c) {
       gatherChunk(c);
       halfKick(chunkBegin(c), chunkEnd(c), 0.5 * dt_);
     }

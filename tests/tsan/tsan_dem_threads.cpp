@@ -4,7 +4,11 @@
 // (threads.yaml) makes every serial event frequent. TSan reports a data race and exits 66;
 // otherwise this prints what it exercised and checks that each event happened.
 //
-// usage: tsan_dem_threads CASE.yaml [STEPS]
+// ROLLING overrides the case's rolling law: with cdt (the study's) the serial part runs only
+// at insertions and rebuilds, so the force phase reads the ghosts that the other thread
+// wrote after its kick (DemSystem.hpp).
+//
+// usage: tsan_dem_threads CASE.yaml [STEPS] [ROLLING]
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -17,11 +21,12 @@ using namespace cfddem;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: tsan_dem_threads CASE.yaml [STEPS]\n");
+    std::fprintf(stderr, "usage: tsan_dem_threads CASE.yaml [STEPS] [ROLLING]\n");
     return 2;
   }
   const uint64_t steps = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 4000;
   orch::RunConfig rc = orch::loadRunConfig(argv[1]);
+  if (argc > 3) rc.demConfigure.mutable_dem()->mutable_contact()->set_rolling(argv[3]);
   auto system = std::make_unique<dem::DemSystem>(rc.demConfigure);
   dem::DemSystem& s = *system;
   // A uniform fluid along z carries the particles through the outlet (Stokes drag 3 pi mu d).

@@ -24,9 +24,10 @@ struct Outcome {
   dem::DemDiagnostics d;
 };
 
-std::unique_ptr<dem::DemSystem> makeSystem(unsigned threads) {
+std::unique_ptr<dem::DemSystem> makeSystem(unsigned threads, const char* rolling = nullptr) {
   orch::RunConfig rc = orch::loadRunConfig(test::sourceDir() + "/tests/tsan/threads.yaml");
   rc.demConfigure.mutable_dem()->set_threads(threads);
+  if (rolling) rc.demConfigure.mutable_dem()->mutable_contact()->set_rolling(rolling);
   auto s = std::make_unique<dem::DemSystem>(rc.demConfigure);
   s->setUniformFluid(3.0 * 3.14159265358979 * 1.467e-3 * 1e-6, {0.0, 0.0, 40.0}, {0.0, 0.0, 0.0});
   return s;
@@ -50,8 +51,8 @@ Outcome outcomeOf(const dem::DemSystem& s) {
   return o;
 }
 
-Outcome runWith(unsigned threads, uint64_t windows) {
-  auto s = makeSystem(threads);
+Outcome runWith(unsigned threads, uint64_t windows, const char* rolling = nullptr) {
+  auto s = makeSystem(threads, rolling);
   advance(*s, windows);
   return outcomeOf(*s);
 }
@@ -104,6 +105,23 @@ TEST(DemThreads, RunsGiveTheSameBitsForEveryThreadCount) {
       EXPECT_EQ(o->d.contactsPG, one.d.contactsPG) << t << " threads";
     }
   }
+}
+
+TEST(DemThreads, TheStudysRollingLawGivesTheSameBitsOnTwoThreads) {
+  // cdt (configs/study.yaml): no serial part each step, so a partner of the other thread's
+  // home is read from the ghost its home thread wrote after the kick (DemSystem.hpp), not
+  // from a copy the serial part makes. After the last insertion (window 80 of 120) the
+  // serial part runs only at neighbour rebuilds.
+  const Outcome one = runWith(1, 120, "cdt");
+  ASSERT_GT(one.id.size(), 128u);
+  ASSERT_GT(one.d.contactsPP, 0u);
+  const Outcome two = runWith(2, 120, "cdt");
+  EXPECT_EQ(two.id, one.id);
+  EXPECT_TRUE(sameBits(two.x, one.x)) << "positions differ from 1 thread's";
+  EXPECT_TRUE(sameBits(two.v, one.v)) << "velocities differ from 1 thread's";
+  EXPECT_TRUE(sameBits(two.w, one.w)) << "angular velocities differ from 1 thread's";
+  EXPECT_EQ(two.d.contactsPP, one.d.contactsPP);
+  EXPECT_EQ(two.d.contactsPG, one.d.contactsPG);
 }
 
 TEST(DemThreads, AStateWrittenWithTwoThreadsContinuesBitForBitWithOne) {
