@@ -360,10 +360,7 @@ void DemSystem::indexCrossPairs() {
       if (inStart_[j + 1] > inStart_[j]) receivers_.push_back(static_cast<uint32_t>(j));
     recvStart_[c + 1] = static_cast<uint32_t>(receivers_.size());
   }
-  crossForce_.resize(slots);
-  crossTorque_.resize(slots);
-  crossRoll_.resize(slots);
-  crossOn_.assign(slots, 0);
+  cross_.assign(slots, Reaction{});
   rolling_.resize(chunks);
   // The ghosts: the particles that a pair of another home reads, in index order.
   pairGhost_.assign(nt > 1 ? pairs : 0, kNoSlot);
@@ -404,24 +401,18 @@ void DemSystem::prefetchShared(int tid, bool kickPhase) const {
       else __builtin_prefetch(p, 0, 3);
     }
   };
+  const Reaction* r = cross_.data();
   const Kinematics* g = ghost_.data();
   const uint32_t g0 = ghostStart_[home_[t]], g1 = ghostStart_[home_[t + 1]];
-  // The reaction slots [a, b) in each of their arrays.
-  auto slots = [&](uint32_t a, uint32_t b, bool write) {
-    lines(crossForce_.data() + a, crossForce_.data() + b, write);
-    lines(crossTorque_.data() + a, crossTorque_.data() + b, write);
-    lines(crossRoll_.data() + a, crossRoll_.data() + b, write);
-    lines(crossOn_.data() + a, crossOn_.data() + b, write);
-  };
   if (kickPhase) {
-    slots(crossHomeStart_[t], crossHomeStart_[t + 1], false);
+    lines(r + crossHomeStart_[t], r + crossHomeStart_[t + 1], false);
     lines(g + g0, g + g1, true);  // this home's ghosts, which the kick rewrites
     return;
   }
   lines(g, g + g0, false);
   lines(g + g1, g + ghost_.size(), false);
-  slots(crossHomeStart_.front(), crossHomeStart_[t], true);
-  slots(crossHomeStart_[t + 1], crossHomeStart_.back(), true);
+  lines(r + crossHomeStart_.front(), r + crossHomeStart_[t], true);
+  lines(r + crossHomeStart_[t + 1], r + crossHomeStart_.back(), true);
 }
 
 void DemSystem::ensureHomes() {
@@ -450,14 +441,6 @@ void DemSystem::exportGhosts(size_t c0, size_t c1) {
 }
 
 void DemSystem::computeChunk(size_t c) {
-  // A partner of another home is read from its ghost (the same values); on one thread there
-  // are none, and the loop is compiled without the look-up.
-  if (pairGhost_.empty()) computeChunkT<false>(c);
-  else computeChunkT<true>(c);
-}
-
-template <bool kGhosts>
-void DemSystem::computeChunkT(size_t c) {
   // The forces on chunk c's particles from its own pairs (a pair is listed under one of its
   // particles); the reaction on a partner in another chunk goes to the pair's slot.
   const size_t b = chunkBegin(c), e = chunkEnd(c);
@@ -475,6 +458,8 @@ void DemSystem::computeChunkT(size_t c) {
   const double reach2 = pp_.reach * pp_.reach;
   ContactResult out;
   const Vec3 zero{};
+  // A partner of another home is read from its ghost (the same values).
+  const bool ghosts = !pairGhost_.empty();
   for (size_t i = b; i < e; ++i) {
     const Vec3 xi = parts_.x[i], vi = parts_.v[i], wi = parts_.w[i];
     // Reactions from earlier particles of this chunk are already in parts_.f[i].
@@ -483,16 +468,11 @@ void DemSystem::computeChunkT(size_t c) {
     for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
       const uint32_t j = nl_.partner(k);
       const uint32_t slot = crossSlot_[k];
-      if (slot != kNoSlot) crossOn_[slot] = 0;
-      // The partner's kinematics: its ghost if it has one for this pair (kGhosts), else the arrays.
-      [[maybe_unused]] const uint32_t g = kGhosts ? pairGhost_[k] : kNoSlot;
-      auto partner = [&](const std::vector<Vec3>& a, Vec3 Kinematics::*m) -> const Vec3& {
-        if constexpr (kGhosts)
-          if (g != kNoSlot) return ghost_[g].*m;
-        return a[j];
-      };
+      if (slot != kNoSlot) cross_[slot].on = 0;
+      const uint32_t g = ghosts ? pairGhost_[k] : kNoSlot;
+      const Vec3& xj = g == kNoSlot ? parts_.x[j] : ghost_[g].x;
       ContactHistory& h = nl_.history(k);
-      const Vec3 r = box_.minimumImage(partner(parts_.x, &Kinematics::x) - xi);
+      const Vec3 r = box_.minimumImage(xj - xi);
       const double r2 = norm2(r);
       // Cheap rejection before the square root: not within forming range, not held by adhesion.
       if (r2 >= (h.alive != 0.0 ? reach2 : touch2)) {
@@ -500,9 +480,9 @@ void DemSystem::computeChunkT(size_t c) {
         continue;
       }
       const double dist = std::sqrt(r2);
-      if (!law_.evaluate(pp_, r, dist, vi - partner(parts_.v, &Kinematics::v), wi, partner(parts_.w, &Kinematics::w), dt_, h,
-                         out))
-        continue;
+      const Vec3& vj = g == kNoSlot ? parts_.v[j] : ghost_[g].v;
+      const Vec3& wj = g == kNoSlot ? parts_.w[j] : ghost_[g].w;
+      if (!law_.evaluate(pp_, r, dist, vi - vj, wi, wj, dt_, h, out)) continue;
       if (rollingPairs && out.rollLimit > 0)
         rollingPairs->push_back({static_cast<uint32_t>(i), j, out.normal, out.rollLimit, pp_.Ii, pp_.Ij});
       fi += out.force;
@@ -515,10 +495,11 @@ void DemSystem::computeChunkT(size_t c) {
         parts_.roll[j] += out.rollJ;
         if (parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
       } else {
-        crossForce_[slot] = -out.force;
-        crossTorque_[slot] = out.torqueJ;
-        crossRoll_[slot] = out.rollJ;
-        crossOn_[slot] = 1;
+        Reaction& q = cross_[slot];
+        q.force = -out.force;
+        q.torque = out.torqueJ;
+        q.roll = out.rollJ;
+        q.on = 1;
       }
     }
     for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k) {
@@ -557,11 +538,11 @@ void DemSystem::gatherChunk(size_t c) {
     double r = parts_.roll[j];
     bool touched = false;
     for (uint32_t q = inStart_[j]; q < inStart_[j + 1]; ++q) {
-      const uint32_t slot = inSlot_[q];
-      if (!crossOn_[slot]) continue;
-      f += crossForce_[slot];
-      t += crossTorque_[slot];
-      r += crossRoll_[slot];
+      const Reaction& in = cross_[inSlot_[q]];
+      if (!in.on) continue;
+      f += in.force;
+      t += in.torque;
+      r += in.roll;
       touched = true;
     }
     parts_.f[j] = f;

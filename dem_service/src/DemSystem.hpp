@@ -197,21 +197,24 @@ class DemSystem {
   /// Slots of the cross-chunk pairs and, per particle, the slots that act on it (after a build).
   void indexCrossPairs();
   void computeChunk(size_t c);
-  template <bool kGhosts>
-  void computeChunkT(size_t c);
   /// Adds the cross-chunk reactions to the particles of chunk c, in slot order.
   void gatherChunk(size_t c);
   std::vector<uint32_t> crossSlot_;          // per particle-particle pair: its slot or kNoSlot
-  std::vector<uint32_t> inStart_, inSlot_;   // CSR: the slots acting on particle j, in pair order
+  std::vector<uint32_t> inStart_, inSlot_;   // CSR: the slots acting on particle j, ascending
   std::vector<uint32_t> recvStart_, receivers_;  // CSR per chunk: its particles with slots
-  std::vector<Vec3> crossForce_, crossTorque_;  // per slot: the reaction on the partner
-  std::vector<double> crossRoll_;
-  std::vector<uint8_t> crossOn_;             // the pair interacted this step
-  // The slots of pairs within one home come first, then [crossHomeStart_[t], crossHomeStart_[t+1]):
-  // those whose partner lies in home t and the pair's particle in another (one range each
-  // to prefetch). (One 64-byte record per slot instead of four arrays stopped gcc from
-  // vectorising the force loop: 3 % more instructions on one thread.)
-  std::vector<uint32_t> crossHomeStart_;
+  /// A cross-chunk pair's reaction on its partner, on one cache line: the chunk that computes
+  /// the pair writes one line and the partner's chunk reads one line. (Measured against four
+  /// arrays, which let gcc vectorise the force loop, 1 % fewer instructions than before the
+  /// records and 3 % fewer than with them: on two threads with a slow line between the cores
+  /// the records made 2.03-2.11e7 particle-steps/s, the arrays 1.84-1.92e7, also when the
+  /// arrays were kept for one thread only; the same with a fast line.)
+  struct alignas(64) Reaction {
+    Vec3 force, torque;
+    double roll = 0;
+    uint64_t on = 0;  // the pair interacted this step
+  };
+  std::vector<Reaction> cross_;              // per slot
+  std::vector<uint32_t> crossHomeStart_;     // nt + 1: the slots whose partner lies in home t, from another home
   // ---- home chunks and ghosts (issue 11, item 4): a cache line that one core writes and
   // the other reads costs up to 0.4 us on these machines (lockstep_bench core_round_trip_ns).
   // Each thread has a home range of chunks, [home_[t], home_[t+1]), balanced by work: it
