@@ -319,6 +319,8 @@ void DemSystem::indexCrossPairs() {
   crossSlot_.assign(pairs, kNoSlot);
   inStart_.assign(n + 1, 0);
   std::vector<uint32_t> perHome(nt + 1, 0);
+  // A pair across homes is also across chunks; its partner gets a ghost (numbered below).
+  std::vector<uint32_t> ghostIndex(nt > 1 ? n : 0, kNoSlot);
   uint32_t slots = 0;
   for (size_t i = 0; i < n; ++i)
     for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
@@ -326,7 +328,10 @@ void DemSystem::indexCrossPairs() {
       if (i / kChunkParticles == j / kChunkParticles) continue;
       ++slots;
       ++inStart_[j + 1];
-      if (homeOf(j) != homeOf(i)) ++perHome[homeOf(j) + 1];
+      if (homeOf(j) != homeOf(i)) {
+        ++perHome[homeOf(j) + 1];
+        ghostIndex[j] = 0;
+      }
     }
   crossHomeStart_.assign(nt + 1, 0);
   uint32_t next = slots;
@@ -364,11 +369,6 @@ void DemSystem::indexCrossPairs() {
   rolling_.resize(chunks);
   // The ghosts: the particles that a pair of another home reads, in index order.
   pairGhost_.assign(nt > 1 ? pairs : 0, kNoSlot);
-  std::vector<uint32_t> ghostIndex(nt > 1 ? n : 0, kNoSlot);
-  if (nt > 1)
-    for (size_t i = 0; i < n; ++i)
-      for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
-        if (homeOf(nl_.partner(k)) != homeOf(i)) ghostIndex[nl_.partner(k)] = 0;
   ghostOf_.clear();
   ghostStart_.assign(chunks + 1, 0);
   for (size_t j = 0; j < ghostIndex.size(); ++j)
@@ -378,10 +378,10 @@ void DemSystem::indexCrossPairs() {
       ++ghostStart_[j / kChunkParticles + 1];
     }
   for (size_t c = 0; c < chunks; ++c) ghostStart_[c + 1] += ghostStart_[c];
+  // The pairs across homes hold the last slots (crossSlot_ >= crossHomeStart_[0]).
   if (nt > 1)
-    for (size_t i = 0; i < n; ++i)
-      for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
-        if (homeOf(nl_.partner(k)) != homeOf(i)) pairGhost_[k] = ghostIndex[nl_.partner(k)];
+    for (uint32_t k = 0; k < pairs; ++k)
+      if (crossSlot_[k] != kNoSlot && crossSlot_[k] >= crossHomeStart_.front()) pairGhost_[k] = ghostIndex[nl_.partner(k)];
   ghost_.resize(ghostOf_.size());
   exportGhosts(0, chunks);
   crossStale_ = false;

@@ -10,6 +10,7 @@
 //
 // usage: tsan_dem_threads CASE.yaml [STEPS] [ROLLING]
 #include <cstdio>
+#include <exception>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -27,7 +28,13 @@ int main(int argc, char** argv) {
   const uint64_t steps = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 4000;
   orch::RunConfig rc = orch::loadRunConfig(argv[1]);
   if (argc > 3) rc.demConfigure.mutable_dem()->mutable_contact()->set_rolling(argv[3]);
-  auto system = std::make_unique<dem::DemSystem>(rc.demConfigure);
+  std::unique_ptr<dem::DemSystem> system;
+  try {
+    system = std::make_unique<dem::DemSystem>(rc.demConfigure);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tsan_dem_threads: %s: %s\n", argv[1], e.what());
+    return 2;
+  }
   dem::DemSystem& s = *system;
   // A uniform fluid along z carries the particles through the outlet (Stokes drag 3 pi mu d).
   s.setUniformFluid(3.0 * 3.14159265358979 * 1.467e-3 * 1e-6, {0.0, 0.0, 40.0}, {0.0, 0.0, 0.0});
