@@ -56,6 +56,8 @@ target_link_libraries(test_data_schema PRIVATE protocol)
 
 cfddem_test(test_dem_threads unit 120 unit/test_dem_threads.cpp)
 target_link_libraries(test_dem_threads PRIVATE dem_core cfddem_config)
+cfddem_test(test_spin_barrier unit 60 unit/test_spin_barrier.cpp)
+target_link_libraries(test_spin_barrier PRIVATE dem_core)
 cfddem_test(test_plot unit 60 unit/test_plot.cpp)
 target_link_libraries(test_plot PRIVATE cfddem_analysis PkgConfig::CAIRO)
 cfddem_test(test_deposit_analysis unit 60 unit/test_deposit_analysis.cpp)
