@@ -66,9 +66,9 @@ double runMode(Mode mode, int shortWork, int longWork, int steps) {
     const auto t0 = Clock::now();
     for (int s = 0; s < steps; ++s) {
       sink = sink + work(buf, cursor, shortWork);
-      if (mode == Mode::LockStep) barrier.wait(sense);
+      if (mode == Mode::LockStep) barrier.wait(sense, t);
       sink = sink + work(buf, cursor, longWork);
-      if (mode == Mode::LockStep) barrier.wait(sense);
+      if (mode == Mode::LockStep) barrier.wait(sense, t);
     }
     seconds[static_cast<size_t>(t)] = std::chrono::duration<double>(Clock::now() - t0).count() / steps;
   };

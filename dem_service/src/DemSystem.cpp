@@ -671,7 +671,7 @@ void DemSystem::run(uint64_t steps) {
       // take another decision, skip the serial part's barrier and compute forces during the
       // rebuild (issue 11; the ThreadSanitizer test tsan_dem_threads).
       bool serial = !nl_.valid() || insertion_.due(first + s);
-      barrier.wait(sense);
+      barrier.wait(sense, tid);
       double mdAll = 0;
       for (const auto& sl : slots) {
         if (sl.outside) serial = true;
@@ -695,11 +695,11 @@ void DemSystem::run(uint64_t steps) {
           // Both may have changed particles after their kick: the ghosts again.
           exportGhosts(0, chunkCount());
         }
-        barrier.wait(sense);
+        barrier.wait(sense, tid);
       }
       prefetchShared(tid, false);
       forcePhase.take(tid, [&](size_t c) { computeChunk(c); });
-      barrier.wait(sense);
+      barrier.wait(sense, tid);
     }
     for (size_t c = home_[static_cast<size_t>(tid)]; c < home_[static_cast<size_t>(tid) + 1]; ++c) {
       gatherChunk(c);

@@ -1,5 +1,5 @@
 // The DEM step loop's barrier (dem_service/src/SpinBarrier.hpp): no thread leaves a round
-// before every thread has arrived, on the spinning path and on the sleeping one, and a team
+// before every thread has arrived, on the spinning, sleeping and yielding paths, and a team
 // larger than its free cores still gets through (at 4e99962 it spun through every time
 // slice: a 1.5 s DEM test took 145 s with its two threads on one core, and timed out in CI).
 #include <gtest/gtest.h>
@@ -19,8 +19,9 @@ namespace {
 // Each round, every thread adds one to the round's count, waits, and checks that the count
 // is the team size: a thread released early would see fewer. A second wait keeps the next
 // round's additions after every check of this one. Returns the number of wrong counts seen.
-int runRounds(int threads, int rounds, std::chrono::nanoseconds budget, bool oneCore) {
-  SpinBarrier barrier(threads, budget);
+int runRounds(int threads, int rounds, std::chrono::nanoseconds budget, bool oneCore,
+              std::chrono::nanoseconds yieldBudget = std::chrono::milliseconds(2)) {
+  SpinBarrier barrier(threads, budget, yieldBudget);
   std::vector<std::atomic<int>> count(static_cast<size_t>(rounds));
   for (auto& c : count) c.store(0);
   std::atomic<int> wrong{0};
@@ -34,7 +35,7 @@ int runRounds(int threads, int rounds, std::chrono::nanoseconds budget, bool one
   }
   std::vector<std::thread> team;
   for (int t = 0; t < threads; ++t)
-    team.emplace_back([&] {
+    team.emplace_back([&, t] {
       if (cpu >= 0) {
         cpu_set_t one;
         CPU_ZERO(&one);
@@ -44,9 +45,9 @@ int runRounds(int threads, int rounds, std::chrono::nanoseconds budget, bool one
       int sense = 0;
       for (int r = 0; r < rounds; ++r) {
         count[static_cast<size_t>(r)].fetch_add(1, std::memory_order_relaxed);
-        barrier.wait(sense);
+        barrier.wait(sense, t);
         if (count[static_cast<size_t>(r)].load(std::memory_order_relaxed) != threads) wrong.fetch_add(1);
-        barrier.wait(sense);
+        barrier.wait(sense, t);
       }
     });
   for (auto& t : team) t.join();
@@ -66,9 +67,10 @@ TEST(SpinBarrier, NoThreadLeavesBeforeAllArriveWhenEveryWaitSleeps) {
 }
 
 TEST(SpinBarrier, AFourThreadTeamOnOneCoreGetsThrough) {
-  // Four threads pinned to one core, 2 x 5000 rounds with the default budget. A pure spin
-  // barrier lets each waiter spin out its time slice (milliseconds) while the thread it
-  // waits for cannot run: hours for this loop, far past the test's timeout. Sleeping after
-  // the budget takes about 0.1 ms a round here.
+  // Four threads pinned to one core, 2 x 5000 rounds with the default budgets (the yielding
+  // path). A pure spin barrier lets each waiter spin out its time slice (milliseconds) while
+  // the thread it waits for cannot run: hours for this loop, far past the test's timeout.
   EXPECT_EQ(runRounds(4, 5000, SpinBarrier(1).spinBudget(), true), 0);
+  // No yielding either: every waiter sleeps at once, and the last arrival wakes them.
+  EXPECT_EQ(runRounds(4, 2000, std::chrono::nanoseconds(0), true, std::chrono::nanoseconds(0)), 0);
 }
