@@ -8,8 +8,10 @@
 namespace cfddem::fluid {
 
 namespace {
-// Levels below this many cells are not worth sharing between threads.
-constexpr size_t kSerialCells = 32768;
+// Levels below this many cells are not worth sharing between threads (at 32768, the first
+// coarse level of 29x29x86 and 40x40x120 ran on one thread: 2 threads' pressure solve
+// 4-8 % slower, the same bits).
+constexpr size_t kSerialCells = 4096;
 // Planes per slab of the smoother's colouring (smooth()).
 constexpr int kSlabPlanes = 4;
 // Values per thread in the smoother's scratch: two arrays for each of four rows, rounded up
