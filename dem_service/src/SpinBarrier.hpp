@@ -50,17 +50,21 @@ class SpinBarrier {
     }
     using Clock = std::chrono::steady_clock;
     const Clock::time_point start = Clock::now();
-    if (sharesCore(tid, here)) {
-      while (Clock::now() - start < yieldBudget_) {
-        if (sense_.load(std::memory_order_acquire) == localSense) return;
+    // Yielding from the start when a team-mate shares this core, or from the look (every 64
+    // pauses, a few microseconds apart) that finds one there; spinning otherwise. Either
+    // ends in the sleep once its budget is spent.
+    bool yielding = sharesCore(tid, here);
+    for (unsigned k = 1;; ++k) {
+      if (sense_.load(std::memory_order_acquire) == localSense) return;
+      if (yielding) {
         std::this_thread::yield();
-      }
-    } else {
-      for (unsigned k = 1;; ++k) {
-        if (sense_.load(std::memory_order_acquire) == localSense) return;
+        if (Clock::now() - start > yieldBudget_) break;
+      } else {
         _mm_pause();
-        // The clock (and the team-mates' cores) every 64 pauses: a few microseconds apart.
-        if ((k & 63u) == 0 && (Clock::now() - start > spinBudget_ || sharesCore(tid, here))) break;
+        if ((k & 63u) == 0) {
+          if (sharesCore(tid, here)) yielding = true;
+          else if (Clock::now() - start > spinBudget_) break;
+        }
       }
     }
     sleepers_.fetch_add(1, std::memory_order_seq_cst);

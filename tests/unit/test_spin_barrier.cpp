@@ -62,8 +62,9 @@ TEST(SpinBarrier, NoThreadLeavesBeforeAllArriveWhenSpinning) {
 
 TEST(SpinBarrier, NoThreadLeavesBeforeAllArriveWhenEveryWaitSleeps) {
   // A zero budget: every waiter goes to sleep on the sense word at its first look.
-  EXPECT_EQ(runRounds(2, 5000, std::chrono::nanoseconds(0), false), 0);
-  EXPECT_EQ(runRounds(4, 2000, std::chrono::nanoseconds(0), false), 0);
+  // A zero yield budget too: a waiter that shares its core with a team-mate sleeps as well.
+  EXPECT_EQ(runRounds(2, 5000, std::chrono::nanoseconds(0), false, std::chrono::nanoseconds(0)), 0);
+  EXPECT_EQ(runRounds(4, 2000, std::chrono::nanoseconds(0), false, std::chrono::nanoseconds(0)), 0);
 }
 
 TEST(SpinBarrier, AFourThreadTeamOnOneCoreGetsThrough) {
