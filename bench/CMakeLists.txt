@@ -10,7 +10,7 @@ target_compile_definitions(dem_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CU
 
 # The machine's ceiling for two threads in lock-step (the DEM's spin barrier, no shared data).
 add_executable(lockstep_bench lockstep_bench.cpp)
-target_include_directories(lockstep_bench PRIVATE ${PROJECT_SOURCE_DIR}/dem_service/src)
+target_include_directories(lockstep_bench PRIVATE ${PROJECT_SOURCE_DIR}/common/include)
 target_link_libraries(lockstep_bench PRIVATE Threads::Threads cfddem_warnings)
 
 add_executable(fluid_bench fluid_bench.cpp)

@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "SpinBarrier.hpp"
+#include "cfddem/common/SpinBarrier.hpp"
 
 namespace {
 
@@ -55,7 +55,7 @@ enum class Mode { Alone, Free, LockStep };
 /// Seconds per step in `mode`, averaged over the threads that ran.
 double runMode(Mode mode, int shortWork, int longWork, int steps) {
   const int nt = mode == Mode::Alone ? 1 : 2;
-  cfddem::dem::SpinBarrier barrier(nt);
+  cfddem::SpinBarrier barrier(nt);
   std::vector<double> seconds(static_cast<size_t>(nt), 0.0);
   auto body = [&](int t) {
     pinTo(t);

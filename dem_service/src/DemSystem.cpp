@@ -7,7 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "SpinBarrier.hpp"
+#include "cfddem/common/SpinBarrier.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::dem {

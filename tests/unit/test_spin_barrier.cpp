@@ -1,5 +1,6 @@
-// The DEM step loop's barrier (dem_service/src/SpinBarrier.hpp): no thread leaves a round
-// before every thread has arrived, on the spinning, sleeping and yielding paths, and a team
+// The lock-step barrier of the DEM step loop and the fluid's pressure solve
+// (common/include/cfddem/common/SpinBarrier.hpp): no thread leaves a round before every
+// thread has arrived, on the spinning, sleeping and yielding paths, and a team
 // larger than its free cores still gets through (at 4e99962 it spun through every time
 // slice: a 1.5 s DEM test took 145 s with its two threads on one core, and timed out in CI).
 #include <gtest/gtest.h>
@@ -11,9 +12,9 @@
 #include <thread>
 #include <vector>
 
-#include "SpinBarrier.hpp"
+#include "cfddem/common/SpinBarrier.hpp"
 
-using cfddem::dem::SpinBarrier;
+using cfddem::SpinBarrier;
 
 namespace {
 // Each round, every thread adds one to the round's count, waits, and checks that the count

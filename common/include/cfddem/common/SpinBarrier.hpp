@@ -1,6 +1,7 @@
 #pragma once
-// A sense-reversing barrier for the DEM step loop: two per step, each a few hundred
-// nanoseconds where an OpenMP barrier costs microseconds on this kind of machine.
+// A sense-reversing barrier for lock-step threads: the DEM step loop (two per step) and the
+// fluid's pressure solve (Team::region, one per loop), each a few hundred nanoseconds
+// where an OpenMP barrier costs microseconds on this kind of machine.
 //
 // A waiter whose team-mates last ran on other cores spins (with a pause hint) for at most
 // `spinBudget`, then sleeps on the sense word (a futex through std::atomic::wait) until the
@@ -19,7 +20,7 @@
 #include <memory>
 #include <thread>
 
-namespace cfddem::dem {
+namespace cfddem {
 
 class SpinBarrier {
  public:
@@ -95,4 +96,4 @@ class SpinBarrier {
   alignas(64) std::atomic<int> sense_;
 };
 
-}  // namespace cfddem::dem
+}  // namespace cfddem
