@@ -314,7 +314,6 @@ void PressureSolver::smooth(Lvl<T>& L, bool forward) const {
   const int ns = (nz + kSlabPlanes - 1) / kSlabPlanes;
   const bool third = L.per[2] && ns > 1 && ns % 2 == 1;
   const int paired = third ? ns - 1 : ns;  // slabs coloured 0 / 1
-  L.rowBuf.resize(rowBufStride<T>(L.nx) * static_cast<size_t>(team_.threads()));
   for (int q = 0; q < 3; ++q) {
     const int colour = forward ? q : 2 - q;
     const int count = colour == 2 ? (third ? 1 : 0) : (paired - colour + 1) / 2;
@@ -464,6 +463,13 @@ void PressureSolver::sweepSlab(Lvl<T>& L, int k0, int k1, bool forward) const {
 #undef CFDDEM_PS_ROW
 
 void PressureSolver::vcycle(size_t l) {
+  // A level too small to share, and the levels below it, on one thread (in the solve's
+  // region: thread 0, the others waiting at one barrier).
+  if (flevels_[l].n() < kSerialCells) team_.single([&] { vcycleLevel(l); });
+  else vcycleLevel(l);
+}
+
+void PressureSolver::vcycleLevel(size_t l) {
   LevelF& L = flevels_[l];
   zeroFill(L.x, L.n() < kSerialCells);
   if (l + 1 == nlev_) {
@@ -484,7 +490,6 @@ void PressureSolver::vcycle(size_t l) {
   // into the thread's scratch and straight into the coarse right-hand side; the fine
   // residual is not stored. Prolongation (injection) below, row by row.
   const bool serial = L.n() < kSerialCells;
-  L.rowBuf.resize(rowBufStride<float>(L.nx) * static_cast<size_t>(team_.threads()));
   team_.each(
       C.nz,
       [&](int K) {
@@ -548,12 +553,29 @@ double PressureSolver::activeMean(const std::vector<double>& v) const {
 void PressureSolver::removeMean(std::vector<double>& v) const {
   const Level& L = levels_[0];
   const double mean = activeMean(v);
-  for (size_t c = 0; c < L.n(); ++c)
-    if (L.diag[c] > 0) v[c] -= mean;
+  team_.range(L.n(), static_cast<size_t>(L.nx) * L.ny, [&](size_t lo, size_t hi) {
+    for (size_t c = lo; c < hi; ++c)
+      if (L.diag[c] > 0) v[c] -= mean;
+  });
 }
 
 LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<double>& b, double tol, double relTol,
                                   int maxIterations) {
+  // The smoother's scratch (four rows' t and w per thread) sized here, outside the region.
+  for (LevelF& F : flevels_) F.rowBuf.resize(rowBufStride<float>(F.nx) * static_cast<size_t>(team_.threads()));
+  // The whole solve in one region of the team (Team.hpp): a loop costs a barrier, not a
+  // fork and a join. Every thread runs solveBody; its sums (at most two per plane) and
+  // decisions are the same on every thread.
+  LinearStats result;
+  team_.region(2 * static_cast<size_t>(levels_[0].nz), [&] {
+    const LinearStats st = solveBody(p, b, tol, relTol, maxIterations);
+    if (Team::thread() == 0) result = st;
+  });
+  return result;
+}
+
+LinearStats PressureSolver::solveBody(std::vector<double>& p, const std::vector<double>& b, double tol,
+                                      double relTol, int maxIterations) {
   Level& L0 = levels_[0];
   const size_t n = L0.n();
   // The vector loops run over chunks of one grid plane; sums add the chunks in order.
@@ -600,14 +622,16 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
     // space r_old = r + alpha q, so r_old.z = r.z + alpha q.z.
     double rzNew = 0, rzOld = 0;
     if (singular_) {
-      for (size_t c = 0; c < n; ++c) z_[c] = static_cast<double>(F0.x[c]);
+      team_.range(n, plane, [&](size_t lo, size_t hi) {
+        for (size_t c = lo; c < hi; ++c) z_[c] = static_cast<double>(F0.x[c]);
+      });
       removeMean(z_);
       const auto s2 = team_.rangeSum<2>(n, plane, [&](size_t lo, size_t hi) {
         return laneSum2(lo, hi, [&](size_t c) { return r_[c] * z_[c]; }, [&](size_t c) { return rOld_[c] * z_[c]; });
       });
       rzNew = s2[0];
       rzOld = s2[1];
-      rOld_ = r_;
+      team_.range(n, plane, [&](size_t lo, size_t hi) { std::copy(r_.data() + lo, r_.data() + hi, rOld_.data() + lo); });
     } else {
       const auto s2 = team_.rangeSum<2>(n, plane, [&](size_t lo, size_t hi) {
         for (size_t c = lo; c < hi; ++c) z_[c] = static_cast<double>(F0.x[c]);
@@ -617,7 +641,7 @@ LinearStats PressureSolver::solve(std::vector<double>& p, const std::vector<doub
       rzOld = rzNew + alphaPrev * s2[1];
     }
     if (it == 0) {
-      d_ = z_;
+      team_.range(n, plane, [&](size_t lo, size_t hi) { std::copy(z_.data() + lo, z_.data() + hi, d_.data() + lo); });
     } else {
       const double beta = (rzNew - rzOld) / rz;
       team_.range(n, plane, [&](size_t lo, size_t hi) {

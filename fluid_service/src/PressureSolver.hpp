@@ -79,6 +79,9 @@ class PressureSolver {
   template <class T>
   void sweepSlab(Lvl<T>& L, int k0, int k1, bool forward) const;
   void vcycle(size_t l);
+  void vcycleLevel(size_t l);
+  LinearStats solveBody(std::vector<double>& p, const std::vector<double>& b, double tol, double relTol,
+                        int maxIterations);
   /// v = 0, on the thread team unless `serial` (a small level).
   template <class T>
   void zeroFill(std::vector<T>& v, bool serial) const {

@@ -5,13 +5,22 @@
 // same planes, and their cache lines, from one loop to the next). A chunk's arithmetic does
 // not depend on the thread that runs it, and sums are added chunk by chunk in chunk order,
 // so a run gives the same bits for every thread count (1 included) and every share.
+//
+// region() runs a sequence of such loops in one OpenMP region: each loop then ends in one
+// barrier (SpinBarrier, a few hundred nanoseconds) instead of a fork and a join (about
+// 3 us here). The pressure solve runs in one (PressureSolver::solve).
 #include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
 #include <vector>
+
+#include "cfddem/common/SpinBarrier.hpp"
 
 namespace cfddem::fluid {
 
@@ -50,6 +59,17 @@ inline std::array<double, 2> laneSum2(size_t lo, size_t hi, TermA&& a, TermB&& b
 class Team {
  public:
   static constexpr int kMaxThreads = 256;  // the config's limit (orchestrator/config/SetupFields.hpp)
+  Team() = default;
+  // A copy (of a solver) takes the thread count and the learned shares; its region state
+  // (barrier, lanes, sum buffers) starts afresh.
+  Team(const Team& o) : threads_(o.threads_), rate_(o.rate_) {}
+  Team& operator=(const Team& o) {
+    if (this != &o) {
+      threads_ = o.threads_;
+      rate_ = o.rate_;
+    }
+    return *this;
+  }
   void setThreads(int n) {
     threads_ = std::clamp(n, 1, kMaxThreads);
     rate_.assign(static_cast<size_t>(threads_), 1.0);
@@ -59,6 +79,10 @@ class Team {
   /// body(c) for every chunk c in [0, n). serialOnly: the loop is too small to share.
   template <class Body>
   void each(int n, Body&& body, bool serialOnly = false) const {
+    if (inRegion_) {
+      regionEach(n, body, serialOnly);
+      return;
+    }
     const int nt = serialOnly ? 1 : std::min(threads_, n);
     if (nt <= 1) {
       for (int c = 0; c < n; ++c) body(c);
@@ -98,19 +122,106 @@ class Team {
   /// The same over chunks c in [0, n): body(c) returns the chunk's K totals.
   template <int K, class Body>
   std::array<double, K> eachSum(int n, Body&& body) const {
-    partial_.resize(static_cast<size_t>(n) * K);
+    // Inside a region, one of two buffers sized beforehand (alternately: a thread can start
+    // the next sum while another still adds up this one, but not the one after, which comes
+    // after that thread's barrier); the body is called from one place only (a second call
+    // site made gcc compile the momentum's Jacobi pass 25 % slower).
+    const bool shared = inRegion_ && lanes_[thread()].serial == 0;
+    std::vector<double>& part = shared ? rpartial_[lanes_[thread()].parity++ & 1u] : partial_;
+    if (!shared) {
+      part.resize(static_cast<size_t>(n) * K);
+    } else if (static_cast<size_t>(n) * K > part.size()) {
+      std::fprintf(stderr, "Team::region: a sum of %d x %d values exceeds the region's %zu slots\n", n, K,
+                   part.size());
+      std::abort();  // a caller's sizing error, not an input's
+    }
     each(n, [&](int c) {
       const std::array<double, K> v = body(c);
-      for (int q = 0; q < K; ++q) partial_[static_cast<size_t>(c) * K + q] = v[q];
+      for (int q = 0; q < K; ++q) part[static_cast<size_t>(c) * K + q] = v[q];
     });
     std::array<double, K> s{};
     for (int c = 0; c < n; ++c)
-      for (int q = 0; q < K; ++q) s[q] += partial_[static_cast<size_t>(c) * K + q];
+      for (int q = 0; q < K; ++q) s[q] += part[static_cast<size_t>(c) * K + q];
     return s;
   }
 
   /// Index of the calling thread inside a loop of this team (0 outside), for scratch buffers.
   static int thread() { return omp_get_thread_num(); }
+
+  /// body() on every thread of the team at once, in one OpenMP region (with one thread, or
+  /// inside a region already, body() on the caller). Inside it each loop of this team (each,
+  /// range, rangeSum, eachSum) runs every thread's share of the chunks, the same shares as
+  /// outside, and ends in a barrier. So body() must be SPMD: every thread makes the same
+  /// calls in the same order, its decisions only from values every thread sees the same
+  /// (the sums of eachSum and rangeSum are returned to every thread, added in chunk order),
+  /// and it writes shared data only in the loops or in single(). `maxSumSlots` bounds
+  /// n * K over the region's sums. The shares stay as they were at the start; the threads'
+  /// speeds over the region update them at its end.
+  template <class Body>
+  void region(size_t maxSumSlots, Body&& body) const {
+    if (threads_ <= 1 || inRegion_ || omp_in_parallel()) {
+      body();
+      return;
+    }
+    for (auto& v : rpartial_)
+      if (v.size() < maxSumSlots) v.assign(maxSumSlots, 0.0);
+    if (!lanes_) lanes_ = std::make_unique<Lane[]>(kMaxThreads);
+    for (int t = 0; t < threads_; ++t) lanes_[t].busy = lanes_[t].work = 0;
+    int got = 0;
+    inRegion_ = true;
+#pragma omp parallel num_threads(threads_)
+    {
+#pragma omp single
+      {
+        // The barrier for the threads the runtime gave (a new one starts every sense at 0).
+        got = omp_get_num_threads();
+        if (!barrier_ || barrierThreads_ != got) {
+          barrier_ = std::make_unique<SpinBarrier>(got, std::chrono::microseconds(200));
+          barrierThreads_ = got;
+          for (int t = 0; t < got; ++t) lanes_[t].sense = 0;
+        }
+        regionThreads_ = got;
+      }  // implicit barrier
+      Lane& me = lanes_[omp_get_thread_num()];
+      me.parity = 0;
+      me.serial = 0;
+      body();
+    }
+    inRegion_ = false;
+    // Fraction of the shared loops done per second of each thread, relative to their mean.
+    double speed[kMaxThreads], mean = 0;
+    for (int t = 0; t < got; ++t) {
+      if (!(lanes_[t].busy > 2e-6)) return;  // too short to time
+      speed[t] = lanes_[t].work / lanes_[t].busy;
+      mean += speed[t] / got;
+    }
+    if (got != threads_) return;
+    for (int t = 0; t < got; ++t) {
+      double& r = rate_[static_cast<size_t>(t)];
+      r = 0.9 * r + 0.1 * (speed[t] / mean);
+    }
+  }
+
+  /// Inside a region: f() on thread 0 alone (its loops serial), then a barrier; outside, f().
+  template <class F>
+  void single(F&& f) const {
+    if (!inRegion_) {
+      f();
+      return;
+    }
+    const int t = thread();
+    Lane& me = lanes_[t];
+    if (me.serial > 0) {
+      f();
+      return;
+    }
+    if (t == 0) {
+      ++me.serial;
+      f();
+      --me.serial;
+    }
+    barrier_->wait(me.sense, t);
+  }
 
  private:
   static int chunks(size_t n, size_t chunk) { return static_cast<int>((n + chunk - 1) / std::max<size_t>(1, chunk)); }
@@ -141,9 +252,46 @@ class Team {
       r = 0.9 * r + 0.1 * (speed[t] / mean);
     }
   }
+  // A region's loop: this thread's share, then the barrier (inside single(), the whole
+  // loop on thread 0 without one).
+  template <class Body>
+  void regionEach(int n, Body& body, bool serialOnly) const {
+    const int t = thread();
+    Lane& me = lanes_[t];
+    if (me.serial > 0) {
+      for (int c = 0; c < n; ++c) body(c);
+      return;
+    }
+    if (n <= 0) return;  // no work on any thread: nothing to wait for
+    const int nt = serialOnly ? 1 : std::min(regionThreads_, n);
+    int bound[kMaxThreads + 1];
+    bounds(n, nt, bound);
+    if (t < nt) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int c = bound[t]; c < bound[t + 1]; ++c) body(c);
+      if (nt == regionThreads_) {
+        me.busy += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        me.work += static_cast<double>(bound[t + 1] - bound[t]) / n;
+      }
+    }
+    barrier_->wait(me.sense, t);
+  }
+  // Per thread of a region, a cache line each.
+  struct alignas(64) Lane {
+    int sense = 0;       // the thread's barrier sense
+    unsigned parity = 0;  // which sum buffer its next sum uses
+    int serial = 0;      // > 0 inside single()
+    double busy = 0, work = 0;  // seconds in shared loops, and the fraction of them done
+  };
   int threads_ = 1;
   mutable std::vector<double> rate_ = std::vector<double>(1, 1.0);
   mutable std::vector<double> partial_;
+  mutable bool inRegion_ = false;  // set and cleared by the caller, outside the OpenMP region
+  mutable int regionThreads_ = 1;
+  mutable int barrierThreads_ = 0;
+  mutable std::unique_ptr<Lane[]> lanes_;
+  mutable std::unique_ptr<SpinBarrier> barrier_;
+  mutable std::vector<double> rpartial_[2];
 };
 
 }  // namespace cfddem::fluid

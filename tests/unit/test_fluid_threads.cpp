@@ -51,11 +51,60 @@ TEST(FluidThreads, TeamVisitsEveryChunkOnceAndSumsInChunkOrder) {
   }
 }
 
+TEST(FluidThreads, ARegionsLoopsAndSumsAreThoseOutsideItAndSingleRunsOnce) {
+  // Team::region: the loops inside one OpenMP region end in barriers instead of joins;
+  // each must still visit every chunk once, after the loop before it has finished, and
+  // return to every thread the sum the loop outside a region gives.
+  const size_t n = 10007, chunk = 97;
+  std::vector<double> v(n);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> e(-15.0, 15.0), s(-1.0, 1.0);
+  for (double& x : v) x = s(rng) * std::pow(10.0, e(rng));
+  for (int threads : {1, 2, 3, 7}) {  // 7 threads on this 2-core machine: the barrier's yield path
+    Team team;
+    team.setThreads(threads);
+    // Each chunk sums the values half the array away: written by another thread's chunks.
+    const auto sumOf = [&](const std::vector<double>& x) {
+      return team.rangeSum<1>(n, chunk, [&](size_t lo, size_t hi) {
+        double t = 0;
+        for (size_t c = lo; c < hi; ++c) t += x[(c + n / 2) % n];
+        return std::array<double, 1>{t};
+      })[0];
+    };
+    const double ref = sumOf(v);
+    std::vector<double> w(n, 0.0);
+    std::vector<int> visits(n, 0);
+    std::vector<int> bad(static_cast<size_t>(Team::kMaxThreads) * 16, 0);  // a cache line per thread
+    int singles = 0;
+    team.region(2 * n / chunk + 2, [&] {
+      for (int rep = 0; rep < 20; ++rep) {
+        // w = v with the sign of the repetition; the next loop reads neighbours' values
+        // written by another thread's chunks in this one (a missing barrier shows).
+        team.range(n, chunk, [&](size_t lo, size_t hi) {
+          for (size_t c = lo; c < hi; ++c) {
+            w[c] = rep % 2 ? -v[c] : v[c];
+            if (rep == 0) ++visits[c];
+          }
+        });
+        const double got = sumOf(w);
+        team.single([&] { ++singles; });
+        const double want = rep % 2 ? -ref : ref;  // negation is exact: the sum of -w is -(sum of w)
+        if (got != want) bad[static_cast<size_t>(Team::thread()) * 16] += 1;  // checked below, outside
+      }
+    });
+    for (size_t c = 0; c < n; ++c) ASSERT_EQ(visits[c], 1) << "index " << c << " with " << threads << " threads";
+    for (int t = 0; t < threads; ++t)
+      EXPECT_EQ(bad[static_cast<size_t>(t) * 16], 0) << "sums that differ on thread " << t << " of " << threads;
+    EXPECT_EQ(singles, 20) << threads << " threads";
+    EXPECT_EQ(sumOf(v), ref) << "the team after its region, " << threads << " threads";
+  }
+}
+
 namespace {
 // A pressure system with random conductances, large enough (34,848 cells) for the solver
 // to share its finest level between threads; periodic z with 33 planes gives the slab
 // colouring an odd slab count (9 slabs of 4 or fewer), so the wrap slab takes the third colour.
-std::vector<double> solvePressure(int threads, bool periodicZ, int* iterations) {
+std::vector<double> solvePressure(int threads, bool periodicZ, int* iterations, bool singular = false) {
   const int nx = 33, ny = 32, nz = 33;
   PressureSolver s;
   s.resize(nx, ny, nz, false, true, periodicZ);
@@ -65,9 +114,14 @@ std::vector<double> solvePressure(int threads, bool periodicZ, int* iterations) 
   for (double& v : s.cx()) v = u(rng);
   for (double& v : s.cy()) v = u(rng);
   for (double& v : s.cz()) v = u(rng);
-  for (double& v : s.dirichlet()) v = 0.05 * u(rng);
+  for (double& v : s.dirichlet()) v = singular ? 0.0 : 0.05 * u(rng);
   std::vector<double> b(static_cast<size_t>(nx) * ny * nz), p(b.size(), 0.0);
   for (double& v : b) v = u(rng) - 1.25;
+  if (singular) {  // no fixed pressure: a right-hand side of zero sum (compatible)
+    double mean = 0;
+    for (double v : b) mean += v / static_cast<double>(b.size());
+    for (double& v : b) v -= mean;
+  }
   s.rebuild();
   const LinearStats st = s.solve(p, b, 1e-10, 0.0, 200);
   *iterations = st.iterations;
@@ -89,6 +143,19 @@ TEST(FluidThreads, PressureSolveIsBitIdenticalForEveryThreadCount) {
       for (size_t c = 0; c < p.size(); ++c)
         ASSERT_EQ(p[c], p1[c]) << "cell " << c << ", " << threads << " threads, periodic z " << periodicZ;
     }
+  }
+}
+
+TEST(FluidThreads, ASingularPressureSolveIsBitIdenticalForEveryThreadCount) {
+  // No fixed-pressure face: the solve removes the mean of r, z and p (its other path).
+  int it1 = 0;
+  const std::vector<double> p1 = solvePressure(1, false, &it1, true);
+  EXPECT_GT(it1, 0);
+  for (int threads : {2, 3}) {
+    int it = 0;
+    const std::vector<double> p = solvePressure(threads, false, &it, true);
+    EXPECT_EQ(it, it1);
+    for (size_t c = 0; c < p.size(); ++c) ASSERT_EQ(p[c], p1[c]) << "cell " << c << ", " << threads << " threads";
   }
 }
 
