@@ -83,7 +83,9 @@ class Team {
       regionEach(n, body, serialOnly);
       return;
     }
-    const int nt = serialOnly ? 1 : std::min(threads_, n);
+    // Inside another parallel region (a caller's; nested regions are inactive) the loop
+    // would get a team of one thread and run only the first share: it runs serially instead.
+    const int nt = serialOnly || omp_in_parallel() ? 1 : std::min(threads_, n);
     if (nt <= 1) {
       for (int c = 0; c < n; ++c) body(c);
       return;

@@ -3,6 +3,7 @@
 // the chunks in order, so a coupled fluid step gives the same bits for 1, 2 and 3 threads
 // whatever shares the threads take.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <random>
@@ -98,6 +99,32 @@ TEST(FluidThreads, ARegionsLoopsAndSumsAreThoseOutsideItAndSingleRunsOnce) {
     EXPECT_EQ(singles, 20) << threads << " threads";
     EXPECT_EQ(sumOf(v), ref) << "the team after its region, " << threads << " threads";
   }
+}
+
+TEST(FluidThreads, ATeamCalledInsideAnotherParallelRegionStillVisitsEveryChunk) {
+  // Nested OpenMP regions are inactive by default: a loop of a 2-thread team called from a
+  // caller's parallel region would get one thread and run only the first thread's share.
+  const size_t n = 5003, chunk = 61;
+  double ref = 0;
+  for (size_t lo = 0; lo < n; lo += chunk) {
+    double t = 0;
+    for (size_t c = lo; c < std::min(n, lo + chunk); ++c) t += static_cast<double>(c);
+    ref += t;
+  }
+  std::vector<double> got(2 * 16, -1.0);  // a cache line per caller thread
+#pragma omp parallel num_threads(2)
+  {
+    Team team;
+    team.setThreads(2);
+    const double s = team.rangeSum<1>(n, chunk, [&](size_t lo, size_t hi) {
+      double t = 0;
+      for (size_t c = lo; c < hi; ++c) t += static_cast<double>(c);
+      return std::array<double, 1>{t};
+    })[0];
+    got[static_cast<size_t>(omp_get_thread_num()) * 16] = s;
+  }
+  EXPECT_EQ(got[0], ref);
+  EXPECT_EQ(got[16], ref);
 }
 
 namespace {
