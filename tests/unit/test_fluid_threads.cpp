@@ -19,13 +19,21 @@
 using namespace cfddem;
 using namespace cfddem::fluid;
 
-TEST(FluidThreads, TeamVisitsEveryChunkOnceAndSumsInChunkOrder) {
-  // Terms over 30 orders of magnitude: any other order of addition changes the low bits.
-  const size_t n = 10007, chunk = 97;
+namespace {
+// n terms of random sign over 30 orders of magnitude: any other order of addition changes
+// the low bits of their sum.
+std::vector<double> spreadTerms(size_t n, unsigned seed) {
   std::vector<double> v(n);
-  std::mt19937 rng(5);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> e(-15.0, 15.0), s(-1.0, 1.0);
   for (double& x : v) x = s(rng) * std::pow(10.0, e(rng));
+  return v;
+}
+}  // namespace
+
+TEST(FluidThreads, TeamVisitsEveryChunkOnceAndSumsInChunkOrder) {
+  const size_t n = 10007, chunk = 97;
+  const std::vector<double> v = spreadTerms(n, 5);
   // The reference: chunk totals in index order, added in chunk order.
   double ref = 0;
   for (size_t lo = 0; lo < n; lo += chunk) {
@@ -57,10 +65,7 @@ TEST(FluidThreads, ARegionsLoopsAndSumsAreThoseOutsideItAndSingleRunsOnce) {
   // each must still visit every chunk once, after the loop before it has finished, and
   // return to every thread the sum the loop outside a region gives.
   const size_t n = 10007, chunk = 97;
-  std::vector<double> v(n);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> e(-15.0, 15.0), s(-1.0, 1.0);
-  for (double& x : v) x = s(rng) * std::pow(10.0, e(rng));
+  const std::vector<double> v = spreadTerms(n, 7);
   for (int threads : {1, 2, 3, 7}) {  // 7 threads on this 2-core machine: the barrier's yield path
     Team team;
     team.setThreads(threads);
