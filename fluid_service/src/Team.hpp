@@ -190,18 +190,14 @@ class Team {
       body();
     }
     inRegion_ = false;
-    // Fraction of the shared loops done per second of each thread, relative to their mean.
-    double speed[kMaxThreads], mean = 0;
+    if (got != threads_) return;  // the runtime gave fewer threads: the shares stay
+    // The fraction of the shared loops each thread did, per second of them.
+    double work[kMaxThreads], busy[kMaxThreads];
     for (int t = 0; t < got; ++t) {
-      if (!(lanes_[t].busy > 2e-6)) return;  // too short to time
-      speed[t] = lanes_[t].work / lanes_[t].busy;
-      mean += speed[t] / got;
+      work[t] = lanes_[t].work;
+      busy[t] = lanes_[t].busy;
     }
-    if (got != threads_) return;
-    for (int t = 0; t < got; ++t) {
-      double& r = rate_[static_cast<size_t>(t)];
-      r = 0.9 * r + 0.1 * (speed[t] / mean);
-    }
+    fold(got, work, busy);
   }
 
   /// Inside a region: f() on thread 0 alone (its loops serial), then a barrier; outside, f().
@@ -243,10 +239,17 @@ class Team {
   // the rates with a short memory (the timing decides only who does which chunk, never the
   // arithmetic of a chunk).
   void learn(int nt, const int* bound, const double* busy) const {
+    double work[kMaxThreads];
+    for (int t = 0; t < nt; ++t) work[t] = bound[t + 1] - bound[t];
+    fold(nt, work, busy);
+  }
+  // Work per second of each of the nt threads (work[t] done in busy[t] seconds), relative
+  // to their mean, folded into the rates (a loop or a region too short to time is skipped).
+  void fold(int nt, const double* work, const double* busy) const {
     double speed[kMaxThreads], mean = 0;
     for (int t = 0; t < nt; ++t) {
       if (!(busy[t] > 2e-6)) return;  // too short to time
-      speed[t] = (bound[t + 1] - bound[t]) / busy[t];
+      speed[t] = work[t] / busy[t];
       mean += speed[t] / nt;
     }
     for (int t = 0; t < nt; ++t) {
