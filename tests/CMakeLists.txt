@@ -3,13 +3,8 @@
 # real Slurm daemons and network namespaces, root only), fuzz/ (label fuzz).
 include(GoogleTest)
 
-# ---- test doubles: mock peers that speak the protocol (style.md lesson 10)
-add_library(mock_faults STATIC mocks/MockFaults.cpp)
-target_link_libraries(mock_faults PUBLIC protocol PRIVATE cfddem_warnings)
-add_executable(mock_dem mocks/MockDem.cpp)
-target_link_libraries(mock_dem PRIVATE mock_faults protocol cfddem_common cfddem_warnings)
-add_executable(mock_fluid mocks/MockFluid.cpp)
-target_link_libraries(mock_fluid PRIVATE mock_faults protocol cfddem_common cfddem_warnings)
+# ---- test doubles: mock peers that speak the protocol (style.md lesson 10), in
+# mocks/CMakeLists.txt (the top level adds them for the benchmarks too)
 
 # ---- shared helpers
 add_library(test_support STATIC support/TestSupport.cpp support/XdmfCheck.cpp)
@@ -239,3 +234,11 @@ if(CFDDEM_USE_AVX2)
     message(STATUS "cfddem: qemu-x86_64 not found: the CPU check tests are not built (scripts/install_deps.sh installs qemu-user)")
   endif()
 endif()
+
+# A configuration without the test suite still generates (the benchmarks need the mock
+# peers, which the test suite used to define): configure only, in the build tree.
+add_test(NAME Build.ConfiguresWithoutTheTestSuite
+         COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR} -B ${CMAKE_BINARY_DIR}/configure-without-tests
+                 -G "${CMAKE_GENERATOR}" "-DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}" -DCFDDEM_BUILD_TESTS=OFF
+                 -DCFDDEM_BUILD_BENCHMARKS=ON)
+set_tests_properties(Build.ConfiguresWithoutTheTestSuite PROPERTIES LABELS unit TIMEOUT 300)
