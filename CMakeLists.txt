@@ -79,6 +79,7 @@ add_library(cfddem_warnings INTERFACE)
 target_compile_options(cfddem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 
 add_subdirectory(common)
+add_subdirectory(models)
 add_subdirectory(protocol)
 add_subdirectory(dem_service)
 add_subdirectory(fluid_service)

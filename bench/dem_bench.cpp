@@ -100,9 +100,9 @@ int main(int argc, char** argv) {
     const auto ta0 = Clock::now();
     uint64_t sink = 0;
     for (int r = 0; r < reps; ++r) {
-      const std::vector<char> dep = s.depositedFlags();
-      s.countCaptures(dep);
-      sink += s.diagnostics(dep).deposited;
+      const auto contacts = s.contactSummary();
+      s.countCaptures(contacts.deposited);
+      sink += s.diagnostics(contacts).deposited;
     }
     const double tAnalysis = std::chrono::duration<double>(Clock::now() - ta0).count() / reps;
     const double tWindow = tb / static_cast<double>(steps) * 100.0;

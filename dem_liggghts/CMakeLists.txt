@@ -9,7 +9,7 @@ add_library(liggghts_engine STATIC
 target_include_directories(liggghts_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # LIGGGHTS' headers are included as system headers: their own warnings are not ours.
 target_include_directories(liggghts_engine SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})
-target_link_libraries(liggghts_engine PUBLIC dem_core protocol cfddem_common ${LIGGGHTS_LIBRARY} MPI::MPI_CXX
+target_link_libraries(liggghts_engine PUBLIC cfddem_models protocol cfddem_common ${LIGGGHTS_LIBRARY} MPI::MPI_CXX
                       PRIVATE cfddem_warnings)
 
 add_executable(dem_liggghts src/main.cpp)

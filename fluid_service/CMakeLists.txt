@@ -1,15 +1,3 @@
-# The drag-law registry and the laws (pure functions, no solver): the config factory
-# validates cases through it, the fluid service evaluates the laws from it.
-add_library(fluid_models
-  src/drag/DragRegistry.cpp
-  src/drag/Stokes.cpp
-  src/drag/SchillerNaumann.cpp
-  src/drag/Gidaspow.cpp
-  src/drag/DiFelice.cpp
-  src/drag/Beetstra.cpp)
-target_include_directories(fluid_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/drag)
-target_link_libraries(fluid_models PUBLIC cfddem_common PRIVATE cfddem_warnings)
-
 add_library(fluid_core
   src/Grid.cpp
   src/PressureSolver.cpp
@@ -28,7 +16,7 @@ add_library(fluid_core
   src/FiltrationTheory.cpp
   src/FluidService.cpp)
 target_include_directories(fluid_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(fluid_core PUBLIC fluid_models protocol cfddem_common OpenMP::OpenMP_CXX PRIVATE cfddem_warnings)
+target_link_libraries(fluid_core PUBLIC cfddem_models protocol cfddem_common OpenMP::OpenMP_CXX PRIVATE cfddem_warnings)
 
 add_executable(fluid_service src/main.cpp)
 target_link_libraries(fluid_service PRIVATE fluid_core cfddem_warnings)

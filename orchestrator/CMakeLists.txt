@@ -7,7 +7,7 @@ add_library(cfddem_config
   config/DemSetupFactory.cpp
   config/FluidSetupFactory.cpp)
 target_include_directories(cfddem_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config)
-target_link_libraries(cfddem_config PUBLIC protocol cfddem_common yaml-cpp PRIVATE dem_models fluid_models cfddem_warnings)
+target_link_libraries(cfddem_config PUBLIC cfddem_models protocol cfddem_common yaml-cpp PRIVATE cfddem_warnings)
 
 # The run-directory format (what a run leaves on disk): diagnostics series, snapshot index
 # and XDMF descriptors, summary.json keys and writing, the directory layout.

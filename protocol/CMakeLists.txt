@@ -18,6 +18,7 @@ add_library(protocol
   src/Completeness.cpp
   src/Deposited.cpp
   src/DataSchema.cpp
+  src/DemExchange.cpp
   src/Channel.cpp
   src/Messages.cpp
   src/ServiceRuntime.cpp
@@ -26,5 +27,5 @@ add_library(protocol
 target_include_directories(protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(protocol SYSTEM PUBLIC ${PROTO_OUT})
 target_link_libraries(protocol
-  PUBLIC protobuf::libprotobuf cfddem_common
+  PUBLIC protobuf::libprotobuf cfddem_models cfddem_common
   PRIVATE cppzmq PkgConfig::ZMQ Threads::Threads cfddem_warnings)

@@ -59,7 +59,7 @@ cfddem_test(test_deposit_analysis unit 60 unit/test_deposit_analysis.cpp)
 target_link_libraries(test_deposit_analysis PRIVATE cfddem_analysis)
 
 cfddem_test(test_drag_laws unit 60 unit/test_drag_laws.cpp)
-target_link_libraries(test_drag_laws PRIVATE fluid_models)
+target_link_libraries(test_drag_laws PRIVATE cfddem_models)
 cfddem_test(test_dem_kernels unit 60 unit/test_dem_kernels.cpp)
 target_link_libraries(test_dem_kernels PRIVATE dem_core)
 cfddem_test(test_contact_models unit 60 unit/test_contact_models.cpp)

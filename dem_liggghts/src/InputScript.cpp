@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "DemSystem.hpp"
+#include "cfddem/models/SetupError.hpp"
 
 namespace cfddem::lig {
 

@@ -8,14 +8,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "ContactKernels.hpp"
-#include "DemSystem.hpp"
 #include "InputScript.hpp"
+#include "cfddem/models/ContactKernels.hpp"
+#include "cfddem/models/SetupError.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Completeness.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
-#include "cfddem/protocol/Deposited.hpp"
 #include "cfddem/protocol/Messages.hpp"
 #include "cfddem/protocol/SchemaFile.hpp"
 #include "cfddem/protocol/StateFile.hpp"
@@ -64,50 +63,24 @@ void LiggghtsService::build(const pb::Configure& request, const std::string& res
   inertia_ = 0.4 * mass_ * radius_ * radius_;
   gravity_ = toVec(d.gravity());
   fluidForces_ = d.fluid_forces();
-  if (d.drag_integration() == "implicit") implicitDrag_ = true;
-  else if (d.drag_integration() == "exponential") implicitDrag_ = false;
-  else throw SetupError("dem.drag_integration: unknown '" + d.drag_integration() + "'; expected exponential|implicit");
+  dragMode_ = protocol::readDragIntegration(d);
   if (d.threads() > 1)
     warnings.push_back(strformat("dem.threads = %u: dem_liggghts runs LIGGGHTS on one MPI rank, one thread", d.threads()));
   const ModelScript ms = mapContactModel(d);
   for (const auto& w : ms.warnings) warnings.push_back(w);
 
-  // ---- domain
-  if (d.domain().particle_boundary_size() != 6) throw SetupError("domain.particle_boundary: expected 6 faces");
-  box_ = dem::Box{};
-  box_.lo = toVec(d.domain().lo());
-  box_.hi = toVec(d.domain().hi());
-  for (int a = 0; a < 3; ++a)
-    if (!(box_.hi[a] > box_.lo[a])) throw SetupError("domain: hi must exceed lo on every axis");
-  for (int f = 0; f < 6; ++f) {
-    faceKind_[f] = d.domain().particle_boundary(f);
-    if (faceKind_[f] == pb::BOUNDARY_KIND_WALL)
+  // ---- domain and static partners: grains then planes
+  for (int f = 0; f < d.domain().particle_boundary_size(); ++f)
+    if (d.domain().particle_boundary(f) == pb::BOUNDARY_KIND_WALL)
       throw SetupError(strformat("domain.particle_boundary[%d]: wall faces are not mapped (use dem.walls_z planes)", f));
-  }
-  for (int a = 0; a < 3; ++a) {
-    const bool p0 = faceKind_[2 * a] == pb::BOUNDARY_KIND_PERIODIC, p1 = faceKind_[2 * a + 1] == pb::BOUNDARY_KIND_PERIODIC;
-    if (p0 != p1) throw SetupError(strformat("domain.particle_boundary: axis %c is periodic on one face only", "xyz"[a]));
-    box_.periodic[a] = p0;
-  }
+  protocol::DemGeometry geo = protocol::readDemGeometry(d);
+  box_ = geo.box;
+  faces_ = geo.faces;
   if (box_.periodic[0] && box_.periodic[1] && box_.periodic[2])
     throw SetupError("domain.particle_boundary: periodic on every axis is not mapped (dem_liggghts parks LIGGGHTS' "
                      "type-1 placeholder atom beyond a non-periodic face)");
-  statics_.clear();
-  const auto& ob = d.obstacles();
-  for (int k = 0; k < ob.radius_size(); ++k) {
-    if (!(ob.radius(k) > 0)) throw SetupError(strformat("obstacles.radius[%d]: expected > 0", k));
-    dem::StaticPartner s;
-    s.centre = {ob.centre(3 * k), ob.centre(3 * k + 1), ob.centre(3 * k + 2)};
-    s.radius = ob.radius(k);
-    statics_.push_back(s);
-  }
-  grains_ = ob.radius_size();
-  for (double z : d.wall_planes_z()) {
-    dem::StaticPartner s;
-    s.plane = true;
-    s.z0 = z;
-    statics_.push_back(s);
-  }
+  statics_ = std::move(geo.statics);
+  grains_ = static_cast<int>(geo.grains);
   const double tR = dem::kernels::rayleighTimeStep(radius_, rho, d.particle_material().shear_modulus(),
                                                    d.particle_material().poisson_ratio());
   if (dt_ > d.rayleigh_fraction_warn() * tR)
@@ -170,13 +143,13 @@ void LiggghtsService::build(const pb::Configure& request, const std::string& res
   // A zero-step run: LIGGGHTS checks the models and materials at its init, so what it
   // refuses is refused here, at configure, not in the first window.
   e.command("run 0 pre yes post no");
-  insertion_ = dem::Insertion(d.insertion(), dt_, radius_, box_, request.seed() ^ 0x5deece66dull);
+  insertion_ = dem::Insertion(protocol::readInsertion(d.insertion()), dt_, radius_, box_, request.seed() ^ 0x5deece66dull);
   step_ = 0;
   penetrated_ = 0;
   nextId_ = 1;
   neighborBuilds_ = 0;
   idOfTag_.assign(static_cast<size_t>(grains_) + 2, 0);
-  fluid_.assign(idOfTag_.size(), Fluid{});
+  fluid_.assign(idOfTag_.size(), dem::FluidAction{});
   impulse_.assign(idOfTag_.size(), Vec3{});
 }
 
@@ -232,7 +205,7 @@ uint64_t LiggghtsService::addParticle(const Vec3& x, const Vec3& v) {
   const size_t s = slot(tag);
   const uint64_t id = nextId_++;
   idOfTag_[s] = id;
-  fluid_[s] = Fluid{};
+  fluid_[s] = dem::FluidAction{};
   impulse_[s] = Vec3{};
   return id;
 }
@@ -278,7 +251,8 @@ const std::vector<std::string>& LiggghtsService::script() const { return engine_
 // ------------------------------------------------------------------ fluid forces
 
 void LiggghtsService::setUniformFluid(double beta, const Vec3& u, const Vec3& gradP) {
-  for (size_t t = 0; t < fluid_.size(); ++t) fluid_[t] = idOfTag_[t] ? Fluid{beta, u, (-volume_) * gradP} : Fluid{};
+  for (size_t t = 0; t < fluid_.size(); ++t)
+    fluid_[t] = idOfTag_[t] ? dem::FluidAction{beta, u, (-volume_) * gradP} : dem::FluidAction{};
 }
 
 void LiggghtsService::fluidForce(int nlocal, int* tags, double** fext) {
@@ -304,37 +278,26 @@ void LiggghtsService::fluidForce(int nlocal, int* tags, double** fext) {
       fext[i][0] = fext[i][1] = fext[i][2] = 0.0;
       continue;
     }
-    for (int a = 0; a < 3; ++a) {
-      if (box_.periodic[a]) continue;
-      if (faceKind_[2 * a] != pb::BOUNDARY_KIND_OUTLET && x[i][a] < box_.lo[a] + radius_) {
-        x[i][a] = 2.0 * (box_.lo[a] + radius_) - x[i][a];
-        if (v[i][a] < 0) v[i][a] = -v[i][a];
-      }
-      if (faceKind_[2 * a + 1] != pb::BOUNDARY_KIND_OUTLET && x[i][a] > box_.hi[a] - radius_) {
-        x[i][a] = 2.0 * (box_.hi[a] - radius_) - x[i][a];
-        if (v[i][a] > 0) v[i][a] = -v[i][a];
+    {
+      Vec3 xi{x[i][0], x[i][1], x[i][2]}, vi{v[i][0], v[i][1], v[i][2]};
+      dem::applyFaces(box_, faces_, radius_, false, xi, vi);  // LIGGGHTS wraps the periodic axes itself
+      for (int c = 0; c < 3; ++c) {
+        x[i][c] = xi[c];
+        v[i][c] = vi[c];
       }
     }
     const size_t t = static_cast<size_t>(tags[i]);
-    const Fluid fl = t < fluid_.size() ? fluid_[t] : Fluid{};
+    const dem::FluidAction fl = t < fluid_.size() ? fluid_[t] : dem::FluidAction{};
     const double m = mass_;
     const Vec3 fc{f[i][0], f[i][1], f[i][2]};
-    const Vec3 body = m * gravity_ + fl.fp;  // gravity and the pressure-gradient force
+    const Vec3 body = m * gravity_ + fl.force;  // gravity and model A's force
     const Vec3 F = fc + body;
     Vec3 ext = body;
     if (fl.beta > 0) {
       const Vec3 vi{v[i][0], v[i][1], v[i][2]};
-      const double z = fl.beta * h / m;
-      Vec3 dv;
-      if (implicitDrag_) {
-        dv = (1.0 / (1.0 + z)) * (vi + (h / m) * (F + fl.beta * fl.u)) - vi;
-      } else {
-        const double e1 = -std::expm1(-z);
-        const double phi = z > 1e-12 ? e1 / z : 1.0 - 0.5 * z;
-        dv = e1 * (fl.u - vi) + (h / m * phi) * F;
-      }
-      ext = (m / h) * dv - fc;
-      if (t < impulse_.size()) impulse_[t] += h * (ext - body);
+      const Vec3 vn = dem::dragKick(dragMode_, vi, F, fl.u, fl.beta, m, h);
+      ext = (m / h) * (vn - vi) - fc;
+      if (t < impulse_.size()) impulse_[t] += dem::dragImpulse(vi, vn, F, m, h);
     }
     for (int c = 0; c < 3; ++c) fext[i][c] = ext[c];
   }
@@ -374,12 +337,7 @@ void LiggghtsService::removeAtOutlets() {
   uint64_t n = 0;
   for (int i = 0; i < e.nlocal(); ++i) {
     if (!isParticle(i)) continue;
-    bool gone = false;
-    for (int a = 0; a < 3; ++a) {
-      if (faceKind_[2 * a + 1] == pb::BOUNDARY_KIND_OUTLET && e.x()[i][a] > box_.hi[a]) gone = true;
-      if (faceKind_[2 * a] == pb::BOUNDARY_KIND_OUTLET && e.x()[i][a] < box_.lo[a]) gone = true;
-    }
-    if (!gone) continue;
+    if (!dem::beyondOutlet(box_, faces_, Vec3{e.x()[i][0], e.x()[i][1], e.x()[i][2]})) continue;
     ids += " " + std::to_string(e.tag()[i]);
     idOfTag_[static_cast<size_t>(e.tag()[i])] = 0;
     ++n;
@@ -406,23 +364,23 @@ void LiggghtsService::checkState() const {
 
 // ------------------------------------------------------------------ contacts (geometric)
 
-std::vector<LiggghtsService::Contact> LiggghtsService::contacts(const std::vector<Particle>& ps) const {
+std::vector<protocol::ContactRecord> LiggghtsService::contacts(const std::vector<Particle>& ps) const {
   // Touching pairs (overlap >= 0): LIGGGHTS' hertz and sjkr act only there. Cell lists of
   // one diameter over the particles; statics tested directly.
-  std::vector<Contact> out;
+  std::vector<protocol::ContactRecord> out;
   const double d = 2.0 * radius_;
   for (size_t i = 0; i < ps.size(); ++i) {
     for (size_t j = i + 1; j < ps.size(); ++j) {
       const Vec3 r = box_.minimumImage(ps[j].x - ps[i].x);
       if (std::fabs(r.x) > d || std::fabs(r.y) > d || std::fabs(r.z) > d) continue;
       const double dist = norm(r);
-      if (dist <= d) out.push_back({ps[i].id, ps[j].id, -1, d - dist});
+      if (dist <= d) out.push_back({ps[i].id, ps[j].id, -1, d - dist, 0.0});
     }
     for (size_t k = 0; k < statics_.size(); ++k) {
       const auto& s = statics_[k];
       const double gap = s.plane ? std::fabs(ps[i].x.z - s.z0) - radius_
                                  : norm(box_.minimumImage(s.centre - ps[i].x)) - radius_ - s.radius;
-      if (gap <= 0) out.push_back({ps[i].id, 0, static_cast<int64_t>(k), -gap});
+      if (gap <= 0) out.push_back({ps[i].id, 0, static_cast<int32_t>(k), -gap, 0.0});
     }
   }
   return out;
@@ -437,60 +395,41 @@ void LiggghtsService::requireEngine(const char* what) const {
 }
 
 void LiggghtsService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
+  // The window index, its sub-steps and the array lengths were checked by the runtime and
+  // the decoder; the samples' values are checked here, once.
   const auto t0 = std::chrono::steady_clock::now();
   requireEngine("advance");
-  if (a.substeps() != cfg_.substeps())
-    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
-                       strformat("advance with %u sub-steps, configured with %u", a.substeps(), cfg_.substeps()));
-  const uint64_t expected = a.window() * a.substeps();
-  if (step_ != expected)
-    throw ServiceError(pb::ERROR_CODE_OUT_OF_ORDER, strformat("window %llu starts at step %llu, the DEM is at step %llu",
-                                                              static_cast<unsigned long long>(a.window()),
-                                                              static_cast<unsigned long long>(expected),
-                                                              static_cast<unsigned long long>(step_)));
   LiggghtsEngine& e = *engine_;
   // ---- the window's fluid data, by id
-  std::fill(fluid_.begin(), fluid_.end(), Fluid{});
-  const auto& s = a.samples();
-  if (fluidForces_ && s.id_size() > 0) {
+  std::fill(fluid_.begin(), fluid_.end(), dem::FluidAction{});
+  const auto samples = protocol::readFluidSamples(a.samples(), volume_);
+  if (fluidForces_ && !samples.empty()) {
     std::vector<int64_t> tagOf;
     for (size_t t = 0; t < idOfTag_.size(); ++t)
       if (idOfTag_[t]) {
         if (idOfTag_[t] >= tagOf.size()) tagOf.resize(idOfTag_[t] + 1, -1);
         tagOf[idOfTag_[t]] = static_cast<int64_t>(t);
       }
-    if (s.velocity_size() != 3 * s.id_size() || s.pressure_gradient_size() != 3 * s.id_size() ||
-        s.void_fraction_size() != s.id_size() || s.drag_coefficient_size() != s.id_size() ||
-        (s.stress_divergence_size() != 0 && s.stress_divergence_size() != 3 * s.id_size()))
-      throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, "fluid samples: array lengths do not match the ids");
-    for (int k = 0; k < s.id_size(); ++k) {
-      const uint64_t id = s.id(k);
-      if (id >= tagOf.size() || tagOf[id] < 0) continue;  // left the domain meanwhile
-      const double b = s.drag_coefficient(k), eps = s.void_fraction(k);
-      const Vec3 u{s.velocity(3 * k), s.velocity(3 * k + 1), s.velocity(3 * k + 2)};
-      const Vec3 g{s.pressure_gradient(3 * k), s.pressure_gradient(3 * k + 1), s.pressure_gradient(3 * k + 2)};
-      const Vec3 tau = s.stress_divergence_size() ? Vec3{s.stress_divergence(3 * k), s.stress_divergence(3 * k + 1),
-                                                         s.stress_divergence(3 * k + 2)}
-                                                  : Vec3{};
-      if (!(b >= 0) || !std::isfinite(b) || !dem::isFinite(u) || !dem::isFinite(g) || !dem::isFinite(tau) ||
-          !(eps > 0 && eps <= 1.0 + 1e-12))
-        throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
-                           strformat("fluid sample for particle %llu is not usable (drag coefficient %s, void fraction %s)",
-                                     static_cast<unsigned long long>(id), formatDouble(b).c_str(),
-                                     formatDouble(eps).c_str()));
-      // Model A (docs/physics.md §2; Zhou et al. 2010): -V_p grad p + V_p div tau.
-      fluid_[static_cast<size_t>(tagOf[id])] = Fluid{b, u, (-volume_) * (g - tau)};
-    }
+    for (const auto& [id, action] : samples)
+      if (id < tagOf.size() && tagOf[id] >= 0) fluid_[static_cast<size_t>(tagOf[id])] = action;  // else: left meanwhile
   }
   std::fill(impulse_.begin(), impulse_.end(), Vec3{});
+  const uint64_t generatedBefore = insertion_.generated(), penetratedBefore = penetrated_;
   try {
-    run(a.substeps());
+    run(cfg_.substeps());
   } catch (const LiggghtsError& err) {
     throw ligError(err);
   }
   checkState();
-  const double window = a.substeps() * dt_;
-  std::vector<Vec3> drag;
+  const double window = cfg_.substeps() * dt_;
+  const auto ps = particles();  // by id
+  std::vector<uint64_t> ids;
+  std::vector<Vec3> x, v, drag;
+  for (const auto& p : ps) {
+    ids.push_back(p.id);
+    x.push_back(p.x);
+    v.push_back(p.v);
+  }
   {
     std::vector<std::pair<uint64_t, Vec3>> byId;
     for (int i = 0; i < e.nlocal(); ++i)
@@ -498,67 +437,32 @@ void LiggghtsService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
         const size_t t = static_cast<size_t>(e.tag()[i]);
         byId.emplace_back(idOfTag_[t], (1.0 / window) * impulse_[t]);
       }
-    std::sort(byId.begin(), byId.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    drag.resize(byId.size());
-    for (size_t k = 0; k < byId.size(); ++k) drag[k] = byId[k].second;
+    std::sort(byId.begin(), byId.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+    for (const auto& [id, d] : byId) drag.push_back(d);
   }
-  const auto ps = particles();
-  auto* out = done.mutable_particles();
-  for (size_t k = 0; k < ps.size(); ++k) {
-    out->add_id(ps[k].id);
-    out->add_radius(radius_);
-    for (int c = 0; c < 3; ++c) {
-      out->add_position(ps[k].x[c]);
-      out->add_velocity(ps[k].v[c]);
-      out->add_mean_drag(drag[k][c]);
-    }
-  }
+  protocol::packParticleStates(ids, x, v, drag, radius_, *done.mutable_particles());
   // ---- diagnostics (contacts from the geometry)
-  const auto cs = contacts(ps);
-  uint64_t pp = 0, pg = 0, pw = 0;
-  double maxOverlap = 0;
-  std::vector<std::pair<uint32_t, uint32_t>> ppPairs;
-  std::vector<uint32_t> onGrain;
-  auto indexOf = [&](uint64_t id) {
-    return static_cast<uint32_t>(std::lower_bound(ps.begin(), ps.end(), id, [](const Particle& p, uint64_t v) { return p.id < v; }) - ps.begin());
-  };
-  for (const auto& c : cs) {
-    maxOverlap = std::max(maxOverlap, c.overlap / (2.0 * radius_));
-    if (c.partner < 0) {
-      ++pp;
-      ppPairs.emplace_back(indexOf(c.idI), indexOf(c.idJ));
-    } else if (statics_[static_cast<size_t>(c.partner)].plane) {
-      ++pw;
-    } else {
-      ++pg;
-      onGrain.push_back(indexOf(c.idI));
-    }
+  const protocol::ContactSummary cs = protocol::summarizeContacts(ids, contacts(ps), statics_, 2.0 * radius_);
+  protocol::DemCounters c;
+  c.generated = insertion_.generated();
+  c.inDomain = ps.size();
+  c.penetrated = penetrated_;
+  c.deposited = cs.depositedCount;
+  c.contactsPP = cs.particleParticle;
+  c.contactsPG = cs.particleGrain;
+  c.contactsPW = cs.particleWall;
+  c.maxOverlapRatio = cs.maxOverlapRatio;
+  for (const auto& p : ps) {
+    c.kineticEnergy += 0.5 * mass_ * dem::norm2(p.v);
+    c.rotationalEnergy += 0.5 * inertia_ * dem::norm2(p.w);
   }
-  const auto dep = schema::depositedFlags(ps.size(), ppPairs, onGrain);
-  uint64_t deposited = 0;
-  double ke = 0, re = 0;
-  for (size_t k = 0; k < ps.size(); ++k) {
-    deposited += dep[k] ? 1 : 0;
-    ke += 0.5 * mass_ * dem::norm2(ps[k].v);
-    re += 0.5 * inertia_ * dem::norm2(ps[k].w);
-  }
+  c.insertionDeferred = insertion_.deferred();
+  c.neighborBuilds = neighborBuilds_;
+  c.inserted = c.generated - generatedBefore;
+  c.removed = c.penetrated - penetratedBefore;
+  c.radius = radius_;
   auto* diag = done.mutable_diagnostics();
-  namespace K = schema::dem_keys;
-  protocol::addScalar(*diag, K::kGenerated, static_cast<double>(insertion_.generated()));
-  protocol::addScalar(*diag, K::kInDomain, static_cast<double>(ps.size()));
-  protocol::addScalar(*diag, K::kPenetrated, static_cast<double>(penetrated_));
-  protocol::addScalar(*diag, K::kDeposited, static_cast<double>(deposited));
-  protocol::addScalar(*diag, K::kContactsPP, static_cast<double>(pp));
-  protocol::addScalar(*diag, K::kContactsPG, static_cast<double>(pg));
-  protocol::addScalar(*diag, K::kContactsPW, static_cast<double>(pw));
-  protocol::addScalar(*diag, K::kMaxOverlapRatio, maxOverlap);
-  protocol::addScalar(*diag, K::kKineticEnergy, ke);
-  protocol::addScalar(*diag, K::kRotationalEnergy, re);
-  protocol::addScalar(*diag, K::kInsertionDeferred, static_cast<double>(insertion_.deferred()));
-  protocol::addScalar(*diag, K::kNeighborBuilds, static_cast<double>(neighborBuilds_));
-  const double bound = cfg_.dem().overlap_warn();
-  if (maxOverlap > bound && overlapWarnings_++ % 1000 == 0)
-    diag->add_warnings(strformat("largest overlap is %.3g of the diameter (bound %.3g)", maxOverlap, bound));
+  protocol::addDemDiagnostics(c, cfg_.dem().overlap_warn(), overlapWarnings_, *diag);
   protocol::addScalar(*diag, schema::kComputeSeconds,
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
@@ -632,7 +536,7 @@ uint64_t LiggghtsService::readState(const std::string& dir, const std::vector<st
     nextId_ = c[4];
     neighborBuilds_ = c[5];
     idOfTag_ = ids;
-    fluid_.assign(idOfTag_.size(), Fluid{});
+    fluid_.assign(idOfTag_.size(), dem::FluidAction{});
     impulse_.assign(idOfTag_.size(), Vec3{});
     if (static_cast<uint64_t>(engine_->timestep()) != step_)
       throw ServiceError(pb::ERROR_CODE_STATE_IO,
@@ -653,91 +557,16 @@ uint64_t LiggghtsService::readState(const std::string& dir, const std::vector<st
 void LiggghtsService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done) {
   requireEngine("snapshot");
   const auto ps = particles();
-  const size_t n = ps.size();
-  const std::string file = req.stem() + ".h5";
-  std::vector<double> x, v, w;
   std::vector<uint64_t> ids;
+  std::vector<Vec3> x, v, w;
   for (const auto& p : ps) {
     ids.push_back(p.id);
-    for (int c = 0; c < 3; ++c) {
-      x.push_back(p.x[c]);
-      v.push_back(p.v[c]);
-      w.push_back(p.w[c]);
-    }
+    x.push_back(p.x);
+    v.push_back(p.v);
+    w.push_back(p.w);
   }
-  const auto cs = contacts(ps);
-  std::vector<int32_t> coord(n, 0), grainContacts(n, 0), deposited(n, 0);
-  std::vector<uint64_t> ci, cj;
-  std::vector<int64_t> cpartner;
-  std::vector<double> coverlap;
-  std::vector<std::pair<uint32_t, uint32_t>> ppPairs;
-  std::vector<uint32_t> onGrain;
-  auto indexOf = [&](uint64_t id) {
-    return static_cast<uint32_t>(std::lower_bound(ids.begin(), ids.end(), id) - ids.begin());
-  };
-  for (const auto& c : cs) {
-    ci.push_back(c.idI);
-    cj.push_back(c.idJ);
-    cpartner.push_back(c.partner);
-    coverlap.push_back(c.overlap);
-    const uint32_t a = indexOf(c.idI);
-    if (c.partner < 0) {
-      const uint32_t b = indexOf(c.idJ);
-      ++coord[a];
-      ++coord[b];
-      ppPairs.emplace_back(a, b);
-    } else {
-      ++grainContacts[a];
-      if (!statics_[static_cast<size_t>(c.partner)].plane) onGrain.push_back(a);
-    }
-  }
-  const auto dep = schema::depositedFlags(n, ppPairs, onGrain);
-  uint64_t depCount = 0;
-  for (size_t i = 0; i < n; ++i) {
-    deposited[i] = dep[i];
-    depCount += dep[i] ? 1 : 0;
-  }
-  std::vector<double> radius(n, radius_), gc, gr;
-  std::vector<int32_t> gplane;
-  for (const auto& st : statics_) {
-    gc.insert(gc.end(), {st.centre.x, st.centre.y, st.plane ? st.z0 : st.centre.z});
-    gr.push_back(st.radius);
-    gplane.push_back(st.plane ? 1 : 0);
-  }
-  namespace P = schema::particles;
-  using schema::writeDataset;
-  schema::Extents ext;
-  ext.particles = n;
-  ext.contacts = ci.size();
-  ext.statics = gr.size();
-  try {
-    Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
-    f.setAttribute("/", "time", req.time());
-    f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
-    writeDataset(f, P::kPosition, x, ext, done, file);
-    writeDataset(f, P::kVelocity, v, ext, done, file);
-    writeDataset(f, P::kAngularVelocity, w, ext, done, file);
-    writeDataset(f, P::kId, ids, ext, done, file);
-    writeDataset(f, P::kRadius, radius, ext, done, file);
-    writeDataset(f, P::kCoordination, coord, ext, done, file);
-    writeDataset(f, P::kGrainContacts, grainContacts, ext, done, file);
-    writeDataset(f, P::kDeposited, deposited, ext, done, file);
-    writeDataset(f, P::kContactI, ci, ext, done, file);
-    writeDataset(f, P::kContactJ, cj, ext, done, file);
-    writeDataset(f, P::kContactStatic, cpartner, ext, done, file);
-    writeDataset(f, P::kContactOverlap, coverlap, ext, done, file);
-    writeDataset(f, P::kStaticCentre, gc, ext, done, file);
-    writeDataset(f, P::kStaticRadius, gr, ext, done, file);
-    writeDataset(f, P::kStaticPlane, gplane, ext, done, file);
-    writeDataset(f, P::kCounters,
-                 std::vector<double>{static_cast<double>(insertion_.generated()), static_cast<double>(penetrated_),
-                                     static_cast<double>(n), static_cast<double>(depCount)},
-                 ext, done, file);
-  } catch (const Hdf5Error& e) {
-    throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
-  }
-  done.add_files(file);
-  done.set_topology(P::kTopology);
+  protocol::writeParticleSnapshot(ids, x, v, w, radius_, contacts(ps), statics_, insertion_.generated(), penetrated_,
+                                  req, done);
 }
 
 }  // namespace cfddem::lig

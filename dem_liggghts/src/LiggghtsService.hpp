@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "Insertion.hpp"
 #include "LiggghtsEngine.hpp"
-#include "NeighborList.hpp"
-#include "Vec3.hpp"
+#include "cfddem/models/FluidForces.hpp"
+#include "cfddem/models/Geometry.hpp"
+#include "cfddem/models/Insertion.hpp"
+#include "cfddem/models/Vec3.hpp"
+#include "cfddem/protocol/DemExchange.hpp"
 #include "cfddem/protocol/ServiceRuntime.hpp"
 
 namespace cfddem::lig {
@@ -51,22 +53,13 @@ class LiggghtsService final : public protocol::ServiceHandler {
   void fluidForce(int nlocal, int* tags, double** fext);
 
  private:
-  struct Fluid {
-    double beta = 0;
-    Vec3 u, fp;
-  };
-  struct Contact {
-    uint64_t idI, idJ;
-    int64_t partner;
-    double overlap;
-  };
   void build(const pb::Configure& request, const std::string& restartFile, std::vector<std::string>& warnings);
   void runSteps(uint64_t steps);
   void removeAtOutlets();
   void checkState() const;
   /// Throws UNEXPECTED when there is no usable LIGGGHTS instance.
   void requireEngine(const char* what) const;
-  std::vector<Contact> contacts(const std::vector<Particle>& ps) const;
+  std::vector<protocol::ContactRecord> contacts(const std::vector<Particle>& ps) const;
   std::vector<Vec3> particlePositions() const;
   /// Atom i is one of our particles (not a grain, not the parked placeholder).
   bool isParticle(int i) const;
@@ -76,18 +69,19 @@ class LiggghtsService final : public protocol::ServiceHandler {
   std::unique_ptr<LiggghtsEngine> engine_;
   std::vector<std::unique_ptr<LiggghtsEngine>> abandoned_;  // poisoned instances, never touched again
   dem::Box box_;
-  int faceKind_[6] = {0, 0, 0, 0, 0, 0};
+  dem::Faces faces_;
   std::vector<dem::StaticPartner> statics_;
   int grains_ = 0;  // atoms 1..grains_ are the frozen grains, grains_ + 1 the parked placeholder
   double radius_ = 0, mass_ = 0, inertia_ = 0, volume_ = 0, dt_ = 0;
   Vec3 gravity_;
-  bool implicitDrag_ = false, fluidForces_ = true;
+  dem::DragIntegration dragMode_ = dem::DragIntegration::Exponential;
+  bool fluidForces_ = true;
   dem::Insertion insertion_;
   uint64_t step_ = 0, penetrated_ = 0, nextId_ = 1, neighborBuilds_ = 0;
   // Per LIGGGHTS tag: our particle id (0: grain or none), the window's fluid data, the drag
   // impulse.
   std::vector<uint64_t> idOfTag_;
-  std::vector<Fluid> fluid_;
+  std::vector<dem::FluidAction> fluid_;
   std::vector<Vec3> impulse_;
   uint64_t overlapWarnings_ = 0;
 };

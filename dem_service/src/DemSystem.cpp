@@ -78,9 +78,7 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
   inertia_ = 0.4 * mass_ * radius_ * radius_;  // I = 2/5 m R^2 (docs/physics.md §1)
   gravity_ = toVec(d.gravity());
   fluidForces_ = d.fluid_forces();
-  if (d.drag_integration() == "implicit") dragMode_ = DragIntegration::Implicit;
-  else if (d.drag_integration() == "exponential") dragMode_ = DragIntegration::Exponential;
-  else throw SetupError("drag_integration: unknown '" + d.drag_integration() + "'; expected exponential|implicit");
+  dragMode_ = protocol::readDragIntegration(d);
 
   if (!d.contact().cohesion().empty())
     throw SetupError("dem.contact.cohesion: '" + d.contact().cohesion() +
@@ -105,35 +103,14 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
       warnings_.push_back(std::string(field) + ".surface_energy is ignored: contact law " + law_.describe() +
                           " takes none (use normal jkr for adhesion)");
 
-  // ---- domain
-  if (d.domain().particle_boundary_size() != 6) throw SetupError("domain.particle_boundary: expected 6 faces");
-  box_.lo = toVec(d.domain().lo());
-  box_.hi = toVec(d.domain().hi());
-  for (int a = 0; a < 3; ++a)
-    if (!(box_.hi[a] > box_.lo[a])) throw SetupError("domain: hi must exceed lo on every axis");
-  for (int f = 0; f < 6; ++f) faceKind_[f] = d.domain().particle_boundary(f);
-  for (int a = 0; a < 3; ++a) {
-    const bool p0 = faceKind_[2 * a] == pb::BOUNDARY_KIND_PERIODIC, p1 = faceKind_[2 * a + 1] == pb::BOUNDARY_KIND_PERIODIC;
-    if (p0 != p1) throw SetupError(strformat("domain.particle_boundary: axis %c is periodic on one face only", "xyz"[a]));
-    box_.periodic[a] = p0;
-  }
-
-  // ---- static partners: grains then planes
-  const auto& ob = d.obstacles();
-  for (int k = 0; k < ob.radius_size(); ++k) {
-    if (!(ob.radius(k) > 0)) throw SetupError(strformat("obstacles.radius[%d]: expected > 0", k));
-    StaticPartner s;
-    s.centre = {ob.centre(3 * k), ob.centre(3 * k + 1), ob.centre(3 * k + 2)};
-    s.radius = ob.radius(k);
-    statics_.push_back(s);
-    ps_.push_back(law_.makePair(pm, radius_, gm, s.radius, true, ipg));
-  }
-  for (double z : d.wall_planes_z()) {
-    StaticPartner s;
-    s.plane = true;
-    s.z0 = z;
-    statics_.push_back(s);
-    ps_.push_back(law_.makePair(pm, radius_, wm, 0.0, true, ipw));
+  // ---- domain and static partners: grains then planes
+  protocol::DemGeometry geo = protocol::readDemGeometry(d);
+  box_ = geo.box;
+  faces_ = geo.faces;
+  statics_ = std::move(geo.statics);
+  for (const StaticPartner& s : statics_) {
+    if (s.plane) ps_.push_back(law_.makePair(pm, radius_, wm, 0.0, true, ipw));
+    else ps_.push_back(law_.makePair(pm, radius_, gm, s.radius, true, ipg));
   }
 
   // ---- time step against the Rayleigh time (docs/physics.md §5)
@@ -155,10 +132,10 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
       highLimit_[a] = box_.hi[a];
       continue;
     }
-    lowLimit_[a] = faceKind_[2 * a] == pb::BOUNDARY_KIND_OUTLET ? box_.lo[a] : box_.lo[a] + radius_;
-    highLimit_[a] = faceKind_[2 * a + 1] == pb::BOUNDARY_KIND_OUTLET ? box_.hi[a] : box_.hi[a] - radius_;
+    lowLimit_[a] = faces_.outlet(2 * a) ? box_.lo[a] : box_.lo[a] + radius_;
+    highLimit_[a] = faces_.outlet(2 * a + 1) ? box_.hi[a] : box_.hi[a] - radius_;
   }
-  insertion_ = Insertion(d.insertion(), dt_, radius_, box_, cfg_.seed() ^ 0x5deece66dull);
+  insertion_ = Insertion(protocol::readInsertion(d.insertion()), dt_, radius_, box_, cfg_.seed() ^ 0x5deece66dull);
 }
 
 // ------------------------------------------------------------------ particles
@@ -177,24 +154,10 @@ void DemSystem::halfKick(size_t begin, size_t end, double h) {
   const double m = mass_, invI = 1.0 / inertia_;
   for (size_t i = begin; i < end; ++i) {
     const Vec3 F = parts_.f[i];
-    Vec3 v = parts_.v[i];
+    const Vec3 v = parts_.v[i];
     const double b = parts_.beta[i];
-    Vec3 vn;
-    if (b > 0) {
-      if (dragMode_ == DragIntegration::Exponential) {
-        // Exact solution of m dv/dt = F + beta (u - v) over h with F, u, beta held (docs/physics.md §2).
-        const double z = b * h / m;
-        const double e1 = -std::expm1(-z);
-        const double phi = z > 1e-12 ? e1 / z : 1.0 - 0.5 * z;
-        vn = v + e1 * (parts_.uf[i] - v) + (h / m * phi) * F;
-      } else {
-        // Implicit Euler: v' = (v + h/m (F + beta u)) / (1 + h beta / m) (docs/physics.md §2).
-        vn = (1.0 / (1.0 + h * b / m)) * (v + (h / m) * (F + b * parts_.uf[i]));
-      }
-      parts_.dragImpulse[i] += m * (vn - v) - h * F;
-    } else {
-      vn = v + (h / m) * F;
-    }
+    const Vec3 vn = dragKick(dragMode_, v, F, parts_.uf[i], b, m, h);
+    if (b > 0) parts_.dragImpulse[i] += dragImpulse(v, vn, F, m, h);
     parts_.v[i] = vn;
     // Rotation: contact torques, then the per-body CDT rolling resistance as a friction
     // impulse that can stop the rotation but never reverse it (no chatter at rest).
@@ -231,35 +194,12 @@ void DemSystem::applyRelativeRolling(double h) {
 }
 
 void DemSystem::boundaries() {
-  // Periodic wrap, reflection, outlet removal (serial: it may compact the arrays).
+  // Periodic wrap, reflection, outlet removal (the faces, Geometry.hpp; serial: it may
+  // compact the arrays).
   bool removed = false;
   size_t w = 0;
   for (size_t i = 0; i < parts_.x.size(); ++i) {
-    Vec3& x = parts_.x[i];
-    Vec3& v = parts_.v[i];
-    bool gone = false;
-    for (int a = 0; a < 3; ++a) {
-      const double lo = box_.lo[a], hi = box_.hi[a];
-      if (box_.periodic[a]) {
-        const double L = hi - lo;
-        if (x[a] < lo) x[a] += L;
-        else if (x[a] >= hi) x[a] -= L;
-        continue;
-      }
-      if (faceKind_[2 * a + 1] == pb::BOUNDARY_KIND_OUTLET && x[a] > hi) {
-        gone = true;
-        break;
-      }
-      // Reflecting faces: the sphere bounces when its surface reaches the face.
-      if (faceKind_[2 * a] != pb::BOUNDARY_KIND_OUTLET && x[a] < lo + radius_) {
-        x[a] = 2.0 * (lo + radius_) - x[a];
-        if (v[a] < 0) v[a] = -v[a];
-      }
-      if (faceKind_[2 * a + 1] != pb::BOUNDARY_KIND_OUTLET && x[a] > hi - radius_) {
-        x[a] = 2.0 * (hi - radius_) - x[a];
-        if (v[a] > 0) v[a] = -v[a];
-      }
-    }
+    const bool gone = applyFaces(box_, faces_, radius_, true, parts_.x[i], parts_.v[i]);
     if (gone) {
       ++penetrated_;
       removed = true;

@@ -15,11 +15,15 @@
 #include <string>
 #include <vector>
 
-#include "ContactLaw.hpp"
 #include "NeighborList.hpp"
 #include "ParticleStore.hpp"
-#include "Insertion.hpp"
-#include "Vec3.hpp"
+#include "cfddem/models/ContactLaw.hpp"
+#include "cfddem/models/FluidForces.hpp"
+#include "cfddem/models/Geometry.hpp"
+#include "cfddem/models/Insertion.hpp"
+#include "cfddem/models/SetupError.hpp"
+#include "cfddem/models/Vec3.hpp"
+#include "cfddem/protocol/DemExchange.hpp"
 #include "cfddem/v1/cfddem.pb.h"
 
 namespace cfddem {
@@ -30,40 +34,14 @@ namespace cfddem::dem {
 
 namespace pb = ::cfddem::v1;
 
-/// A setup value the DEM cannot work with; names the field.
-class SetupError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 /// A particle state the DEM cannot go on from (non-finite, outside the domain); names it.
 class PhysicsError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-enum class DragIntegration { Exponential, Implicit };
-
-struct DemDiagnostics {
-  uint64_t generated = 0, inDomain = 0, penetrated = 0, deposited = 0;
-  uint64_t contactsPP = 0, contactsPG = 0, contactsPW = 0;
-  double maxOverlapRatio = 0;  // largest compressive overlap / particle diameter
-  double kineticEnergy = 0, rotationalEnergy = 0;
-  uint64_t insertionDeferred = 0;
-  uint64_t neighborBuilds = 0;
-  // Cumulative particles counted as captured when they were first found deposited (at the
-  // end of a run() call, i.e. of a coupling window), by the kind of their first contact:
-  // a grain (captured by the collector) or another particle (captured by the deposit).
-  uint64_t capturedByGrain = 0, capturedByParticle = 0;
-};
-
-/// One contact of the network, for snapshots and the deposit analysis.
-struct ContactRecord {
-  uint64_t idI = 0;
-  uint64_t idJ = 0;      // particle id, or 0 for a static partner
-  int32_t partner = -1;  // static partner index, or -1
-  double overlap = 0;
-  double radius = 0;
-};
+using DemCounters = protocol::DemCounters;
+using ContactRecord = protocol::ContactRecord;
 
 class DemSystem {
  public:
@@ -89,6 +67,7 @@ class DemSystem {
   uint64_t generated() const { return insertion_.generated(); }  // cumulative particles inserted
   uint64_t penetrated() const { return penetrated_; }            // cumulative particles out at the outlet
   double mass() const { return mass_; }
+  double volume() const { return volume_; }
   double inertia() const { return inertia_; }
   const std::vector<StaticPartner>& statics() const { return statics_; }
   const ContactLaw& law() const { return law_; }
@@ -96,9 +75,9 @@ class DemSystem {
   const PairParams& pairStatic(size_t k) const { return ps_[k]; }
 
   // ---- fluid coupling for the current window
-  /// Per-particle drag coefficient, fluid velocity, pressure gradient (by id); particles
-  /// without a sample get no fluid force. Throws std::invalid_argument naming a bad value.
-  void setFluidSamples(const pb::FluidSamples& s);
+  /// The window's fluid action by particle id (protocol::readFluidSamples); particles without
+  /// a sample, and every particle when the setup turns the fluid forces off, get none.
+  void setFluid(const std::vector<std::pair<uint64_t, FluidAction>>& samples);
   /// Uniform fluid data for every particle (tests).
   void setUniformFluid(double beta, const Vec3& u, const Vec3& gradP);
 
@@ -112,15 +91,18 @@ class DemSystem {
   /// Checks every particle: finite, inside the domain. Throws PhysicsError naming it.
   void checkState() const;
 
-  DemDiagnostics diagnostics() const;
-  /// The same with the deposit flags of the current state (depositedFlags()) given, so that a
-  /// window analyses the deposit once (issue 11).
-  DemDiagnostics diagnostics(const std::vector<char>& deposited) const;
+  /// The counters of the current state (the window's inserted / removed left 0); the contact
+  /// part from `summary`, the summary of contacts().
+  DemCounters diagnostics(const protocol::ContactSummary& summary) const;
+  DemCounters diagnostics() const;
+  protocol::ContactSummary contactSummary() const;
   /// Counts the particles found deposited for the first time by the kind of their first
   /// contact (issue 15: captured by the grain or by the deposit); the service calls it at the
   /// end of every coupling window, so the counts depend on the windows, not on output.
   void countCaptures();
   void countCaptures(const std::vector<char>& deposited);
+  double kineticEnergy() const;
+  double rotationalEnergy() const;
   uint64_t capturedByGrain() const { return capturedByGrain_; }
   uint64_t capturedByParticle() const { return capturedByParticle_; }
   /// Elastic energy stored in the contacts (Hertz only; 0 otherwise).
@@ -162,7 +144,7 @@ class DemSystem {
   std::vector<PairParams> ps_;  // per static partner
   std::vector<StaticPartner> statics_;
   Box box_;
-  int faceKind_[6] = {0, 0, 0, 0, 0, 0};  // pb::BoundaryKind per face
+  Faces faces_;
   double lowLimit_[3] = {0, 0, 0}, highLimit_[3] = {0, 0, 0};
   double radius_ = 0, mass_ = 0, inertia_ = 0, volume_ = 0;
   Vec3 gravity_;

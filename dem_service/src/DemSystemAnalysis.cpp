@@ -50,44 +50,47 @@ std::vector<ContactRecord> DemSystem::contacts() const {
 }
 
 std::vector<char> DemSystem::depositedFlags() const {
-  // The alive contacts as a graph: particle pairs, and the particles on a grain (planes
-  // do not count: the schema's definition, cfddem/protocol/Deposited.hpp).
-  const size_t n = parts_.x.size();
-  if (nl_.particles() != n) return std::vector<char>(n, 0);
-  std::vector<std::pair<uint32_t, uint32_t>> pp;
-  std::vector<uint32_t> onGrain;
-  for (size_t i = 0; i < n; ++i) {
-    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
-      if (nl_.history(k).alive != 0.0) pp.emplace_back(static_cast<uint32_t>(i), nl_.partner(k));
-    for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k)
-      if (nl_.staticHistory(k).alive != 0.0 && !statics_[nl_.staticPartner(k)].plane) onGrain.push_back(static_cast<uint32_t>(i));
-  }
-  return protocol::schema::depositedFlags(n, pp, onGrain);
+  if (nl_.particles() != parts_.x.size()) return std::vector<char>(parts_.x.size(), 0);
+  return contactSummary().deposited;
 }
 
-DemDiagnostics DemSystem::diagnostics() const { return diagnostics(depositedFlags()); }
+protocol::ContactSummary DemSystem::contactSummary() const {
+  return protocol::summarizeContacts(parts_.id, contacts(), statics_, 2.0 * radius_);
+}
 
-DemDiagnostics DemSystem::diagnostics(const std::vector<char>& deposited) const {
-  DemDiagnostics d;
+DemCounters DemSystem::diagnostics() const { return diagnostics(contactSummary()); }
+
+DemCounters DemSystem::diagnostics(const protocol::ContactSummary& summary) const {
+  DemCounters d;
   d.generated = insertion_.generated();
   d.inDomain = parts_.x.size();
   d.penetrated = penetrated_;
   d.insertionDeferred = insertion_.deferred();
   d.neighborBuilds = nl_.builds();
-  for (const auto& c : contacts()) {
-    if (c.partner < 0) ++d.contactsPP;
-    else if (statics_[static_cast<size_t>(c.partner)].plane) ++d.contactsPW;
-    else ++d.contactsPG;
-    d.maxOverlapRatio = std::max(d.maxOverlapRatio, c.overlap / (2.0 * radius_));
-  }
-  for (size_t i = 0; i < parts_.x.size(); ++i) {
-    d.kineticEnergy += 0.5 * mass_ * norm2(parts_.v[i]);
-    d.rotationalEnergy += 0.5 * inertia_ * norm2(parts_.w[i]);
-  }
-  for (char c : deposited) d.deposited += c ? 1 : 0;
+  d.contactsPP = summary.particleParticle;
+  d.contactsPG = summary.particleGrain;
+  d.contactsPW = summary.particleWall;
+  d.maxOverlapRatio = summary.maxOverlapRatio;
+  d.kineticEnergy = kineticEnergy();
+  d.rotationalEnergy = rotationalEnergy();
+  d.deposited = summary.depositedCount;
   d.capturedByGrain = capturedByGrain_;
   d.capturedByParticle = capturedByParticle_;
+  d.reportsCaptures = true;
+  d.radius = radius_;
   return d;
+}
+
+double DemSystem::kineticEnergy() const {
+  double e = 0;
+  for (size_t i = 0; i < parts_.x.size(); ++i) e += 0.5 * mass_ * norm2(parts_.v[i]);
+  return e;
+}
+
+double DemSystem::rotationalEnergy() const {
+  double e = 0;
+  for (size_t i = 0; i < parts_.x.size(); ++i) e += 0.5 * inertia_ * norm2(parts_.w[i]);
+  return e;
 }
 
 void DemSystem::countCaptures() { countCaptures(depositedFlags()); }

@@ -8,39 +8,15 @@
 #include <cstdint>
 #include <vector>
 
-#include "ContactLaw.hpp"
-#include "Vec3.hpp"
+#include "cfddem/models/ContactTypes.hpp"
+#include "cfddem/models/Geometry.hpp"
+#include "cfddem/models/Vec3.hpp"
 
 namespace cfddem {
 class Hdf5File;
 }
 
 namespace cfddem::dem {
-
-struct Box {
-  Vec3 lo, hi;
-  bool periodic[3] = {false, false, false};
-  Vec3 length() const { return hi - lo; }
-  /// Minimum-image separation along periodic axes, for |d| < 1.5 L (positions are
-  /// wrapped into the box every step).
-  Vec3 minimumImage(Vec3 d) const {
-    for (int a = 0; a < 3; ++a)
-      if (periodic[a]) {
-        const double L = hi[a] - lo[a];
-        if (d[a] > 0.5 * L) d[a] -= L;
-        else if (d[a] < -0.5 * L) d[a] += L;
-      }
-    return d;
-  }
-};
-
-/// A fixed contact partner: a sphere (radius > 0) or a plane z = z0 (radius 0).
-struct StaticPartner {
-  Vec3 centre;
-  double radius = 0;
-  bool plane = false;
-  double z0 = 0;
-};
 
 class NeighborList {
  public:

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "Vec3.hpp"
+#include "cfddem/models/Vec3.hpp"
 
 namespace cfddem::dem {
 

@@ -4,8 +4,8 @@
 #include <cstring>
 #include <vector>
 
-#include "ContactTypes.hpp"
-#include "Vec3.hpp"
+#include "cfddem/models/ContactTypes.hpp"
+#include "cfddem/models/Vec3.hpp"
 
 namespace cfddem::dem::state {
 

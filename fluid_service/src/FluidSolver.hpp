@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "DragRegistry.hpp"
+#include "cfddem/models/drag/DragRegistry.hpp"
 #include "Grid.hpp"
 #include "ImmersedGrains.hpp"
 #include "Kernel.hpp"

@@ -43,21 +43,6 @@ size_t editDistance(const std::string& a, const std::string& b) {
 ConfigError::ConfigError(const std::vector<std::string>& problems)
     : std::runtime_error(joinProblems(problems)), problems_(problems) {}
 
-bool Range::contains(double v) const {
-  if (loOpen ? !(v > lo) : !(v >= lo)) return false;
-  if (hiOpen ? !(v < hi) : !(v <= hi)) return false;
-  return true;
-}
-
-std::string Range::describe() const {
-  const bool hasLo = std::isfinite(lo), hasHi = std::isfinite(hi);
-  if (hasLo && !hasHi) return strformat("a number %s %s", loOpen ? ">" : ">=", formatDouble(lo).c_str());
-  if (!hasLo && hasHi) return strformat("a number %s %s", hiOpen ? "<" : "<=", formatDouble(hi).c_str());
-  if (hasLo && hasHi)
-    return strformat("a number in %s%s, %s%s", loOpen ? "(" : "[", formatDouble(lo).c_str(), formatDouble(hi).c_str(),
-                     hiOpen ? ")" : "]");
-  return "a finite number";
-}
 
 ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<ConfigContext> ctx)
     : node_(std::move(node)), path_(std::move(path)), ctx_(std::move(ctx)) {

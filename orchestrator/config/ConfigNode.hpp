@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "cfddem/models/Range.hpp"
+
 namespace cfddem::orch {
 
 /// All problems found in a config file, one per line.
@@ -24,20 +26,6 @@ class ConfigError : public std::runtime_error {
 
  private:
   std::vector<std::string> problems_;
-};
-
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool loOpen = false;
-  bool hiOpen = false;
-  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Range nonNegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
-  static Range closed(double a, double b) { return {a, b, false, false}; }
-  static Range openClosed(double a, double b) { return {a, b, true, false}; }
-  static Range open(double a, double b) { return {a, b, true, true}; }
-  bool contains(double v) const;
-  std::string describe() const;
 };
 
 struct ConfigContext {

@@ -2,8 +2,8 @@
 
 #include <cstdint>
 
-#include "ContactRegistry.hpp"
-#include "InsertionRule.hpp"
+#include "cfddem/models/ContactRegistry.hpp"
+#include "cfddem/models/InsertionRule.hpp"
 #include "SetupFields.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -14,7 +14,7 @@ using dem::ContactChoice;
 using dem::ParamScope;
 using dem::ParamSpec;
 
-Range rangeOf(const ParamSpec& s) { return Range{s.lo, s.hi, s.loOpen, s.hiOpen}; }
+Range rangeOf(const ParamSpec& s) { return s.range; }
 
 /// The models that take `key`, "rolling=cdt|epsd" style, for messages.
 std::string takenBy(const std::string& key) {

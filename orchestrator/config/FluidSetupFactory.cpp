@@ -1,6 +1,6 @@
 #include "FluidSetupFactory.hpp"
 
-#include "DragRegistry.hpp"
+#include "cfddem/models/drag/DragRegistry.hpp"
 #include "SetupFields.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -30,7 +30,7 @@ void readDrag(ConfigNode& drag, pb::DragSetup& out) {
   const fluid::drag::LawSpec* law = fluid::drag::findLaw(out.law());
   if (law == nullptr) return;  // reported by choice()
   for (const auto& p : law->parameters) {
-    const Range r{p.range.lo, p.range.hi, p.range.loOpen, p.range.hiOpen};
+    const Range& r = p.range;
     auto* np = out.add_parameters();
     np->set_name(p.name);
     np->set_value(drag.number(p.name, p.defaultValue, r));

@@ -41,17 +41,17 @@ add_library(config_loader STATIC
   ${ROOT}/orchestrator/config/RunConfig.cpp
   ${ROOT}/orchestrator/config/DemSetupFactory.cpp
   ${ROOT}/orchestrator/config/FluidSetupFactory.cpp
-  ${ROOT}/dem_service/models/ContactKernels.cpp
-  ${ROOT}/dem_service/models/ContactRegistry.cpp
-  ${ROOT}/fluid_service/src/drag/DragRegistry.cpp
-  ${ROOT}/fluid_service/src/drag/Stokes.cpp
-  ${ROOT}/fluid_service/src/drag/SchillerNaumann.cpp
-  ${ROOT}/fluid_service/src/drag/Gidaspow.cpp
-  ${ROOT}/fluid_service/src/drag/DiFelice.cpp
-  ${ROOT}/fluid_service/src/drag/Beetstra.cpp
+  ${ROOT}/models/src/Range.cpp
+  ${ROOT}/models/src/ContactKernels.cpp
+  ${ROOT}/models/src/ContactRegistry.cpp
+  ${ROOT}/models/src/drag/DragRegistry.cpp
+  ${ROOT}/models/src/drag/Stokes.cpp
+  ${ROOT}/models/src/drag/SchillerNaumann.cpp
+  ${ROOT}/models/src/drag/Gidaspow.cpp
+  ${ROOT}/models/src/drag/DiFelice.cpp
+  ${ROOT}/models/src/drag/Beetstra.cpp
   ${ROOT}/common/src/Sha256.cpp)
-target_include_directories(config_loader PUBLIC ${ROOT}/orchestrator/config ${ROOT}/dem_service/models
-                           ${ROOT}/fluid_service/src/drag ${ROOT}/fluid_service/src)
+target_include_directories(config_loader PUBLIC ${ROOT}/orchestrator/config ${ROOT}/models/include)
 target_link_libraries(config_loader PUBLIC decoder yaml-cpp OpenSSL::Crypto)
 add_executable(fuzz_config fuzz_config.cpp)
 target_link_libraries(fuzz_config PRIVATE config_loader)

@@ -138,7 +138,7 @@ Capture coupled(FrozenFlow& flow, const pb::Configure& dc, const StartSquare& sq
         if (viscous) s.add_stress_divergence(ts[3 * i + q]);
       }
     }
-    dem.setFluidSamples(s);
+    dem.setFluid(protocol::readFluidSamples(s, dem.volume()));
     for (uint64_t k = 0; k < stepsPerWindow && dem.size() > 0; ++k) {
       dem.run(1);
       // First contact with a grain: captured, taken out (moved past the outlet, removed by

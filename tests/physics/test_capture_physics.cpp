@@ -298,7 +298,7 @@ TEST(CapturePhysics, InterpolatedSamplingKeepsTheExchangedMomentumExact) {
         smp.add_pressure_gradient(gs[3 * i + q]);
       }
     }
-    dem.setFluidSamples(smp);
+    dem.setFluid(protocol::readFluidSamples(smp, dem.volume()));
     dem.resetDragAccumulators();
     dem.run(steps);
     double sum[3] = {0, 0, 0}, mag = 0;

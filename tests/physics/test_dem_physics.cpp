@@ -6,12 +6,15 @@
 #include <cstdio>
 #include <string>
 
-#include "ContactKernels.hpp"
+#include "cfddem/models/ContactKernels.hpp"
 #include "DemService.hpp"
 #include "DemSystem.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/protocol/Codec.hpp"
+#include "cfddem/protocol/DemExchange.hpp"
+#include "cfddem/protocol/Messages.hpp"
 
 using namespace cfddem;
 using namespace cfddem::dem;
@@ -292,7 +295,7 @@ TEST(DemPhysics, ModelAForcesFromThePressureGradientAndTheStressDivergence) {
         smp.add_pressure_gradient(g[q]);
         if (mode == 2) smp.add_stress_divergence(tauShare * g[q]);
       }
-      s.setFluidSamples(smp);
+      s.setFluid(protocol::readFluidSamples(smp, s.volume()));
     }
     s.run(100);
     return std::make_pair(s.velocities()[0], 100 * s.dt() / s.mass() * (4.0 / 3.0 * M_PI * std::pow(s.radius(), 3)));
@@ -318,11 +321,14 @@ TEST(DemPhysics, ModelAForcesFromThePressureGradientAndTheStressDivergence) {
     bad.add_pressure_gradient(0.0);
   }
   bad.add_stress_divergence(1.0);
+  // The decoder refuses the lengths before any service sees them.
+  pb::Envelope env = protocol::makeEnvelope(1);
+  *env.mutable_advance()->mutable_samples() = bad;
   try {
-    s.setFluidSamples(bad);
+    protocol::validate(env);
     ADD_FAILURE() << "a 1-value stress divergence for one particle was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("stress divergence"), std::string::npos) << e.what();
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_NE(std::string(e.what()).find("stress_divergence"), std::string::npos) << e.what();
   }
 }
 

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "ContactKernels.hpp"
-#include "ContactLaw.hpp"
+#include "cfddem/models/ContactKernels.hpp"
+#include "cfddem/models/ContactLaw.hpp"
 
 using namespace cfddem::dem;
 using namespace cfddem::dem::contact;

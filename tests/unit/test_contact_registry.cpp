@@ -6,8 +6,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "ContactLaw.hpp"
-#include "ContactRegistry.hpp"
+#include "cfddem/models/ContactLaw.hpp"
+#include "cfddem/models/ContactRegistry.hpp"
 #include "cfddem/common/Strings.hpp"
 
 using namespace cfddem::dem;
@@ -84,7 +84,7 @@ TEST(ContactRegistry, ParametersBelongToTheModelsThatTakeThem) {
 TEST(ContactRegistry, ParameterRangesNameThePathAndTheRange) {
   const ParamSpec& nu = materialParameter("poisson_ratio");
   EXPECT_EQ(rangeProblem(nu, 0.25, "x.poisson_ratio"), "");
-  EXPECT_EQ(rangeProblem(nu, 0.7, "x.poisson_ratio"), "x.poisson_ratio: 0.7 is out of range; expected (-1, 0.5)");
+  EXPECT_EQ(rangeProblem(nu, 0.7, "x.poisson_ratio"), "x.poisson_ratio: 0.7 is out of range; expected a number in (-1, 0.5)");
   EXPECT_NE(rangeProblem(materialParameter("density"), 0.0, "d"), "");
   EXPECT_THROW(materialParameter("colour"), std::invalid_argument);
 }

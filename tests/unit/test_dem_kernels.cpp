@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "ContactKernels.hpp"
-#include "Rng.hpp"
+#include "cfddem/models/ContactKernels.hpp"
+#include "cfddem/models/Rng.hpp"
 
 using namespace cfddem::dem;
 using namespace cfddem::dem::kernels;

@@ -21,7 +21,7 @@ namespace {
 struct Outcome {
   std::vector<uint64_t> id;
   std::vector<dem::Vec3> x, v, w;
-  dem::DemDiagnostics d;
+  dem::DemCounters d;
 };
 
 std::unique_ptr<dem::DemSystem> makeSystem(unsigned threads, const char* rolling = nullptr) {

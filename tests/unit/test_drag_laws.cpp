@@ -8,12 +8,12 @@
 #include <set>
 #include <stdexcept>
 
-#include "Beetstra.hpp"
-#include "DiFelice.hpp"
-#include "DragRegistry.hpp"
-#include "Gidaspow.hpp"
-#include "SchillerNaumann.hpp"
-#include "Stokes.hpp"
+#include "cfddem/models/drag/Beetstra.hpp"
+#include "cfddem/models/drag/DiFelice.hpp"
+#include "cfddem/models/drag/DragRegistry.hpp"
+#include "cfddem/models/drag/Gidaspow.hpp"
+#include "cfddem/models/drag/SchillerNaumann.hpp"
+#include "cfddem/models/drag/Stokes.hpp"
 
 using namespace cfddem::fluid::drag;
 
