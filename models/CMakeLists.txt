@@ -8,6 +8,7 @@ add_library(cfddem_models
   src/ContactRegistry.cpp
   src/ContactLaw.cpp
   src/Insertion.cpp
+  src/EngineSupport.cpp
   src/drag/DragRegistry.cpp
   src/drag/Stokes.cpp
   src/drag/SchillerNaumann.cpp

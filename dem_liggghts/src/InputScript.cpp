@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "cfddem/models/EngineSupport.hpp"
 #include "cfddem/models/SetupError.hpp"
 
 namespace cfddem::lig {
@@ -34,34 +35,25 @@ std::string pairTable(const char* name, double pp, double pg, double pw) {
 ModelScript mapContactModel(const pb::DemSetup& d) {
   ModelScript out;
   const auto& c = d.contact();
-  if (c.normal() != "hertz")
-    throw SetupError("dem.contact.normal: '" + c.normal() +
-                     "' is not a LIGGGHTS 3.8 model dem_liggghts maps (it maps hertz; for adhesion use normal hertz "
-                     "with dem.contact.cohesion sjkr|sjkr2, or run dem_service for jkr)");
-  if (c.tangential() != "mindlin")
-    throw SetupError("dem.contact.tangential: '" + c.tangential() +
-                     "' has no LIGGGHTS counterpart dem_liggghts maps (pair gran always has a tangential model; it "
-                     "maps mindlin to tangential history)");
-  if (c.damping() != "hertz_mindlin" && c.damping() != "none")
-    throw SetupError("dem.contact.damping: '" + c.damping() + "' is not mapped (hertz_mindlin or none)");
+  // What dem_liggghts implements (EngineSupport.cpp): refused naming the key otherwise.
+  const dem::EngineSupport& self = *dem::findEngine("dem_liggghts");
+  const std::string cohesion = c.cohesion().empty() ? "none" : c.cohesion();
+  const std::pair<const char*, std::string> chosen[] = {
+      {"normal", c.normal()}, {"damping", c.damping()}, {"tangential", c.tangential()}, {"rolling", c.rolling()},
+      {"cohesion", cohesion}};
+  for (const auto& [key, value] : chosen) {
+    const std::string problem = dem::supportProblem(self, key, value);
+    if (!problem.empty()) throw SetupError(std::string("dem.contact.") + key + ": " + problem);
+  }
+  // normal hertz + damping -> model hertz; tangential mindlin -> tangential history.
   std::string model = "model hertz tangential history";
-  if (!c.cohesion().empty()) {
-    if (c.cohesion() != "sjkr" && c.cohesion() != "sjkr2")
-      throw SetupError("dem.contact.cohesion: unknown '" + c.cohesion() + "'; expected sjkr|sjkr2");
-    model += " cohesion " + c.cohesion();
-  }
+  if (cohesion != "none") model += " cohesion " + cohesion;
   const std::string& r = c.rolling();
-  if (r == "cdt" || r == "epsd" || r == "epsd2") {
-    model += " rolling_friction " + r;
-    if (r == "cdt")
-      out.warnings.push_back("dem_liggghts: LIGGGHTS' rolling cdt is mu_r k_n delta R* on the relative spin, "
-                             "dem_service's cdt mu_r |F_n| R_i on each body's spin (docs/physics.md §1)");
-    if (r == "cdt" && c.rolling_rest_threshold() > 0)
-      out.warnings.push_back("dem.contact.rolling_rest_threshold is ignored: LIGGGHTS' cdt has no rest threshold");
-  } else if (r != "none") {
-    throw SetupError("dem.contact.rolling: '" + r +
-                     "' is not a LIGGGHTS 3.8 model dem_liggghts maps (cdt, epsd, epsd2 or none)");
-  }
+  if (r != "none") model += " rolling_friction " + r;
+  for (const auto& [key, what] : self.ownWay)
+    if (key != "rolling_load" || r != "none") out.warnings.push_back("dem_liggghts: dem.contact." + key + ": " + what);
+  if (r == "cdt" && c.rolling_rest_threshold() > 0)
+    out.warnings.push_back("dem.contact.rolling_rest_threshold is ignored: LIGGGHTS' cdt has no rest threshold");
   out.pairModel = model;
 
   const auto& pm = d.particle_material();

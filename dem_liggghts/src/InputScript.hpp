@@ -8,8 +8,9 @@
 //   rolling cdt | epsd | epsd2            -> rolling_friction cdt | epsd | epsd2 (LIGGGHTS' cdt
 //                                           acts on the relative spin with load k_n d and R*)
 //   cohesion sjkr | sjkr2                 -> cohesion sjkr | sjkr2 (F = k A, A the contact area)
-// and what it refuses, naming the key: normal jkr / none, tangential none, rolling
-// cdt_relative. Atom types: 1 particles, 2 grains (frozen spheres), 3 wall planes.
+// and what it refuses (what EngineSupport.cpp does not list for dem_liggghts), naming the key:
+// normal jkr / none, tangential none, rolling cdt_relative. Atom types: 1 particles, 2 grains
+// (frozen spheres), 3 wall planes.
 #include <string>
 #include <vector>
 

@@ -9,6 +9,7 @@
 
 #include "cfddem/common/SpinBarrier.hpp"
 #include "cfddem/common/Strings.hpp"
+#include "cfddem/models/EngineSupport.hpp"
 
 namespace cfddem::dem {
 
@@ -80,10 +81,20 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
   fluidForces_ = d.fluid_forces();
   dragMode_ = protocol::readDragIntegration(d);
 
-  if (!d.contact().cohesion().empty())
-    throw SetupError("dem.contact.cohesion: '" + d.contact().cohesion() +
-                     "' is not a dem_service model (LIGGGHTS' SJKR cohesion: run it with services.dem.command: "
-                     "[dem_liggghts]; dem_service's adhesion is normal jkr)");
+  {
+    // What this engine implements (EngineSupport.cpp).
+    const EngineSupport& self = *findEngine("dem_service");
+    const auto& c = d.contact();
+    const std::pair<const char*, std::string> chosen[] = {{"normal", c.normal()},
+                                                          {"damping", c.damping()},
+                                                          {"tangential", c.tangential()},
+                                                          {"rolling", c.rolling()},
+                                                          {"cohesion", c.cohesion().empty() ? "none" : c.cohesion()}};
+    for (const auto& [key, value] : chosen) {
+      const std::string problem = supportProblem(self, key, value);
+      if (!problem.empty()) throw SetupError(std::string("dem.contact.") + key + ": " + problem);
+    }
+  }
 
   try {
     const auto& c = d.contact();

@@ -191,6 +191,12 @@ const std::vector<OptionSpec>& contactOptions() {
          "EDEM 2020: the stable branch a(delta) both ways, force from the gap delta_c = a_c^2/R* - sqrt(4 pi gamma "
          "a_c/E*), zero beyond it"}},
        "the JKR force-overlap law (docs/physics.md §1, \"JKR as EDEM applies it\")"},
+      {"cohesion", "none", "normal", "hertz",
+       {{"none", static_cast<int>(CohesionKind::None), "no cohesion beside the normal model"},
+        {"sjkr", static_cast<int>(CohesionKind::Sjkr),
+         "LIGGGHTS' SJKR: F = k A, A the contact area, k = cohesion_energy_density (J/m^3)"},
+        {"sjkr2", static_cast<int>(CohesionKind::Sjkr2), "LIGGGHTS' SJKR2, its second simplified JKR"}},
+       "cohesion added to normal hertz (LIGGGHTS' models, dem_liggghts)"},
   };
   return table;
 }

@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "cfddem/models/ContactRegistry.hpp"
+#include "cfddem/models/EngineSupport.hpp"
 #include "cfddem/models/InsertionRule.hpp"
 #include "SetupFields.hpp"
 #include "cfddem/common/Strings.hpp"
@@ -70,7 +71,7 @@ void readDemMaterial(ConfigNode node, pb::Material& m, const std::string& fallba
 }
 
 void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
-                    pb::DemSetup& dem) {
+                    const std::string& engineExecutable, pb::DemSetup& dem) {
   dem.set_particle_diameter(d.number("particle_diameter", Range::positive()));
 
   // ---- contact law: keys and combinations through the registry
@@ -106,6 +107,7 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
 
   // Named options (load measures, JKR variant): values and defaults from the registry; given
   // for a law that does not take them, refused like a parameter.
+  std::vector<std::pair<std::string, std::string>> chosenOptions;
   for (const auto& opt : dem::contactOptions()) {
     std::string v = opt.defaultValue;
     if (law != nullptr && !opt.takenBy(*law)) {
@@ -125,19 +127,20 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
     if (key == "rolling_load") cm->set_rolling_load(v);
     else if (key == "sliding_load") cm->set_sliding_load(v);
     else if (key == "jkr_variant") cm->set_jkr_variant(v);
+    else if (key == "cohesion") cm->set_cohesion(v == "none" ? "" : v);  // unset without one
     else contact.problem(key, "registry option without a field in ContactModel");
+    chosenOptions.emplace_back(key, v);
   }
 
-  // Cohesion added to the normal model (LIGGGHTS' SJKR, F = k A: dem_liggghts runs it,
-  // dem_service refuses it at configure). Left unset without one, so the setup of every
-  // case without cohesion is what it was.
-  {
-    const std::string coh = contact.choice("cohesion", "none", {"none", "sjkr", "sjkr2"});
-    if (coh != "none") {
-      cm->set_cohesion(coh);
-      if (keys[0] != "hertz")
-        contact.problem("cohesion", strformat("'%s' is added to normal hertz only, not to normal %s", coh.c_str(),
-                                              keys[0].c_str()));
+  // What the engine the case runs implements (EngineSupport.cpp), when the command names one.
+  if (const dem::EngineSupport* engine = dem::findEngine(engineExecutable); engine != nullptr && allKnown) {
+    for (size_t s = 0; s < 4; ++s) {
+      const std::string problem = dem::supportProblem(*engine, dem::contactSlots()[s], keys[s]);
+      if (!problem.empty()) contact.problem(dem::contactSlots()[s], problem);
+    }
+    for (const auto& [key, value] : chosenOptions) {
+      const std::string problem = dem::supportProblem(*engine, key, value);
+      if (!problem.empty()) contact.problem(key, problem);
     }
   }
   readInteraction(d.child("particle_particle"), law, cm->cohesion(), *dem.mutable_particle_particle());

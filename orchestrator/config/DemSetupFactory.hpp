@@ -22,8 +22,10 @@ void readDemMaterial(ConfigNode node, pb::Material& m, const std::string& fallba
 /// The `dem:` section: contact law and interaction parameters, insertion, neighbour list,
 /// threads, drag integration, warnings. `lo`/`hi` are the domain (the insertion plane must
 /// lie inside). Domain, obstacles, materials, gravity and seed come from the shared
-/// sections (RunConfig). Problems go to the node's context.
+/// sections (RunConfig). `engineExecutable`, the DEM command's executable: when it names an
+/// engine of EngineSupport.hpp, what that engine does not implement is a problem too.
+/// Problems go to the node's context.
 void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
-                    pb::DemSetup& dem);
+                    const std::string& engineExecutable, pb::DemSetup& dem);
 
 }  // namespace cfddem::orch

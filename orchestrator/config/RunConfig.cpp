@@ -279,7 +279,7 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
     pb::FluidSetup& fl = *fc.mutable_fluid();
 
     // ---- DEM section (read first: the particle diameter checks the grains)
-    readDemSection(root.child("dem"), geo.lo, geo.hi, dem);
+    readDemSection(root.child("dem"), geo.lo, geo.hi, rc.dem.command.empty() ? std::string() : rc.dem.command[0], dem);
 
     // ---- grains
     {

@@ -44,6 +44,7 @@ add_library(config_loader STATIC
   ${ROOT}/models/src/Range.cpp
   ${ROOT}/models/src/ContactKernels.cpp
   ${ROOT}/models/src/ContactRegistry.cpp
+  ${ROOT}/models/src/EngineSupport.cpp
   ${ROOT}/models/src/drag/DragRegistry.cpp
   ${ROOT}/models/src/drag/Stokes.cpp
   ${ROOT}/models/src/drag/SchillerNaumann.cpp

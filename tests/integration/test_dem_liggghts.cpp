@@ -202,10 +202,12 @@ TEST(DemLiggghts, ModelsLiggghtsLacksAreRefusedAtConfigureNamingTheKey) {
     const char* value;
     const char* expected;
   };
-  const Case cases[] = {{"normal", "jkr", "dem.contact.normal: 'jkr' is not a LIGGGHTS 3.8 model"},
-                        {"tangential", "none", "dem.contact.tangential: 'none' has no LIGGGHTS counterpart"},
-                        {"rolling", "cdt_relative", "dem.contact.rolling: 'cdt_relative' is not a LIGGGHTS 3.8 model"},
-                        {"cohesion", "easo", "dem.contact.cohesion: unknown 'easo'; expected sjkr|sjkr2"}};
+  const Case cases[] = {
+      {"normal", "jkr", "dem.contact.normal: 'jkr' is not implemented by dem_liggghts (it implements hertz;"},
+      {"tangential", "none", "dem.contact.tangential: 'none' is not implemented by dem_liggghts (it implements mindlin;"},
+      {"rolling", "cdt_relative",
+       "dem.contact.rolling: 'cdt_relative' is not implemented by dem_liggghts (it implements none|cdt|epsd|epsd2;"},
+      {"cohesion", "easo", "dem.contact.cohesion: 'easo' is not implemented by dem_liggghts (it implements none|sjkr|sjkr2)"}};
   for (const Case& k : cases) {
     v1::Configure c = hertzConfigure();
     auto* m = c.mutable_dem()->mutable_contact();
@@ -334,7 +336,9 @@ TEST(DemLiggghts, JkrIsRefusedAtConfigureNamingTheKey) {
                   {{"services.dem.command", "[dem_liggghts]"}, {"run.end_time", "1.0e-7"}}, file);
   const auto r = orchestrate(file, dir / "out", {}, 120s);
   EXPECT_NE(r.exitCode, 0);
-  EXPECT_TRUE(test::contains(r.output, "dem.contact.normal: 'jkr' is not a LIGGGHTS 3.8 model")) << r.output;
+  // Refused at the config check, before anything starts (EngineSupport.cpp), naming the key.
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(test::contains(r.output, "dem.contact.normal: 'jkr' is not implemented by dem_liggghts")) << r.output;
 }
 
 TEST(DemLiggghts, CheckpointRestartEndsBitIdentical) {

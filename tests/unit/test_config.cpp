@@ -96,7 +96,8 @@ const std::vector<BadCase>& badCases() {
       {"unknown_cohesion", {{"dem.contact", "{normal: hertz, cohesion: jkr}"}},
        {"dem.contact.cohesion: unknown 'jkr'; expected none|sjkr|sjkr2"}},
       {"cohesion_on_jkr", {{"dem.contact", "{cohesion: sjkr}"}},
-       {"dem.contact.cohesion: 'sjkr' is added to normal hertz only, not to normal jkr"}},
+       {"dem.contact.cohesion: is not taken by the contact law normal=jkr, damping=hertz_mindlin, tangential=mindlin, "
+        "rolling=cdt; only normal=hertz take it"}},
       {"cohesion_energy_missing",
        {{"dem.contact", "{normal: hertz, cohesion: sjkr, rolling: none}"},
         {"dem.particle_particle", "{restitution: 0.1, sliding_friction: 2.0}"},

@@ -93,7 +93,7 @@ TEST(DemServiceHandler, CohesionModelIsRefusedNamingTheKey) {
     FAIL() << "cohesion sjkr accepted";
   } catch (const cfddem::protocol::ServiceError& e) {
     EXPECT_EQ(e.code(), cfddem::v1::ERROR_CODE_INVALID_ARGUMENT);
-    EXPECT_NE(std::string(e.what()).find("dem.contact.cohesion: 'sjkr' is not a dem_service model"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("dem.contact.cohesion: 'sjkr' is not implemented by dem_service (it implements none; dem_service's adhesion is normal jkr"), std::string::npos)
         << e.what();
   }
 }

@@ -25,6 +25,8 @@ enum class LoadMeasure { Net, Repulsive, PulloffOffset };
 /// The JKR force-overlap law: hysteretic (forms on touching, breaks at the instability) or
 /// as EDEM applies it (one curve both ways, attraction from the gap delta_c).
 enum class JkrVariant { Hysteretic, Edem };
+/// Cohesion added to the normal model: LIGGGHTS' SJKR models (dem_liggghts); none elsewhere.
+enum class CohesionKind { None, Sjkr, Sjkr2 };
 
 /// The slots of a contact law, in the order they compose.
 inline const std::vector<std::string>& contactSlots() {
