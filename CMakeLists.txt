@@ -84,6 +84,7 @@ add_subdirectory(protocol)
 add_subdirectory(dem_service)
 add_subdirectory(fluid_service)
 add_subdirectory(orchestrator)
+add_subdirectory(verification)
 
 # LIGGGHTS (libliggghts-dev, built with Open MPI): the optional dem_liggghts service.
 find_path(LIGGGHTS_PREFIX_INCLUDE liggghts/fix_external.h)

@@ -30,8 +30,7 @@ if(TARGET dem_liggghts)
   add_dependencies(engine_bench dem_liggghts)
 endif()
 
-# Capture tables of issue 15 (needs the tests' capture_study library).
-if(TARGET capture_study)
-  add_executable(capture_bench capture_bench.cpp)
-  target_link_libraries(capture_bench PRIVATE capture_study cfddem_warnings)
-endif()
+# Capture tables: streamlines of the frozen flow and coupled particles against filtration theory.
+add_executable(capture_bench capture_bench.cpp)
+target_link_libraries(capture_bench PRIVATE cfddem_verification cfddem_warnings)
+target_compile_definitions(capture_bench PRIVATE CFDDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,10 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "CaptureStudy.hpp"
-#include "FiltrationTheory.hpp"
+#include "cfddem/verification/CaptureStudy.hpp"
+#include "cfddem/verification/FiltrationTheory.hpp"
 
 using namespace cfddem;
+
+const std::string kCase = std::string(CFDDEM_SOURCE_DIR) + "/verification/cases/capture.yaml";
 
 namespace {
 std::string num(double x) {
@@ -60,7 +62,7 @@ int main(int argc, char** argv) {
                         {"fluid.kernel.bandwidth", a["sigma"]}};
   if (!a["sampling"].empty()) ov.push_back({"fluid.kernel.sampling", a["sampling"]});
   const std::string work = (std::filesystem::path(a["work"]) / "capture_bench.yaml").string();
-  capture::FrozenFlow flow(capture::loadCase(ov, work));
+  capture::FrozenFlow flow(capture::loadCase(kCase, ov, work));
   std::printf("# grid %s sigma %s sampling %s: spin-up %d steps, %.1f s, pressure drop %.2f Pa\n", a["grid"].c_str(),
               a["sigma"].c_str(), a["sampling"].empty() ? "(default)" : a["sampling"].c_str(), flow.spinUp().steps,
               flow.spinUp().seconds, flow.solver().pressureDrop());
@@ -77,7 +79,7 @@ int main(int argc, char** argv) {
       capture::Overrides o2 = ov;
       o2.push_back({"dem.particle_diameter", num(dp)});
       o2.push_back({"materials.particle.density", num(rho)});
-      const orch::RunConfig rc = capture::loadCase(o2, work);
+      const orch::RunConfig rc = capture::loadCase(kCase, o2, work);
       const double R = dp / (2 * grain.r);
       const double St = rho * dp * dp / (18 * mu) * U / grain.r;
       capture::StartSquare sq;

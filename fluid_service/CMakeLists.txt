@@ -12,8 +12,6 @@ add_library(fluid_core
   src/ParticleCoupling.cpp
   src/FluidDiagnostics.cpp
   src/MacInterpolation.cpp
-  src/StreamlineCapture.cpp
-  src/FiltrationTheory.cpp
   src/FluidService.cpp)
 target_include_directories(fluid_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(fluid_core PUBLIC cfddem_models protocol cfddem_common OpenMP::OpenMP_CXX PRIVATE cfddem_warnings)

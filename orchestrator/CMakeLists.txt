@@ -5,7 +5,8 @@ add_library(cfddem_config
   config/ConfigNode.cpp
   config/RunConfig.cpp
   config/DemSetupFactory.cpp
-  config/FluidSetupFactory.cpp)
+  config/FluidSetupFactory.cpp
+  config/CaseOverrides.cpp)
 target_include_directories(cfddem_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config)
 target_link_libraries(cfddem_config PUBLIC cfddem_models protocol cfddem_common yaml-cpp PRIVATE cfddem_warnings)
 

@@ -73,13 +73,8 @@ target_link_libraries(test_dem_service_handler PRIVATE dem_core cfddem_config)
 cfddem_test(test_dem_physics physics 300 physics/test_dem_physics.cpp)
 target_link_libraries(test_dem_physics PRIVATE dem_core cfddem_config)
 
-# Capture drivers of issue 15 (streamlines of the frozen flow, coupled DEM particles), shared
-# with bench/capture_bench.cpp.
-add_library(capture_study STATIC physics/CaptureStudy.cpp)
-target_include_directories(capture_study PUBLIC physics)
-target_link_libraries(capture_study PUBLIC fluid_core dem_core cfddem_config test_support PRIVATE cfddem_warnings)
 cfddem_test(test_capture_physics physics 300 physics/test_capture_physics.cpp)
-target_link_libraries(test_capture_physics PRIVATE capture_study)
+target_link_libraries(test_capture_physics PRIVATE cfddem_verification)
 
 cfddem_test(test_fluid_linear_solvers unit 120 unit/test_fluid_linear_solvers.cpp)
 target_link_libraries(test_fluid_linear_solvers PRIVATE fluid_core)

@@ -38,6 +38,15 @@ std::string join(const std::vector<std::string>& items, const std::string& sep) 
   return out;
 }
 
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out(1);
+  for (char c : s) {
+    if (c == sep) out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
+}
+
 std::string formatDouble(double v) {
   for (int prec = 6; prec <= 17; ++prec) {
     std::string s = strformat("%.*g", prec, v);

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "CaptureStudy.hpp"
+#include "cfddem/verification/CaptureStudy.hpp"
 #include "DemSystem.hpp"
-#include "FiltrationTheory.hpp"
+#include "cfddem/verification/FiltrationTheory.hpp"
 #include "TestSupport.hpp"
 
 using namespace cfddem;
@@ -34,6 +34,8 @@ TEST(FiltrationTheory, HappelStreamFunctionIsTheClosedFormAndInterceptionIsOneAn
 }
 
 namespace {
+std::string captureCase() { return test::sourceDir() + "/verification/cases/capture.yaml"; }
+
 /// Impaction efficiency of point particles (Stokes drag, St = tau U / a) on a sphere in
 /// potential flow, from trajectories: phi = U z (1 + a^3 / (2 r^3)), a = U = 1; particles
 /// start 8 radii upstream with the local fluid velocity; bisection for the largest offset b
@@ -99,12 +101,12 @@ namespace {
 /// cells), spun up once for the tests below.
 capture::FrozenFlow& quickFlow() {
   static test::TempDir dir("capture-physics");
-  static capture::FrozenFlow flow(capture::loadCase({}, dir / "capture.yaml"));
+  static capture::FrozenFlow flow(capture::loadCase(captureCase(), {}, dir / "capture.yaml"));
   return flow;
 }
 pb::Configure demCase(const capture::Overrides& o) {
   static test::TempDir dir("capture-physics-dem");
-  return capture::loadCase(o, dir / "dem.yaml").demConfigure;
+  return capture::loadCase(captureCase(), o, dir / "dem.yaml").demConfigure;
 }
 }  // namespace
 

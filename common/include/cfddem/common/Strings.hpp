@@ -11,6 +11,9 @@ std::string strformat(const char* fmt, ...) __attribute__((format(printf, 1, 2))
 /// Joins items with a separator.
 std::string join(const std::vector<std::string>& items, const std::string& sep);
 
+/// Splits at every `sep` ("a..b" gives "a", "", "b"; "" gives one empty item).
+std::vector<std::string> split(const std::string& s, char sep);
+
 /// Shortest decimal text that round-trips a double ("%.17g" trimmed).
 std::string formatDouble(double v);
 

@@ -1,11 +1,11 @@
-#include "CaptureStudy.hpp"
+#include "cfddem/verification/CaptureStudy.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
+#include "CaseOverrides.hpp"
 #include "DemSystem.hpp"
-#include "TestSupport.hpp"
 
 namespace cfddem::capture {
 
@@ -16,8 +16,8 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 bool onRing(const fluid::StartPlane& p, int i, int j) { return i == 0 || j == 0 || i == p.nx - 1 || j == p.ny - 1; }
 }  // namespace
 
-orch::RunConfig loadCase(const Overrides& overrides, const std::string& workFile) {
-  test::writeCase(test::sourceDir() + "/tests/physics/cases/capture.yaml", overrides, workFile);
+orch::RunConfig loadCase(const std::string& caseFile, const Overrides& overrides, const std::string& workFile) {
+  orch::writeCaseWithOverrides(caseFile, overrides, workFile);
   return orch::loadRunConfig(workFile);
 }
 

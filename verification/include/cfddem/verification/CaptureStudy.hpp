@@ -1,9 +1,9 @@
 #pragma once
-// Drivers of the capture checks of issue 15, shared by tests/physics/test_capture_physics.cpp
-// (reduced, label physics) and bench/capture_bench.cpp (the tables): the case
-// tests/physics/cases/capture.yaml with overrides, its frozen clean-bed flow spun up through
+// Drivers of the capture checks, shared by tests/physics/test_capture_physics.cpp (reduced,
+// label physics) and bench/capture_bench.cpp (the tables): the case
+// verification/cases/capture.yaml with overrides, its frozen clean-bed flow spun up through
 // the real fluid service path (FluidService, one_way_frozen), the streamline capture of that
-// flow (fluid_service/src/StreamlineCapture.hpp) and the capture of coupled DEM particles
+// flow (StreamlineCapture.hpp) and the capture of coupled DEM particles
 // that feel the flow through the fluid's own samples (FluidSolver::sample, kernel or
 // interpolate) with the DEM's drag integration.
 #include <memory>
@@ -11,18 +11,19 @@
 #include <utility>
 #include <vector>
 
+#include "CaseOverrides.hpp"
 #include "FluidService.hpp"
 #include "RunConfig.hpp"
-#include "StreamlineCapture.hpp"
+#include "cfddem/verification/StreamlineCapture.hpp"
 
 namespace cfddem::capture {
 
 namespace pb = ::cfddem::v1;
-using Overrides = std::vector<std::pair<std::string, std::string>>;
+using orch::Overrides;
 
-/// The capture case with overrides (test::writeCase syntax), loaded through the config
-/// factory; `workFile` is where the merged case is written.
-orch::RunConfig loadCase(const Overrides& overrides, const std::string& workFile);
+/// The capture case (verification/cases/capture.yaml, or another) with overrides, loaded
+/// through the config factory; `workFile` is where the merged case is written.
+orch::RunConfig loadCase(const std::string& caseFile, const Overrides& overrides, const std::string& workFile);
 
 /// The spun-up one-way frozen clean-bed flow of a case.
 class FrozenFlow {

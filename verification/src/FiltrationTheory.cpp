@@ -1,4 +1,4 @@
-#include "FiltrationTheory.hpp"
+#include "cfddem/verification/FiltrationTheory.hpp"
 
 #include <cmath>
 #include <stdexcept>

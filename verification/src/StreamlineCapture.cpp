@@ -1,4 +1,4 @@
-#include "StreamlineCapture.hpp"
+#include "cfddem/verification/StreamlineCapture.hpp"
 
 #include <algorithm>
 #include <cmath>
