@@ -189,7 +189,7 @@ std::vector<double> coupledWindows(const std::string& transport, int warmup, int
     *env.mutable_configure() = svc == &fluid ? cfg.fluidConfigure : cfg.demConfigure;
     svc->call(env, "configure");
   }
-  orch::SerialScheme scheme(cfg.dtFluid, cfg.substeps);
+  orch::SerialScheme scheme(cfg.dtFluid);
   orch::ExchangeState ex;
   std::vector<double> out;
   double compute = 0;

@@ -14,6 +14,7 @@ target_include_directories(cfddem_proto_gen SYSTEM PUBLIC ${PROTO_OUT})
 target_link_libraries(cfddem_proto_gen PUBLIC protobuf::libprotobuf)
 
 add_library(protocol
+  src/Choices.cpp
   src/Codec.cpp
   src/Completeness.cpp
   src/Deposited.cpp

@@ -155,11 +155,7 @@ void LiggghtsService::build(const pb::Configure& request, const std::string& res
 
 void LiggghtsService::configure(const pb::Configure& request, pb::ConfigureDone& done) {
   protocol::requireComplete(request);
-  if (request.substeps() == 0 ||
-      std::fabs(request.dt_fluid() - request.substeps() * request.dt_dem()) > 1e-9 * request.dt_fluid())
-    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
-                       strformat("dt_fluid %s is not substeps %u x dt_dem %s", formatDouble(request.dt_fluid()).c_str(),
-                                 request.substeps(), formatDouble(request.dt_dem()).c_str()));
+  protocol::requireSubsteps(request);
   std::vector<std::string> warnings;
   try {
     build(request, "", warnings);

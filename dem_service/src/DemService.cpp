@@ -25,11 +25,7 @@ void DemService::configure(const pb::Configure& request, pb::ConfigureDone& done
     system_.reset();
     throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, std::string("dem setup: ") + e.what());
   }
-  if (request.substeps() == 0 ||
-      std::fabs(request.dt_fluid() - request.substeps() * request.dt_dem()) > 1e-9 * request.dt_fluid())
-    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
-                       strformat("dt_fluid %s is not substeps %u x dt_dem %s", formatDouble(request.dt_fluid()).c_str(),
-                                 request.substeps(), formatDouble(request.dt_dem()).c_str()));
+  protocol::requireSubsteps(request);
   for (const auto& w : system_->setupWarnings()) done.add_warnings(w);
   done.add_warnings("dem_service: contact law " + system_->law().describe());
 }
@@ -38,6 +34,7 @@ void DemService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
   // The window index, its sub-steps and the array lengths were checked by the runtime and
   // the decoder; the samples' values are checked here, once.
   const auto t0 = std::chrono::steady_clock::now();
+  if (!system_) throw ServiceError(pb::ERROR_CODE_UNEXPECTED, "advance before configure");
   DemSystem& s = *system_;
   s.setFluid(protocol::readFluidSamples(a.samples(), s.volume()));
   s.resetDragAccumulators();

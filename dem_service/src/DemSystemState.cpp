@@ -57,9 +57,8 @@ void DemSystem::readState(const Hdf5File& f) {
   // The cross-chunk slots are derived from the list; the chunks do not depend on the thread
   // count, so a state continues bit for bit with any number of threads.
   crossStale_ = true;
-  // A state from before the rolling pairs were stored continues without them (as it did).
   rolling_.assign(1, {});
-  if (f.exists("/rolling_pairs/particles")) {
+  {
     const auto ids = f.read<uint64_t>("/rolling_pairs/particles");
     const auto data = f.readExact<double>("/rolling_pairs/normal_limit_inertia", 3 * ids.size());
     for (size_t q = 0; q < ids.size() / 2; ++q) {

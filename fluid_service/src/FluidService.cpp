@@ -7,6 +7,7 @@
 
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
+#include "cfddem/protocol/Choices.hpp"
 #include "cfddem/protocol/Completeness.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
 #include "cfddem/protocol/Messages.hpp"
@@ -41,13 +42,11 @@ bool finite(const google::protobuf::RepeatedField<double>& v) {
 }
 
 Stretch toStretch(pb::StretchKind k, const char* axis) {
-  switch (k) {
+  switch (protocol::requireChoice(k, strformat("fluid.%s.stretch_kind", axis))) {
     case pb::STRETCH_KIND_UNIFORM: return Stretch::Uniform;
     case pb::STRETCH_KIND_GEOMETRIC: return Stretch::Geometric;
-    case pb::STRETCH_KIND_CENTRE: return Stretch::Centre;
-    default: break;
+    default: return Stretch::Centre;
   }
-  throw std::invalid_argument(strformat("fluid.%s.stretch_kind: unspecified", axis));
 }
 }  // namespace
 
@@ -64,7 +63,7 @@ void readFluidParams(const pb::FluidSetup& f, FluidParams& prm) {
   prm.gravity = {f.gravity().x(), f.gravity().y(), f.gravity().z()};
   prm.meanPressureGradient = {f.mean_pressure_gradient().x(), f.mean_pressure_gradient().y(),
                               f.mean_pressure_gradient().z()};
-  require(f.algorithm() == "piso", "fluid.solver.algorithm: '" + f.algorithm() + "', expected piso");
+  protocol::requireChoice(f.algorithm(), "fluid.solver.algorithm");  // PISO, the only one
   prm.correctors = static_cast<int>(f.correctors());
   prm.outerIterations = static_cast<int>(f.outer_iterations());
   prm.pressureTolerance = f.pressure_tolerance();
@@ -89,14 +88,11 @@ void readFluidParams(const pb::FluidSetup& f, FluidParams& prm) {
   prm.kernelSigma = k.bandwidth();
   prm.kernelCutoff = k.cutoff_sigmas();
   prm.voidFloor = k.void_floor();
-  require(k.sampling() == "kernel" || k.sampling() == "interpolate",
-          "fluid.kernel.sampling: '" + k.sampling() + "', expected kernel|interpolate");
-  prm.sampling = k.sampling() == "interpolate" ? FluidParams::Sampling::Interpolate : FluidParams::Sampling::Kernel;
-  // Unset (a setup or a state from before protocol 1.3): -V_p grad p only, as then.
-  require(f.particle_forces().empty() || f.particle_forces() == "pressure" ||
-              f.particle_forces() == "pressure_and_viscous",
-          "fluid.particle_forces: '" + f.particle_forces() + "', expected pressure|pressure_and_viscous");
-  prm.viscousParticleForce = f.particle_forces() == "pressure_and_viscous";
+  prm.sampling = protocol::requireChoice(k.sampling(), "fluid.kernel.sampling") == pb::SAMPLING_KIND_INTERPOLATE
+                     ? FluidParams::Sampling::Interpolate
+                     : FluidParams::Sampling::Kernel;
+  prm.viscousParticleForce = protocol::requireChoice(f.particle_forces(), "fluid.particle_forces") ==
+                             pb::PARTICLE_FORCES_PRESSURE_AND_VISCOUS;
   // The law and its parameters by name, in the registry row's order (which fixes Params::k).
   const drag::LawSpec& law = drag::lawByKey(f.drag().law());
   prm.dragLaw = law.key;
@@ -138,11 +134,8 @@ void buildFromSetup(const pb::Configure& c, Grid& grid, std::vector<Sphere>& gra
   }
   require(c.dt_fluid() > 0, "dt_fluid: expected > 0");
   readFluidParams(f, prm);
-  require(f.void_fraction_time() == "euler",
-          "fluid.solver.void_fraction_time: '" + f.void_fraction_time() + "', expected euler");
-  require(f.coupling_mode() == "two_way" || f.coupling_mode() == "one_way_frozen",
-          "fluid.coupling_mode: '" + f.coupling_mode() + "', expected two_way|one_way_frozen");
-  if (f.coupling_mode() == "one_way_frozen") {
+  protocol::requireChoice(f.void_fraction_time(), "fluid.solver.void_fraction_time");  // Euler, the only one
+  if (protocol::requireChoice(f.coupling_mode(), "fluid.coupling_mode") == pb::COUPLING_MODE_ONE_WAY_FROZEN) {
     require(f.spinup_tolerance() > 0 && f.spinup_tolerance() < 1, "fluid.spinup.tolerance: expected in (0, 1)");
     require(f.spinup_max_steps() >= 1, "fluid.spinup.max_steps: expected >= 1");
     require(f.spinup_dt() > 0, "fluid.spinup.dt: expected > 0");
@@ -183,7 +176,7 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
   // frozen always (the windows then only sample it), two-way with fluid.spinup (the coupled
   // run starts from it). A restart reads the fluid state from the checkpoint instead.
   const pb::FluidSetup& f = request.fluid();
-  frozen_ = f.coupling_mode() == "one_way_frozen";
+  frozen_ = f.coupling_mode() == pb::COUPLING_MODE_ONE_WAY_FROZEN;
   spin_ = SpinUpStats{};
   if (spinUp && f.spinup_max_steps() > 0) {
     spin_ = solver_->spinUp(f.spinup_dt(), f.spinup_tolerance(), static_cast<int>(f.spinup_max_steps()));
@@ -201,33 +194,23 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
         frozen_ ? "The windows sample this frozen field: no particle feedback, no fluid step"
                 : "The coupled run starts at t = 0 from this developed flow"));
     auto* d = done.mutable_diagnostics();
-    protocol::addScalar(*d, "spinup_steps", spin_.steps);
-    protocol::addScalar(*d, "spinup_change", spin_.change);
-    protocol::addScalar(*d, "spinup_seconds", spin_.seconds);
-    protocol::addScalar(*d, "spinup_converged", spin_.converged ? 1.0 : 0.0);
-    protocol::addScalar(*d, "spinup_pressure_drop", solver_->pressureDrop());
+    namespace K = schema::spinup_keys;
+    protocol::addScalar(*d, K::kSteps.wire, spin_.steps);
+    protocol::addScalar(*d, K::kChange.wire, spin_.change);
+    protocol::addScalar(*d, K::kSeconds.wire, spin_.seconds);
+    protocol::addScalar(*d, K::kConverged.wire, spin_.converged ? 1.0 : 0.0);
+    protocol::addScalar(*d, K::kPressureDrop.wire, solver_->pressureDrop());
   }
 }
 
 void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
   const auto t0 = std::chrono::steady_clock::now();
+  // The window index and the array lengths were checked by the runtime and the decoder; the
+  // window's dt is dt_fluid (Configure). The values are checked here, once.
   if (!solver_) throw ServiceError(pb::ERROR_CODE_UNEXPECTED, "advance before configure");
-  if (a.window() != window_)
-    throw ServiceError(pb::ERROR_CODE_OUT_OF_ORDER, strformat("window %llu, the fluid expects window %llu",
-                                                              static_cast<unsigned long long>(a.window()),
-                                                              static_cast<unsigned long long>(window_)));
-  if (std::fabs(a.dt() - cfg_.dt_fluid()) > 1e-12 * cfg_.dt_fluid())
-    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
-                       strformat("advance dt %s differs from dt_fluid %s", formatDouble(a.dt()).c_str(),
-                                 formatDouble(cfg_.dt_fluid()).c_str()));
+  const double dt = cfg_.dt_fluid();
   const auto& ps = a.particles();
   const int n = ps.id_size();
-  if (ps.position_size() != 3 * n || ps.velocity_size() != 3 * n || ps.radius_size() != n ||
-      (ps.mean_drag_size() != 0 && ps.mean_drag_size() != 3 * n))
-    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
-                       strformat("particles: %d ids but %d positions, %d velocities, %d radii, %d drags (expected "
-                                 "3N, 3N, N, 3N or 0)",
-                                 n, ps.position_size(), ps.velocity_size(), ps.radius_size(), ps.mean_drag_size()));
   if (!finite(ps.position()) || !finite(ps.velocity()) || !finite(ps.radius()) || !finite(ps.mean_drag()))
     throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, "particles: non-finite position, velocity, radius or drag");
   for (int i = 0; i < n; ++i)
@@ -240,11 +223,11 @@ void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
                          ps.radius().data());
   } else {
     s.setParticles(static_cast<size_t>(n), ps.id().data(), ps.position().data(), ps.velocity().data(),
-                   ps.radius().data(), ps.mean_drag_size() ? ps.mean_drag().data() : nullptr, a.dt());
-    st = s.step(a.dt());
+                   ps.radius().data(), ps.mean_drag_size() ? ps.mean_drag().data() : nullptr, dt);
+    st = s.step(dt);
   }
   const auto force = s.sourceForce();
-  for (int q = 0; q < 3; ++q) impulse_[q] += force[q] * a.dt();
+  for (int q = 0; q < 3; ++q) impulse_[q] += force[q] * dt;
   std::vector<double> u, g, e, beta, tau;
   s.sample(u, g, e, beta, s.params().viscousParticleForce ? &tau : nullptr);
   for (double x : u)
@@ -271,7 +254,7 @@ void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
   protocol::addScalar(*d, schema::fluid_keys::kMomentumExchangedZ, impulse_[2]);
   protocol::addScalar(*d, schema::fluid_keys::kForceLostToSolidsZ, s.sourceLost()[2]);
   protocol::addScalar(*d, schema::fluid_keys::kMinVoidFraction, s.minVoidFraction());
-  protocol::addScalar(*d, schema::fluid_keys::kCourant, s.courant(a.dt()));
+  protocol::addScalar(*d, schema::fluid_keys::kCourant, s.courant(dt));
   protocol::addScalar(*d, schema::fluid_keys::kSuperficialVelocityZ, s.superficialVelocity(2));
   protocol::addScalar(*d, schema::fluid_keys::kPressureIterations, st.pressureIterations);
   protocol::addScalar(*d, schema::fluid_keys::kMomentumIterations, st.momentumIterations);
@@ -281,7 +264,7 @@ void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
   // inflow - outflow, equals the particle volume it gave way to, minus what came in with
   // inserted particles, plus what vanished inside the domain; the balance is what is left.
   const double pv = frozen_ ? 0.0 : s.particleVolume();
-  const double volIn = st.inflow * a.dt(), volOut = st.outflow * a.dt();
+  const double volIn = st.inflow * dt, volOut = st.outflow * dt;
   const double added = frozen_ ? 0.0 : s.volumeAppeared(), vanished = frozen_ ? 0.0 : s.volumeVanished();
   protocol::addScalar(*d, schema::fluid_keys::kInflowVolume, volIn);
   protocol::addScalar(*d, schema::fluid_keys::kOutflowVolume, volOut);
@@ -314,9 +297,6 @@ uint64_t FluidService::readState(const std::string& dir, const std::vector<std::
     pb::ConfigureDone ignored;
     // The checkpoint's own setup; a frozen field is read below instead of spun up again.
     pb::Configure setup = protocol::readStateSetup(f, dir + "/fluid.h5");
-    // A state from before protocol 1.4 ran every corrector from the previous one's pressure:
-    // it continues so, bit for bit.
-    if (setup.has_fluid() && !setup.fluid().has_pressure_guess_order()) setup.mutable_fluid()->set_pressure_guess_order(0);
     // The thread count is the running configuration's, not the checkpoint's: it is how the
     // run uses this machine (e.g. one thread each for two cases at once), and the state is
     // the same bits for every count (FluidThreads), so a restart on fewer threads continues

@@ -94,7 +94,7 @@ void FluidSolver::writeState(Hdf5File& f) const {
 void FluidSolver::readState(Hdf5File& f) {
   p_ = f.readExact<double>("/fields/p", grid_.cells());
   eps_ = f.readExact<double>("/fields/eps", grid_.cells());
-  // States written before the pressure history (or before any step) start it afresh.
+  // A state written before any step of the run's dt has no pressure history: it starts afresh.
   pLags_ = 0;
   pLagDt_ = 0;
   if (f.exists("/solver/p_lag1")) {
@@ -110,19 +110,10 @@ void FluidSolver::readState(Hdf5File& f) {
   prevIds_ = f.read<uint64_t>("/particles/id");
   prevX_ = f.readExact<double>("/particles/position", 3 * prevIds_.size());
   prevR_ = f.readExact<double>("/particles/radius", prevIds_.size());
-  // States written before the outlet ghosts (issue 10) have neither: a particle that left in
-  // the window before such a checkpoint is then removed at once, as it was then.
-  if (f.exists("/particles/velocity")) {
-    prevV_ = f.readExact<double>("/particles/velocity", 3 * prevIds_.size());
-    ghostR_ = f.read<double>("/ghosts/radius");
-    ghostX_ = f.readExact<double>("/ghosts/position", 3 * ghostR_.size());
-    ghostV_ = f.readExact<double>("/ghosts/velocity", 3 * ghostR_.size());
-  } else {
-    prevV_.assign(3 * prevIds_.size(), 0.0);
-    ghostX_.clear();
-    ghostV_.clear();
-    ghostR_.clear();
-  }
+  prevV_ = f.readExact<double>("/particles/velocity", 3 * prevIds_.size());
+  ghostR_ = f.read<double>("/ghosts/radius");
+  ghostX_ = f.readExact<double>("/ghosts/position", 3 * ghostR_.size());
+  ghostV_ = f.readExact<double>("/ghosts/velocity", 3 * ghostR_.size());
   const char* names[3] = {"/fields/u_x", "/fields/u_y", "/fields/u_z"};
   for (int d = 0; d < 3; ++d) {
     comp_[d].u = f.readExact<double>(names[d], comp_[d].size());

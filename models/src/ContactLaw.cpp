@@ -15,6 +15,8 @@ void ContactLaw::init(const std::string& normalKey, const std::string& dampingKe
   damping = static_cast<DampingKind>(c.rows[1]->kind);
   tangential = static_cast<TangentialKind>(c.rows[2]->kind);
   rolling = static_cast<RollingKind>(c.rows[3]->kind);
+  setOptions(contactOption("rolling_load").defaultValue, contactOption("sliding_load").defaultValue,
+             contactOption("jkr_variant").defaultValue);
 }
 
 void ContactLaw::setOptions(const std::string& rollingLoadKey, const std::string& slidingLoadKey,

@@ -189,7 +189,7 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
 
   dem.set_neighbor_skin(d.number("neighbor_skin", 0.1 * dem.particle_diameter(), Range::positive()));
   dem.set_threads(static_cast<uint32_t>(d.integer("threads", 1, 1, kMaxThreads)));
-  dem.set_drag_integration(d.choice("drag_integration", "exponential", {"exponential", "implicit"}));
+  dem.set_drag_integration(readChoice(d, "drag_integration", pb::DRAG_INTEGRATION_EXPONENTIAL));
   ConfigNode warn = d.childOrEmpty("warnings");
   dem.set_rayleigh_fraction_warn(warn.number("rayleigh_fraction", 0.2, Range::openClosed(0.0, 10.0)));
   dem.set_overlap_warn(warn.number("overlap", 0.05, Range::positive()));

@@ -8,10 +8,6 @@ namespace cfddem::orch {
 namespace pb = ::cfddem::v1;
 namespace {
 
-/// The stretch kinds as spelled in a case, in the proto's StretchKind order.
-const std::vector<std::pair<std::string, pb::StretchKind>> kStretchKinds = {
-    {"uniform", pb::STRETCH_KIND_UNIFORM}, {"geometric", pb::STRETCH_KIND_GEOMETRIC}, {"centre", pb::STRETCH_KIND_CENTRE}};
-
 void readAxis(ConfigNode& grid, const char* cellsKey, const char* stretchKey, pb::StretchKind kind, pb::GridAxis& axis) {
   axis.set_cells(static_cast<uint32_t>(grid.integer(cellsKey, 2, kMaxCells)));
   axis.set_stretch(grid.number(stretchKey, 1.0, Range::closed(1.0, 100.0)));
@@ -56,17 +52,12 @@ void readFluidSetup(ConfigNode& f, double particleDiameter, double dtFluid, pb::
   fl.set_initial_velocity(f.number("initial_velocity", fl.inlet_velocity(), Range{}));
   *fl.mutable_mean_pressure_gradient() = toVec3(f.vec3("mean_pressure_gradient", {0, 0, 0}, Range{}));
   ConfigNode grid = f.child("grid");
-  std::vector<std::string> kindNames;
-  for (const auto& k : kStretchKinds) kindNames.push_back(k.first);
-  const std::string kindName = grid.choice("stretch_kind", "centre", kindNames);
-  pb::StretchKind kind = pb::STRETCH_KIND_CENTRE;
-  for (const auto& k : kStretchKinds)
-    if (k.first == kindName) kind = k.second;
+  const pb::StretchKind kind = readChoice(grid, "stretch_kind", pb::STRETCH_KIND_CENTRE);
   readAxis(grid, "nx", "stretch_x", kind, *fl.mutable_grid_x());
   readAxis(grid, "ny", "stretch_y", kind, *fl.mutable_grid_y());
   readAxis(grid, "nz", "stretch_z", kind, *fl.mutable_grid_z());
   ConfigNode solver = f.childOrEmpty("solver");
-  fl.set_algorithm(solver.choice("algorithm", "piso", {"piso"}));
+  fl.set_algorithm(readChoice(solver, "algorithm", pb::PRESSURE_VELOCITY_COUPLING_PISO));
   fl.set_correctors(static_cast<uint32_t>(solver.integer("correctors", 2, 1, 20)));
   fl.set_outer_iterations(static_cast<uint32_t>(solver.integer("outer_iterations", 1, 1, 1000)));
   fl.set_pressure_tolerance(solver.number("pressure_tolerance", 1e-6, Range::open(0.0, 1.0)));
@@ -84,29 +75,29 @@ void readFluidSetup(ConfigNode& f, double particleDiameter, double dtFluid, pb::
   // Smallest Shortley-Weller wall distance, in arm lengths (keeps the coefficients bounded).
   fl.set_min_cut_fraction(solver.number("min_cut_fraction", 1e-3, Range::open(0.0, 1.0)));
   fl.set_threads(static_cast<uint32_t>(solver.integer("threads", 1, 1, kMaxThreads)));
-  fl.set_void_fraction_time(solver.choice("void_fraction_time", "euler", {"euler"}));
+  fl.set_void_fraction_time(readChoice(solver, "void_fraction_time", pb::VOID_FRACTION_TIME_EULER));
   ConfigNode kernel = f.childOrEmpty("kernel");
   auto* k = fl.mutable_kernel();
   k->set_bandwidth(kernel.number("bandwidth", particleDiameter, Range::positive()));
   k->set_cutoff_sigmas(kernel.number("cutoff", 3.0, Range::closed(1.0, 10.0)));
   k->set_void_floor(kernel.number("void_floor", 0.2, Range::open(0.0, 1.0)));
-  // The fluid velocity a particle feels (issue 15, docs/physics.md §4): the resolved velocity
+  // The fluid velocity a particle feels (docs/physics.md §4): the resolved velocity
   // interpolated at the particle (default: interception by the grain then matches the
   // streamlines of the resolved flow; the kernel mean doubles it at d_p = sigma = 1 um), or
-  // the kernel mean of the cell velocities (the pre-issue-15 sampling).
-  k->set_sampling(kernel.choice("sampling", "interpolate", {"kernel", "interpolate"}));
+  // the kernel mean of the cell velocities.
+  k->set_sampling(readChoice(kernel, "sampling", pb::SAMPLING_KIND_INTERPOLATE));
   // Model A's fluid forces on a particle beside the drag (docs/physics.md §2): -V_p grad p and
   // the viscous V_p div tau (default: Zhou et al. 2010, JFM 661, model A in full; in the slow
   // flow at the grain the two nearly cancel, and -V_p grad p alone pushed particles off the
-  // grain's front, 27 % fewer captures than the streamlines, issue 15), or -V_p grad p only.
-  fl.set_particle_forces(f.choice("particle_forces", "pressure_and_viscous", {"pressure", "pressure_and_viscous"}));
+  // grain's front, 27 % fewer captures than the streamlines), or -V_p grad p only.
+  fl.set_particle_forces(readChoice(f, "particle_forces", pb::PARTICLE_FORCES_PRESSURE_AND_VISCOUS));
   ConfigNode drag = f.childOrEmpty("drag");
   readDrag(drag, *fl.mutable_drag());
   // two_way: the coupled CFD-DEM (docs/physics.md §2-5). one_way_frozen: the fluid solves the
   // clean-bed flow once at configure (spin-up until steady, not simulated time) and then
   // only samples that frozen field at the particles: no particle feedback, no fluid step.
-  fl.set_coupling_mode(f.choice("coupling_mode", "two_way", {"two_way", "one_way_frozen"}));
-  const bool frozen = fl.coupling_mode() == "one_way_frozen";
+  fl.set_coupling_mode(readChoice(f, "coupling_mode", pb::COUPLING_MODE_TWO_WAY));
+  const bool frozen = fl.coupling_mode() == pb::COUPLING_MODE_ONE_WAY_FROZEN;
   // The spin-up: the clean-bed flow solved at configure, before t = 0, in pseudo-time (not
   // simulated time). one_way_frozen always takes it (the field it freezes); two_way takes it
   // when fluid.spinup is given, so that the particle phase starts in the developed flow

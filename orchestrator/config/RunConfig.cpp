@@ -106,14 +106,13 @@ void fillObstacles(pb::Obstacles& o, const Geometry& g, const std::string& mater
   }
 }
 
-std::string hashInputs(const RunConfig& rc, bool withThreads) {
+std::string hashInputs(const RunConfig& rc) {
   std::string blob;
   std::string a, b;
   pb::Configure fluid = rc.fluidConfigure, dem = rc.demConfigure;
-  if (!withThreads) {  // run control, not physics (RunConfig::configHash)
-    if (fluid.has_fluid()) fluid.mutable_fluid()->clear_threads();
-    if (dem.has_dem()) dem.mutable_dem()->clear_threads();
-  }
+  // The thread counts are run control, not physics (RunConfig::configHash).
+  if (fluid.has_fluid()) fluid.mutable_fluid()->clear_threads();
+  if (dem.has_dem()) dem.mutable_dem()->clear_threads();
   fluid.SerializeToString(&a);  // deterministic for our messages (no maps)
   dem.SerializeToString(&b);
   blob += "fluid:" + sha256Hex(a) + "\n";
@@ -321,8 +320,7 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
     c->set_substeps(rc.substeps);
     c->set_seed(rc.seed);
   }
-  rc.configHash = hashInputs(rc, false);
-  rc.legacyConfigHash = hashInputs(rc, true);
+  rc.configHash = hashInputs(rc);
   return rc;
 }
 

@@ -74,11 +74,8 @@ struct RunConfig {
   /// counts fluid.solver.threads and dem.threads: the states are the same bits for every
   /// count, so a run may resume on fewer threads).
   std::string configHash;
-  /// The same hash with the thread counts in, as it was computed before they were left
-  /// out: checkpoints and sweep cases written then are still recognised (matchesHash).
-  std::string legacyConfigHash;
   /// True when `hash` (of a checkpoint or a summary) is this configuration's.
-  bool matchesHash(const std::string& hash) const { return hash == configHash || hash == legacyConfigHash; }
+  bool matchesHash(const std::string& hash) const { return hash == configHash; }
 
   double timeOf(uint64_t window) const { return static_cast<double>(window) * dtFluid; }
 };

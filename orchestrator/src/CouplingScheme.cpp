@@ -9,12 +9,11 @@
 namespace cfddem::orch {
 namespace {
 
-protocol::pb::Envelope advanceRequest(uint64_t window, double dt, uint32_t substeps) {
+/// A window's request: its index and time (dt and sub-steps are the Configure's).
+protocol::pb::Envelope advanceRequest(uint64_t window, double dt) {
   auto env = protocol::makeEnvelope(0);
   auto* a = env.mutable_advance();
   a->set_window(window);
-  a->set_dt(dt);
-  a->set_substeps(substeps);
   a->set_time(static_cast<double>(window) * dt);
   return env;
 }
@@ -30,13 +29,13 @@ std::string windowLabel(uint64_t w) { return "advance of window " + std::to_stri
 WindowResult SerialScheme::advance(uint64_t window, CouplingPeer& fluid, CouplingPeer& dem, ExchangeState& ex,
                                    WindowTiming& timing) {
   WindowResult r;
-  auto demReq = advanceRequest(window, dt_, substeps_);
+  auto demReq = advanceRequest(window, dt_);
   demReq.mutable_advance()->mutable_samples()->Swap(&ex.samplesForDem);
   auto t0 = std::chrono::steady_clock::now();
   auto demRep = dem.call(std::move(demReq), windowLabel(window));
   timing.demSeconds = since(t0);
 
-  auto fluidReq = advanceRequest(window, dt_, substeps_);
+  auto fluidReq = advanceRequest(window, dt_);
   fluidReq.mutable_advance()->mutable_particles()->Swap(demRep.mutable_advance_done()->mutable_particles());
   r.particles = static_cast<uint64_t>(fluidReq.advance().particles().id_size());
   t0 = std::chrono::steady_clock::now();
@@ -52,9 +51,9 @@ WindowResult SerialScheme::advance(uint64_t window, CouplingPeer& fluid, Couplin
 WindowResult ParallelScheme::advance(uint64_t window, CouplingPeer& fluid, CouplingPeer& dem, ExchangeState& ex,
                                      WindowTiming& timing) {
   WindowResult r;
-  auto demReq = advanceRequest(window, dt_, substeps_);
+  auto demReq = advanceRequest(window, dt_);
   demReq.mutable_advance()->mutable_samples()->Swap(&ex.samplesForDem);
-  auto fluidReq = advanceRequest(window, dt_, substeps_);
+  auto fluidReq = advanceRequest(window, dt_);
   fluidReq.mutable_advance()->mutable_particles()->Swap(&ex.particlesForFluid);
   const auto t0 = std::chrono::steady_clock::now();
   const uint64_t demSeq = dem.send(std::move(demReq));
@@ -71,9 +70,9 @@ WindowResult ParallelScheme::advance(uint64_t window, CouplingPeer& fluid, Coupl
   return r;
 }
 
-std::unique_ptr<CouplingScheme> makeCouplingScheme(const std::string& name, double dt, uint32_t substeps) {
-  if (name == "serial") return std::make_unique<SerialScheme>(dt, substeps);
-  if (name == "parallel") return std::make_unique<ParallelScheme>(dt, substeps);
+std::unique_ptr<CouplingScheme> makeCouplingScheme(const std::string& name, double dt) {
+  if (name == "serial") return std::make_unique<SerialScheme>(dt);
+  if (name == "parallel") return std::make_unique<ParallelScheme>(dt);
   throw std::invalid_argument("coupling.scheme: unknown '" + name + "'; expected serial|parallel");
 }
 

@@ -41,31 +41,29 @@ class CouplingScheme {
 /// drag then uses particle velocities of the same window.
 class SerialScheme final : public CouplingScheme {
  public:
-  SerialScheme(double dt, uint32_t substeps) : dt_(dt), substeps_(substeps) {}
+  explicit SerialScheme(double dt) : dt_(dt) {}
   std::string name() const override { return "serial"; }
   WindowResult advance(uint64_t window, CouplingPeer& fluid, CouplingPeer& dem, ExchangeState& exchange,
                        WindowTiming& timing) override;
 
  private:
   double dt_;
-  uint32_t substeps_;
 };
 
 /// Parallel (Jacobi): both advance at once on the previous window's data. Both processes
 /// compute simultaneously (faster on two cores); the exchange lags by one window.
 class ParallelScheme final : public CouplingScheme {
  public:
-  ParallelScheme(double dt, uint32_t substeps) : dt_(dt), substeps_(substeps) {}
+  explicit ParallelScheme(double dt) : dt_(dt) {}
   std::string name() const override { return "parallel"; }
   WindowResult advance(uint64_t window, CouplingPeer& fluid, CouplingPeer& dem, ExchangeState& exchange,
                        WindowTiming& timing) override;
 
  private:
   double dt_;
-  uint32_t substeps_;
 };
 
 /// Factory keyed by the config value coupling.scheme.
-std::unique_ptr<CouplingScheme> makeCouplingScheme(const std::string& name, double dt, uint32_t substeps);
+std::unique_ptr<CouplingScheme> makeCouplingScheme(const std::string& name, double dt);
 
 }  // namespace cfddem::orch

@@ -27,7 +27,7 @@ void writeExchangeState(const std::string& path, uint64_t window, const std::str
 ::cfddem::v1::Diagnostics readDiagnosticsInterval(const std::string& path) {
   Hdf5File f(path, Hdf5File::Mode::ReadOnly);
   ::cfddem::v1::Diagnostics d;
-  if (f.exists("/diagnostics_interval") && !d.ParseFromString(f.readBytes("/diagnostics_interval")))
+  if (!d.ParseFromString(f.readBytes("/diagnostics_interval")))
     throw RunError(path + ": corrupt /diagnostics_interval");
   return d;
 }

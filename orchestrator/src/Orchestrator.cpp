@@ -55,7 +55,7 @@ std::string shortDiag(const pb::Diagnostics& d, size_t maxItems = 8) {
 
 Orchestrator::Orchestrator(RunConfig config, RunOptions options)
     : cfg_(std::move(config)), opts_(std::move(options)), snapshots_(cfg_) {
-  scheme_ = makeCouplingScheme(cfg_.scheme, cfg_.dtFluid, cfg_.substeps);
+  scheme_ = makeCouplingScheme(cfg_.scheme, cfg_.dtFluid);
 }
 
 Orchestrator::~Orchestrator() { killServices(); }
@@ -163,7 +163,8 @@ void Orchestrator::launchAndConfigure(int attempt) {
       // The fluid's clean-bed spin-up at configure (fluid.spinup), for summary.json.
       nlohmann::json spin = nlohmann::json::object();
       for (const auto& sc : rep.configure_done().diagnostics().scalars())
-        if (sc.name().rfind("spinup_", 0) == 0) spin[sc.name().substr(7)] = sc.value();
+        for (const auto& key : protocol::schema::spinup_keys::kAll)
+          if (sc.name() == key.wire) spin[key.summary] = sc.value();
       if (!spin.empty()) {
         spin["meaning"] = "the clean-bed flow the fluid solved at configure, before t = 0, in pseudo-time steps of "
                           "fluid.spinup.dt (not simulated time); a restore replaces it with the checkpoint's flow";

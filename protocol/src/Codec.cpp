@@ -37,7 +37,6 @@ void validateStates(const pb::ParticleStates& s) {
   checkLength(s.velocity_size(), 3 * n, "particles", "velocity");
   checkLength(s.radius_size(), n, "particles", "radius");
   checkOptionalLength(s.mean_drag_size(), 3 * n, "particles", "mean_drag");
-  checkOptionalLength(s.mean_velocity_size(), 3 * n, "particles", "mean_velocity");
 }
 
 void validateSamples(const pb::FluidSamples& s) {

@@ -6,6 +6,7 @@
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/models/SetupError.hpp"
+#include "cfddem/protocol/Choices.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
 #include "cfddem/protocol/Deposited.hpp"
 #include "cfddem/protocol/Messages.hpp"
@@ -32,6 +33,13 @@ std::vector<int64_t> indexById(const std::vector<uint64_t>& ids) {
 }  // namespace
 
 // ---------------------------------------------------------------- setup
+
+void requireSubsteps(const pb::Configure& c) {
+  if (c.substeps() == 0 || std::fabs(c.dt_fluid() - c.substeps() * c.dt_dem()) > 1e-9 * c.dt_fluid())
+    throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT,
+                       strformat("dt_fluid %s is not substeps %u x dt_dem %s", formatDouble(c.dt_fluid()).c_str(),
+                                 c.substeps(), formatDouble(c.dt_dem()).c_str()));
+}
 
 DemGeometry readDemGeometry(const pb::DemSetup& d) {
   DemGeometry g;
@@ -84,9 +92,14 @@ dem::InsertionSetup readInsertion(const pb::Insertion& in) {
 }
 
 dem::DragIntegration readDragIntegration(const pb::DemSetup& d) {
-  if (d.drag_integration() == "implicit") return dem::DragIntegration::Implicit;
-  if (d.drag_integration() == "exponential") return dem::DragIntegration::Exponential;
-  throw SetupError("dem.drag_integration: unknown '" + d.drag_integration() + "'; expected exponential|implicit");
+  switch (d.drag_integration()) {
+    case pb::DRAG_INTEGRATION_IMPLICIT: return dem::DragIntegration::Implicit;
+    case pb::DRAG_INTEGRATION_EXPONENTIAL: return dem::DragIntegration::Exponential;
+    default: break;
+  }
+  throw SetupError(strformat("dem.drag_integration: unspecified or unknown value %d; expected %s",
+                             static_cast<int>(d.drag_integration()),
+                             join(choiceSpellings<pb::DragIntegration>(), "|").c_str()));
 }
 
 // ---------------------------------------------------------------- per window

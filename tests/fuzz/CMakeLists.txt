@@ -17,6 +17,7 @@ add_custom_command(
   DEPENDS ${ROOT}/protocol/proto/cfddem/v1/cfddem.proto)
 add_library(decoder STATIC
   ${PROTO_OUT}/cfddem/v1/cfddem.pb.cc
+  ${ROOT}/protocol/src/Choices.cpp
   ${ROOT}/protocol/src/Codec.cpp
   ${ROOT}/protocol/src/Messages.cpp
   ${ROOT}/common/src/Log.cpp

@@ -232,7 +232,6 @@ TEST(DemLiggghts, AdvanceWithoutAUsableInstanceIsAnError) {
   REQUIRE_LIGGGHTS();
   lig::LiggghtsService svc;
   v1::Advance a;
-  a.set_substeps(100);
   v1::AdvanceDone done;
   try {
     svc.advance(a, done);

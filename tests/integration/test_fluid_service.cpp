@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "FluidService.hpp"
+#include "cfddem/protocol/Codec.hpp"
+#include "cfddem/protocol/Messages.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
 #include "XdmfCheck.hpp"
@@ -62,35 +64,46 @@ TEST(FluidService, RunsAgainstTheMockDemAndRestartsBitIdentically) {
   EXPECT_EQ(sha256File(a + "/final/fluid.h5"), sha256File(b + "/final/fluid.h5"));
 }
 
-TEST(FluidService, MalformedParticleArraysAreAnsweredWithAnError) {
+TEST(FluidService, MalformedParticleArraysAreRefusedBeforeTheServiceAndLoseNothing) {
+  // The decoder checks the array lengths of every message (Codec.cpp), so a service sees
+  // only consistent arrays; a refused window changes nothing in the service.
   const auto rc = orch::loadRunConfig(caseFile()).fluidConfigure;
   fluid::FluidService svc;
   protocol::pb::ConfigureDone done;
   svc.configure(rc, done);
-  protocol::pb::Advance a;
-  a.set_window(0);
-  a.set_dt(rc.dt_fluid());
-  a.set_substeps(rc.substeps());
-  auto* p = a.mutable_particles();
+  protocol::pb::Envelope env = protocol::makeEnvelope(1);
+  auto* p = env.mutable_advance()->mutable_particles();
   p->add_id(1);
   p->add_position(1e-6);  // one coordinate instead of three
   p->add_radius(0.5e-6);
+  try {
+    const std::string bytes = protocol::encode(env);
+    protocol::decode(bytes.data(), bytes.size());
+    FAIL() << "decoded a particle with one coordinate";
+  } catch (const protocol::ProtocolError& e) {
+    EXPECT_EQ(e.code(), protocol::pb::ERROR_CODE_MALFORMED);
+    EXPECT_NE(std::string(e.what()).find("particles.position has 1 entries, expected 3"), std::string::npos) << e.what();
+  }
+  // A non-finite value passes the decoder and is the service's to refuse, naming it.
+  protocol::pb::Advance a;
+  a.set_window(0);
+  auto* q = a.mutable_particles();
+  q->add_id(1);
+  for (double x : {1e-5, 1e-5, std::nan("")}) q->add_position(x);
+  for (int c = 0; c < 3; ++c) q->add_velocity(0.0);
+  q->add_radius(0.5e-6);
   protocol::pb::AdvanceDone out;
   try {
     svc.advance(a, out);
-    FAIL() << "accepted a particle with one coordinate";
+    FAIL() << "accepted a particle at a non-finite position";
   } catch (const protocol::ServiceError& e) {
     EXPECT_EQ(e.code(), protocol::pb::ERROR_CODE_INVALID_ARGUMENT);
-    EXPECT_NE(std::string(e.what()).find("1 ids but 1 positions"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("non-finite position"), std::string::npos) << e.what();
   }
   // Nothing was lost: the next, well-formed window is accepted.
   protocol::pb::Advance ok;
   ok.set_window(0);
-  ok.set_dt(rc.dt_fluid());
-  ok.set_substeps(rc.substeps());
   EXPECT_NO_THROW(svc.advance(ok, out));
-  a.set_window(5);
-  EXPECT_THROW(svc.advance(a, out), protocol::ServiceError);  // out of order
 }
 
 // The drag parameters arrive by name in the registry's order; a Configure whose list does
@@ -131,10 +144,10 @@ TEST(FluidService, DragParametersMustMatchTheRegistryRow) {
   EXPECT_NO_THROW(svc.configure(good, done));
 }
 
-// A state written before protocol 1.4 has no fluid.pressure_guess_order in its stored setup.
-// It must be restored (with the previous corrector's guess, as it ran), not refused as an
-// incomplete Configure: removing the field from a fresh state's /setup gives such a state.
-TEST(FluidService, AStateFromBeforeThePressureGuessIsRestoredNotRefused) {
+// A state whose stored setup lacks a field (as one written by protocol 1.x lacks the setup
+// enums) is refused naming the field, not guessed: such checkpoints need a rerun (README).
+// Removing a field from a fresh state's /setup gives such a state.
+TEST(FluidService, AStateWhoseStoredSetupLacksAFieldIsRefusedNamingIt) {
   const auto rc = orch::loadRunConfig(caseFile()).fluidConfigure;
   test::TempDir dir("fluid-old-state");
   fluid::FluidService svc;
@@ -158,7 +171,12 @@ TEST(FluidService, AStateFromBeforeThePressureGuessIsRestoredNotRefused) {
     f.writeBytes("/setup", stored.SerializeAsString());
   }
   fluid::FluidService back;
-  EXPECT_NO_THROW(back.readState(dir.path(), files));
+  try {
+    back.readState(dir.path(), files);
+    FAIL() << "restored a state whose setup lacks pressure_guess_order";
+  } catch (const protocol::ServiceError& e) {
+    EXPECT_NE(std::string(e.what()).find("fluid.pressure_guess_order"), std::string::npos) << e.what();
+  }
 }
 
 // A restart runs on the thread count of the configuration it is started with, not the one

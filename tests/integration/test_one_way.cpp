@@ -54,7 +54,7 @@ TEST(OneWayFrozen, FieldIsTheSpunUpCleanBedAndDoesNotChangeBetweenWindows) {
                   {{"fluid.coupling_mode", "one_way_frozen"}, {"fluid.spinup", "{tolerance: 1.0e-5, dt: 1.0e-7}"}}, cfg);
   const auto rc = orch::loadRunConfig(cfg);
   const protocol::pb::Configure& fc = rc.fluidConfigure;
-  ASSERT_EQ(fc.fluid().coupling_mode(), "one_way_frozen");
+  ASSERT_EQ(fc.fluid().coupling_mode(), v1::COUPLING_MODE_ONE_WAY_FROZEN);
   fluid::FluidService svc;
   protocol::pb::ConfigureDone done;
   svc.configure(fc, done);
@@ -73,7 +73,7 @@ TEST(OneWayFrozen, FieldIsTheSpunUpCleanBedAndDoesNotChangeBetweenWindows) {
   // for as many steps: the clean-bed field.
   protocol::pb::Configure two = fc;
   two.set_dt_fluid(fc.fluid().spinup_dt());
-  two.mutable_fluid()->set_coupling_mode("two_way");
+  two.mutable_fluid()->set_coupling_mode(cfddem::v1::COUPLING_MODE_TWO_WAY);
   two.mutable_fluid()->set_spinup_max_steps(0);  // no spin-up of its own: stepped below
   fluid::FluidService ref;
   protocol::pb::ConfigureDone refDone;
@@ -81,8 +81,6 @@ TEST(OneWayFrozen, FieldIsTheSpunUpCleanBedAndDoesNotChangeBetweenWindows) {
   for (int n = 0; n < spin.steps; ++n) {
     protocol::pb::Advance a;
     a.set_window(static_cast<uint64_t>(n));
-    a.set_dt(two.dt_fluid());
-    a.set_substeps(two.substeps());
     protocol::pb::AdvanceDone out;
     ref.advance(a, out);
   }
@@ -105,8 +103,6 @@ TEST(OneWayFrozen, FieldIsTheSpunUpCleanBedAndDoesNotChangeBetweenWindows) {
   for (uint64_t w = 0; w < 5; ++w) {
     protocol::pb::Advance a;
     a.set_window(w);
-    a.set_dt(fc.dt_fluid());
-    a.set_substeps(fc.substeps());
     auto* ps = a.mutable_particles();
     for (size_t i = 0; i < ids.size(); ++i) {
       ps->add_id(ids[i]);
@@ -209,7 +205,7 @@ TEST(TwoWaySpinUp, TheCoupledRunStartsFromTheDevelopedCleanBedFlow) {
     if (spin) test::writeCase(tinyCase(), {{"fluid.spinup", "{tolerance: 1.0e-7, dt: 1.0e-7}"}}, cfg);
     else test::writeCase(tinyCase(), {}, cfg);
     const auto rc = orch::loadRunConfig(cfg);
-    EXPECT_EQ(rc.fluidConfigure.fluid().coupling_mode(), "two_way");
+    EXPECT_EQ(rc.fluidConfigure.fluid().coupling_mode(), v1::COUPLING_MODE_TWO_WAY);
     fluid::FluidService svc;
     protocol::pb::ConfigureDone done;
     svc.configure(rc.fluidConfigure, done);

@@ -48,7 +48,6 @@ class MockDem final : public protocol::ServiceHandler {
     const auto& d = cfg_.dem();
     const double dt = cfg_.dt_dem();
     const uint32_t n = cfg_.substeps();
-    if (a.substeps() != n) throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, "sub-step count differs from configure");
     std::unordered_map<uint64_t, size_t> sampleIndex;
     const auto& s = a.samples();
     for (int i = 0; i < s.id_size(); ++i) sampleIndex[s.id(i)] = static_cast<size_t>(i);

@@ -38,7 +38,7 @@ class MockFluid final : public protocol::ServiceHandler {
       for (int i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c) force[c] += p.mean_drag(3 * i + c);
     // The fluid receives the reaction of the drag on the particles.
-    for (int c = 0; c < 3; ++c) momentum_[c] -= force[c] * a.dt();
+    for (int c = 0; c < 3; ++c) momentum_[c] -= force[c] * cfg_.dt_fluid();
     particleWindows_ += static_cast<uint64_t>(n);
     auto* s = done.mutable_samples();
     s->mutable_id()->Reserve(n);

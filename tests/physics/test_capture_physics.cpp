@@ -203,7 +203,7 @@ TEST(CapturePhysics, CoupledParticlesMatchTheStreamlinesAtRTenthWithInterpolated
   wide.halfWidth = 4e-6;
   wide.nPerSide = 14;
   const capture::Capture ck = capture::coupled(flow, dem, wide);
-  fs.setSampling(flow.config().fluidConfigure.fluid().kernel().sampling() == "kernel" ? FluidParams::Sampling::Kernel
+  fs.setSampling(flow.config().fluidConfigure.fluid().kernel().sampling() == cfddem::v1::SAMPLING_KIND_KERNEL ? FluidParams::Sampling::Kernel
                                                                                         : FluidParams::Sampling::Interpolate);
   std::printf("R=0.1: coupled (kernel, sigma 1 um) %.5f, ratio to streamlines %.3f; %.1f s\n", ck.fraction,
               ck.fraction / s.fraction, ck.seconds);

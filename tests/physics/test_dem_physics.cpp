@@ -252,7 +252,7 @@ TEST(DemPhysics, CoulombSlidingThenRolling) {
 
 namespace {
 /// One particle relaxing in a uniform flow u with the Stokes drag coefficient 3 pi mu d.
-void relaxation(double viscosity, const char* mode, double tolerance) {
+void relaxation(double viscosity, pb::DragIntegration mode, double tolerance) {
   pb::Configure c = baseSetup();
   setContact(c, "none", "none", "none", "none");
   c.mutable_dem()->set_drag_integration(mode);
@@ -333,18 +333,18 @@ TEST(DemPhysics, ModelAForcesFromThePressureGradientAndTheStressDivergence) {
 }
 
 TEST(DemPhysics, ParticleRelaxesToTheFlowWithTheAnalyticExponential) {
-  relaxation(1.467e-3, "exponential", 1e-12);  // tau = 5.5e-8 s >> dt
+  relaxation(1.467e-3, pb::DRAG_INTEGRATION_EXPONENTIAL, 1e-12);  // tau = 5.5e-8 s >> dt
 }
 
 TEST(DemPhysics, RelaxationIsExactAlsoBelowTheTimeStep) {
   // Printed viscosity 1.467 Pa s: tau = rho d^2/(18 mu) = 5.5e-11 s < dt_dem = 1e-10 s.
-  relaxation(1.467, "exponential", 1e-12);
+  relaxation(1.467, pb::DRAG_INTEGRATION_EXPONENTIAL, 1e-12);
 }
 
 TEST(DemPhysics, ImplicitDragIsStableBelowTheTimeStep) {
   pb::Configure c = baseSetup();
   setContact(c, "none", "none", "none", "none");
-  c.mutable_dem()->set_drag_integration("implicit");
+  c.mutable_dem()->set_drag_integration(pb::DRAG_INTEGRATION_IMPLICIT);
   DemSystem s(c);
   s.addParticle({10e-6, 10e-6, 10e-6}, {0, 0, 0});
   s.setUniformFluid(3 * M_PI * 1.467 * 1e-6, {0, 0, 0.5}, {});

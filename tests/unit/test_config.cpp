@@ -189,7 +189,7 @@ TEST(Config, ValidCaseBuildsBothSetups) {
 
 TEST(Config, CouplingModeAndContactDefinitionDefaultsAndChoices) {
   const RunConfig base = loadRunConfig(baseCase());
-  EXPECT_EQ(base.fluidConfigure.fluid().coupling_mode(), "two_way");
+  EXPECT_EQ(base.fluidConfigure.fluid().coupling_mode(), v1::COUPLING_MODE_TWO_WAY);
   EXPECT_EQ(base.fluidConfigure.fluid().spinup_max_steps(), 0u);
   EXPECT_EQ(base.contactDefinition, "interacting");
   test::TempDir dir("config-oneway");
@@ -199,7 +199,7 @@ TEST(Config, CouplingModeAndContactDefinitionDefaultsAndChoices) {
                   dir / "oneway.yaml");
   const RunConfig rc = loadRunConfig(dir / "oneway.yaml");
   const auto& f = rc.fluidConfigure.fluid();
-  EXPECT_EQ(f.coupling_mode(), "one_way_frozen");
+  EXPECT_EQ(f.coupling_mode(), v1::COUPLING_MODE_ONE_WAY_FROZEN);
   EXPECT_EQ(f.spinup_max_steps(), 300u);
   EXPECT_DOUBLE_EQ(f.spinup_tolerance(), 1e-7);          // the factory's default
   EXPECT_DOUBLE_EQ(f.spinup_dt(), rc.fluidConfigure.dt_fluid());  // default: dt_fluid
@@ -221,17 +221,13 @@ TEST(Config, HashFollowsPhysicsNotRunControl) {
   EXPECT_NE(hashWith({{"run.seed", "7"}}, "c.yaml"), base.configHash);
   EXPECT_NE(hashWith({{"coupling.scheme", "parallel"}}, "d.yaml"), base.configHash);
   // The thread counts are run control (the states are the same bits for every count): a
-  // run resumes on another count without --force. The legacy hash, which has them in, is
-  // what checkpoints and summaries written before carry.
+  // run resumes on another count without --force.
   test::writeCase(baseCase(), {{"fluid.solver.threads", "2"}, {"dem.threads", "2"}}, dir / "e.yaml");
   const RunConfig threads = loadRunConfig(dir / "e.yaml");
   ASSERT_EQ(threads.fluidConfigure.fluid().threads(), 2u);
   ASSERT_EQ(threads.demConfigure.dem().threads(), 2u);
   EXPECT_EQ(threads.configHash, base.configHash);
-  EXPECT_NE(threads.legacyConfigHash, base.legacyConfigHash);
   EXPECT_TRUE(threads.matchesHash(base.configHash));
-  EXPECT_TRUE(base.matchesHash(base.legacyConfigHash));
-  EXPECT_FALSE(threads.matchesHash(base.legacyConfigHash)) << "a legacy hash keeps its thread counts";
 }
 
 TEST(Config, ShippedConfigsAreValid) {

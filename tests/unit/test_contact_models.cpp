@@ -17,10 +17,13 @@ const MaterialProps kLignin{1451.0, 2e7, 0.25};
 const double kR = 0.5e-6;
 const InteractionProps kPair{0.1, 2.0, 1.2, 0.6, 0.3};
 
+/// The pair constants of a law with the hysteretic JKR and both limits on F_crit (the
+/// pull-off offset load), the law the slot tests below were written for.
 PairParams pairFor(const char* normal, const char* damping, const char* tangential, const char* rolling,
                    bool fixedPartner = false) {
   ContactLaw law;
   law.init(normal, damping, tangential, rolling);
+  law.setOptions("pulloff_offset", "pulloff_offset", "hysteretic");
   return law.makePair(kLignin, kR, kLignin, kR, fixedPartner, kPair);
 }
 

@@ -88,15 +88,15 @@ using Ids = std::vector<uint64_t>;
 }  // namespace
 
 TEST(CouplingScheme, FactoryKnowsBothSchemesAndRefusesOthers) {
-  EXPECT_EQ(makeCouplingScheme("serial", 1e-8, 4)->name(), "serial");
-  EXPECT_EQ(makeCouplingScheme("parallel", 1e-8, 4)->name(), "parallel");
-  EXPECT_THROW(makeCouplingScheme("implicit", 1e-8, 4), std::invalid_argument);
+  EXPECT_EQ(makeCouplingScheme("serial", 1e-8)->name(), "serial");
+  EXPECT_EQ(makeCouplingScheme("parallel", 1e-8)->name(), "parallel");
+  EXPECT_THROW(makeCouplingScheme("implicit", 1e-8), std::invalid_argument);
 }
 
 TEST(CouplingScheme, SerialRunsDemThenFluidWithThisWindowsParticles) {
   std::vector<std::string> ev;
   FakePeer dem("dem", ev, demAdvance), fluid("fluid", ev, fluidAdvance);
-  SerialScheme s(2e-8, 5);
+  SerialScheme s(2e-8);
   ExchangeState ex;
   for (uint64_t k = 0; k < 3; ++k) {
     WindowTiming t;
@@ -126,15 +126,13 @@ TEST(CouplingScheme, SerialRunsDemThenFluidWithThisWindowsParticles) {
   // The window's time is derived from its integer number.
   const auto& a = fluid.received[2].advance();
   EXPECT_EQ(a.window(), 2u);
-  EXPECT_EQ(a.dt(), 2e-8);
-  EXPECT_EQ(a.substeps(), 5u);
   EXPECT_EQ(a.time(), 2.0 * 2e-8);
 }
 
 TEST(CouplingScheme, ParallelSendsBothBeforeAwaitingAndLagsTheParticlesOneWindow) {
   std::vector<std::string> ev;
   FakePeer dem("dem", ev, demAdvance), fluid("fluid", ev, fluidAdvance);
-  ParallelScheme s(1e-8, 3);
+  ParallelScheme s(1e-8);
   ExchangeState ex;
   for (uint64_t k = 0; k < 3; ++k) {
     WindowTiming t;
@@ -162,7 +160,7 @@ TEST(CouplingScheme, ParallelResumesFromRestoredExchangeState) {
   // After a restore the exchange state read from the checkpoint is what window k receives.
   std::vector<std::string> ev;
   FakePeer dem("dem", ev, demAdvance), fluid("fluid", ev, fluidAdvance);
-  ParallelScheme s(1e-8, 3);
+  ParallelScheme s(1e-8);
   ExchangeState ex;
   ex.particlesForFluid.add_id(1006);
   ex.samplesForDem.add_id(2006);

@@ -59,7 +59,7 @@ TEST(Codec, RoundTripOfEveryControlMessage) {
   add([](pb::Envelope& e) { e.mutable_configure()->mutable_dem()->set_particle_diameter(1e-6); });
   add([](pb::Envelope& e) { e.mutable_configure()->mutable_fluid()->set_viscosity(1e-3); });
   add([](pb::Envelope& e) { e.mutable_configure_done()->add_warnings("w"); });
-  add([](pb::Envelope& e) { e.mutable_advance()->set_window(3); e.mutable_advance()->set_substeps(100); });
+  add([](pb::Envelope& e) { e.mutable_advance()->set_window(3); });
   add([](pb::Envelope& e) { e.mutable_checkpoint()->set_directory("/d"); });
   add([](pb::Envelope& e) { e.mutable_checkpoint_done()->add_files("dem.h5"); });
   add([](pb::Envelope& e) { e.mutable_restore()->set_window(9); });

@@ -43,11 +43,11 @@ class ContactLaw {
   TangentialKind tangential = TangentialKind::None;
   RollingKind rolling = RollingKind::None;
   double restThreshold = 0;  // |w| below which a CDT-rolling body is brought to rest
-  // The named options, set by setOptions from the Configure message (DemSystem always does);
-  // until then the law before issue 9. Defaults for cases live in the registry only.
-  LoadMeasure rollingLoad = LoadMeasure::PulloffOffset;  // F_load of the rolling limit
-  LoadMeasure slidingLoad = LoadMeasure::PulloffOffset;  // F_load of the Coulomb cap
-  JkrVariant jkrVariant = JkrVariant::Hysteretic;
+  // The named options: init() sets the registry's defaults (contactOptions()), setOptions
+  // the Configure message's values.
+  LoadMeasure rollingLoad = LoadMeasure::Net;         // F_load of the rolling limit
+  LoadMeasure slidingLoad = LoadMeasure::Repulsive;   // F_load of the Coulomb cap
+  JkrVariant jkrVariant = JkrVariant::Edem;
 
   /// Builds the law from the four keys through the registry; throws std::invalid_argument
   /// for unknown keys or a combination that does not work (combinationProblems: a slot

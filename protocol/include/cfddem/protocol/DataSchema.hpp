@@ -150,6 +150,21 @@ inline constexpr const char* kCapturedByGrain = "captured_by_grain";
 inline constexpr const char* kCapturedByParticle = "captured_by_particle";
 }  // namespace dem_keys
 
+// What the fluid reports of its clean-bed spin-up in ConfigureDone.diagnostics (fluid.spinup):
+// each wire key with the name summary.json gives it under fluid_spinup.
+namespace spinup_keys {
+struct Key {
+  const char* wire;
+  const char* summary;
+};
+inline constexpr Key kSteps{"spinup_steps", "steps"};                // pseudo-time steps taken
+inline constexpr Key kChange{"spinup_change", "change"};             // last max|du| / max|u| of a step
+inline constexpr Key kSeconds{"spinup_seconds", "seconds"};          // wall time
+inline constexpr Key kConverged{"spinup_converged", "converged"};    // 1 when below the tolerance
+inline constexpr Key kPressureDrop{"spinup_pressure_drop", "pressure_drop"};  // Pa, of the spun-up flow
+inline constexpr std::array<Key, 5> kAll{kSteps, kChange, kSeconds, kConverged, kPressureDrop};
+}  // namespace spinup_keys
+
 namespace fluid_keys {
 inline constexpr const char* kPressureDrop = "pressure_drop";  // Pa, inlet minus outlet (report)
 inline constexpr const char* kContinuityResidual = "continuity_residual";

@@ -24,6 +24,8 @@ struct DemGeometry {
   std::vector<dem::StaticPartner> statics;  // the grains (obstacles) first, then the planes
   size_t grains = 0;
 };
+/// Refuses (ServiceError INVALID_ARGUMENT) a Configure whose dt_fluid is not substeps x dt_dem.
+void requireSubsteps(const pb::Configure& c);
 /// Throws dem::SetupError naming the field (faces, periodic pairs, grain radii).
 DemGeometry readDemGeometry(const pb::DemSetup& d);
 dem::InsertionSetup readInsertion(const pb::Insertion& in);

@@ -4,7 +4,7 @@
 namespace cfddem::protocol {
 
 /// Wire protocol version (protocol/proto/cfddem/v1/cfddem.proto). A different major is refused.
-inline constexpr uint32_t kMajor = 1;
-inline constexpr uint32_t kMinor = 4;  // 1.1: setup scalars carry presence (proto3 optional); 1.2: dem contact.cohesion and cohesion_energy_density (dem_liggghts); 1.3: samples.stress_divergence, fluid particle_forces; 1.4: fluid pressure_guess_order
+inline constexpr uint32_t kMajor = 2;
+inline constexpr uint32_t kMinor = 0;  // 2.0: enums for the setup choices; no per-window dt / substeps
 
 }  // namespace cfddem::protocol
