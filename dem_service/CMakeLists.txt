@@ -1,5 +1,6 @@
 add_library(dem_core
   src/NeighborList.cpp
+  src/ChunkSchedule.cpp
   src/DemSystem.cpp
   src/DemSystemAnalysis.cpp
   src/DemSystemFluid.cpp

@@ -1,13 +1,9 @@
 #include "DemSystem.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
-#include "cfddem/common/SpinBarrier.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/models/EngineSupport.hpp"
 
@@ -49,12 +45,6 @@ InteractionProps interactionFrom(const pb::InteractionParams& p, const ContactCh
   return ip;
 }
 
-/// Per-thread slot, padded to its own cache line.
-struct alignas(64) ThreadSlot {
-  double maxDisp2 = 0;
-  int outside = 0;
-};
-
 }  // namespace
 
 DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
@@ -68,6 +58,7 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
   // config factory's (through the same registry where the contact law is concerned).
   if (d.threads() < 1) throw SetupError("dem.threads: expected >= 1, got 0");
   threads_ = static_cast<int>(d.threads());
+  sched_.setThreads(threads_);
   if (!(d.neighbor_skin() > 0))
     throw SetupError("dem.neighbor_skin: expected > 0, got " + formatDouble(d.neighbor_skin()));
   radius_ = 0.5 * d.particle_diameter();
@@ -167,8 +158,13 @@ void DemSystem::halfKick(size_t begin, size_t end, double h) {
     const Vec3 F = parts_.f[i];
     const Vec3 v = parts_.v[i];
     const double b = parts_.beta[i];
-    const Vec3 vn = dragKick(dragMode_, v, F, parts_.uf[i], b, m, h);
-    if (b > 0) parts_.dragImpulse[i] += dragImpulse(v, vn, F, m, h);
+    Vec3 vn;
+    if (b > 0) {
+      vn = dragRelaxation(dragMode_, v, F, parts_.uf[i], b, m, h);
+      parts_.dragImpulse[i] += dragImpulse(v, vn, F, m, h);
+    } else {
+      vn = v + (h / m) * F;
+    }
     parts_.v[i] = vn;
     // Rotation: contact torques, then the per-body CDT rolling resistance as a friction
     // impulse that can stop the rotation but never reverse it (no chatter at rest).
@@ -234,161 +230,14 @@ void DemSystem::ensureNeighbors() {
     for (size_t i = 0; i < order.size() && identity; ++i) identity = order[i] == i;
     if (!identity) parts_.permute(order);
     nl_.build(parts_.x, parts_.id, statics_);
-    crossStale_ = true;
+    sched_.invalidate();
   }
-  if (crossStale_) indexCrossPairs();
+  if (sched_.stale()) indexCrossPairs();
 }
 
 void DemSystem::indexCrossPairs() {
-  const size_t n = parts_.size();
-  const size_t chunks = chunkCount();
-  const uint32_t pairs = n > 0 ? nl_.pairEnd(n - 1) : 0;
-  // The home ranges, balanced by each chunk's particles and pairs.
-  const size_t nt = static_cast<size_t>(std::max(threads_, 1));
-  home_.assign(nt + 1, 0);
-  if (nt > 1 && chunks > 0) {
-    std::vector<uint64_t> cum(chunks + 1, 0);
-    for (size_t c = 0; c < chunks; ++c) {
-      const size_t b = chunkBegin(c), e = chunkEnd(c);
-      cum[c + 1] = cum[c] + 2 * (e - b) + (nl_.pairEnd(e - 1) - nl_.pairBegin(b)) +
-                   (nl_.staticEnd(e - 1) - nl_.staticBegin(b));
-    }
-    for (size_t t = 1; t < nt; ++t) {
-      const uint64_t target = cum[chunks] * t / nt;
-      const size_t c = static_cast<size_t>(std::lower_bound(cum.begin(), cum.end(), target) - cum.begin());
-      home_[t] = static_cast<uint32_t>(std::clamp(c, static_cast<size_t>(home_[t - 1]), chunks));
-    }
-  }
-  home_[nt] = static_cast<uint32_t>(chunks);
-  std::vector<uint32_t> homeOfChunk(chunks, 0);
-  for (size_t t = 0; t < nt; ++t)
-    for (uint32_t c = home_[t]; c < home_[t + 1]; ++c) homeOfChunk[c] = static_cast<uint32_t>(t);
-  auto homeOf = [&](size_t particle) { return homeOfChunk[particle / kChunkParticles]; };
-  // Slots of the cross-chunk pairs: those within one home first, then those whose partner
-  // lies in another home, grouped by the partner's home (the range its thread gathers from
-  // and prefetches), each group in pair order.
-  crossSlot_.assign(pairs, kNoSlot);
-  inStart_.assign(n + 1, 0);
-  std::vector<uint32_t> perHome(nt + 1, 0);
-  // A pair across homes is also across chunks; its partner gets a ghost (numbered below).
-  std::vector<uint32_t> ghostIndex(nt > 1 ? n : 0, kNoSlot);
-  uint32_t slots = 0;
-  for (size_t i = 0; i < n; ++i)
-    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
-      const uint32_t j = nl_.partner(k);
-      if (i / kChunkParticles == j / kChunkParticles) continue;
-      ++slots;
-      ++inStart_[j + 1];
-      if (homeOf(j) != homeOf(i)) {
-        ++perHome[homeOf(j) + 1];
-        ghostIndex[j] = 0;
-      }
-    }
-  crossHomeStart_.assign(nt + 1, 0);
-  uint32_t next = slots;
-  for (size_t t = nt; t-- > 0;) next -= perHome[t + 1];
-  for (size_t t = 0; t < nt; ++t) {
-    crossHomeStart_[t] = next;
-    next += perHome[t + 1];
-  }
-  crossHomeStart_[nt] = next;
-  std::vector<uint32_t> fillHome(crossHomeStart_.begin(), crossHomeStart_.end() - 1);
-  uint32_t within = 0;
-  for (size_t i = 0; i < n; ++i)
-    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
-      const uint32_t j = nl_.partner(k);
-      if (i / kChunkParticles == j / kChunkParticles) continue;
-      crossSlot_[k] = homeOf(j) == homeOf(i) ? within++ : fillHome[homeOf(j)]++;
-    }
-  for (size_t j = 0; j < n; ++j) inStart_[j + 1] += inStart_[j];
-  inSlot_.resize(slots);
-  std::vector<uint32_t> fill(inStart_.begin(), inStart_.end() - 1);
-  // Each particle's slots in pair order: the order gatherChunk adds them (the same for every
-  // thread count, whatever numbers the slots have).
-  for (size_t i = 0; i < n; ++i)
-    for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k)
-      if (crossSlot_[k] != kNoSlot) inSlot_[fill[nl_.partner(k)]++] = crossSlot_[k];
-  // Per chunk, the particles that receive any slot (gatherChunk visits only these).
-  recvStart_.assign(chunks + 1, 0);
-  receivers_.clear();
-  for (size_t c = 0; c < chunks; ++c) {
-    for (size_t j = chunkBegin(c); j < chunkEnd(c); ++j)
-      if (inStart_[j + 1] > inStart_[j]) receivers_.push_back(static_cast<uint32_t>(j));
-    recvStart_[c + 1] = static_cast<uint32_t>(receivers_.size());
-  }
-  cross_.assign(slots, Reaction{});
-  rolling_.resize(chunks);
-  // The ghosts: the particles that a pair of another home reads, in index order.
-  pairGhost_.assign(nt > 1 ? pairs : 0, kNoSlot);
-  ghostOf_.clear();
-  ghostStart_.assign(chunks + 1, 0);
-  for (size_t j = 0; j < ghostIndex.size(); ++j)
-    if (ghostIndex[j] != kNoSlot) {
-      ghostIndex[j] = static_cast<uint32_t>(ghostOf_.size());
-      ghostOf_.push_back(static_cast<uint32_t>(j));
-      ++ghostStart_[j / kChunkParticles + 1];
-    }
-  for (size_t c = 0; c < chunks; ++c) ghostStart_[c + 1] += ghostStart_[c];
-  // The pairs across homes hold the last slots (crossSlot_ >= crossHomeStart_[0]).
-  if (nt > 1)
-    for (uint32_t k = 0; k < pairs; ++k)
-      if (crossSlot_[k] != kNoSlot && crossSlot_[k] >= crossHomeStart_.front()) pairGhost_[k] = ghostIndex[nl_.partner(k)];
-  ghost_.resize(ghostOf_.size());
-  exportGhosts(0, chunks);
-  crossStale_ = false;
-}
-
-void DemSystem::prefetchShared(int tid, bool kickPhase) const {
-  // The lines another core wrote since this core last read them, requested all at once
-  // (instead of one miss after another where the loop meets them): at the kick, the reactions
-  // other homes left for this home's particles and, for writing, this home's ghosts; at the
-  // forces, the ghosts of other homes and, for writing, the slots this home's pairs fill for
-  // other homes.
-  if (ghost_.empty()) return;
-  const size_t t = static_cast<size_t>(tid);
-  auto lines = [](const void* begin, const void* end, bool write) {
-    for (const char* p = static_cast<const char*>(begin); p < static_cast<const char*>(end); p += 64) {
-      if (write) __builtin_prefetch(p, 1, 3);
-      else __builtin_prefetch(p, 0, 3);
-    }
-  };
-  const Reaction* r = cross_.data();
-  const Kinematics* g = ghost_.data();
-  const uint32_t g0 = ghostStart_[home_[t]], g1 = ghostStart_[home_[t + 1]];
-  if (kickPhase) {
-    lines(r + crossHomeStart_[t], r + crossHomeStart_[t + 1], false);
-    lines(g + g0, g + g1, true);  // this home's ghosts, which the kick rewrites
-    return;
-  }
-  lines(g, g + g0, false);
-  lines(g + g1, g + ghost_.size(), false);
-  lines(r + crossHomeStart_.front(), r + crossHomeStart_[t], true);
-  lines(r + crossHomeStart_[t + 1], r + crossHomeStart_.back(), true);
-}
-
-void DemSystem::ensureHomes() {
-  const size_t chunks = chunkCount(), nt = static_cast<size_t>(std::max(threads_, 1));
-  const bool indexed = !crossStale_ && nl_.valid() && nl_.particles() == parts_.size();
-  if (indexed && home_.size() == nt + 1 && home_.back() == chunks) return;
-  // Not indexed for these particles (no valid neighbour list yet): uniform shares and no
-  // ghosts (the force pass runs only after a build, which indexes the pairs).
-  home_.assign(nt + 1, 0);
-  for (size_t t = 0; t <= nt; ++t) home_[t] = static_cast<uint32_t>(chunks * t / nt);
-  pairGhost_.clear();
-  ghostOf_.clear();
-  ghostStart_.assign(chunks + 1, 0);
-  ghost_.clear();
-  crossHomeStart_.clear();
-}
-
-void DemSystem::exportGhosts(size_t c0, size_t c1) {
-  if (ghost_.empty()) return;
-  c1 = std::min(c1, ghostStart_.size() - 1);
-  for (size_t c = c0; c < c1; ++c)
-    for (uint32_t g = ghostStart_[c]; g < ghostStart_[c + 1]; ++g) {
-      const uint32_t j = ghostOf_[g];
-      ghost_[g] = Kinematics{parts_.x[j], parts_.v[j], parts_.w[j]};
-    }
+  sched_.index(nl_, parts_);
+  rolling_.resize(chunkCount());
 }
 
 void DemSystem::computeChunk(size_t c) {
@@ -410,7 +259,7 @@ void DemSystem::computeChunk(size_t c) {
   ContactResult out;
   const Vec3 zero{};
   // A partner of another home is read from its ghost (the same values).
-  const bool ghosts = !pairGhost_.empty();
+  const bool ghosts = sched_.hasGhosts();
   for (size_t i = b; i < e; ++i) {
     const Vec3 xi = parts_.x[i], vi = parts_.v[i], wi = parts_.w[i];
     // Reactions from earlier particles of this chunk are already in parts_.f[i].
@@ -418,10 +267,10 @@ void DemSystem::computeChunk(size_t c) {
     double ri = parts_.roll[i];
     for (uint32_t k = nl_.pairBegin(i); k < nl_.pairEnd(i); ++k) {
       const uint32_t j = nl_.partner(k);
-      const uint32_t slot = crossSlot_[k];
-      if (slot != kNoSlot) cross_[slot].on = 0;
-      const uint32_t g = ghosts ? pairGhost_[k] : kNoSlot;
-      const Vec3& xj = g == kNoSlot ? parts_.x[j] : ghost_[g].x;
+      const uint32_t slot = sched_.slot(k);
+      if (slot != ChunkSchedule::kNoSlot) sched_.reaction(slot).on = 0;
+      const uint32_t g = ghosts ? sched_.pairGhost(k) : ChunkSchedule::kNoSlot;
+      const Vec3& xj = g == ChunkSchedule::kNoSlot ? parts_.x[j] : sched_.ghost(g).x;
       ContactHistory& h = nl_.history(k);
       const Vec3 r = box_.minimumImage(xj - xi);
       const double r2 = norm2(r);
@@ -431,8 +280,8 @@ void DemSystem::computeChunk(size_t c) {
         continue;
       }
       const double dist = std::sqrt(r2);
-      const Vec3& vj = g == kNoSlot ? parts_.v[j] : ghost_[g].v;
-      const Vec3& wj = g == kNoSlot ? parts_.w[j] : ghost_[g].w;
+      const Vec3& vj = g == ChunkSchedule::kNoSlot ? parts_.v[j] : sched_.ghost(g).v;
+      const Vec3& wj = g == ChunkSchedule::kNoSlot ? parts_.w[j] : sched_.ghost(g).w;
       if (!law_.evaluate(pp_, r, dist, vi - vj, wi, wj, dt_, h, out)) continue;
       if (rollingPairs && out.rollLimit > 0)
         rollingPairs->push_back({static_cast<uint32_t>(i), j, out.normal, out.rollLimit, pp_.Ii, pp_.Ij});
@@ -440,13 +289,13 @@ void DemSystem::computeChunk(size_t c) {
       ti += out.torqueI;
       ri += out.rollI;
       if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = ParticleFirst;
-      if (slot == kNoSlot) {
+      if (slot == ChunkSchedule::kNoSlot) {
         parts_.f[j] -= out.force;
         parts_.t[j] += out.torqueJ;
         parts_.roll[j] += out.rollJ;
         if (parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
       } else {
-        Reaction& q = cross_[slot];
+        ChunkSchedule::Reaction& q = sched_.reaction(slot);
         q.force = -out.force;
         q.torque = out.torqueJ;
         q.roll = out.rollJ;
@@ -483,13 +332,12 @@ void DemSystem::computeChunk(size_t c) {
 }
 
 void DemSystem::gatherChunk(size_t c) {
-  for (uint32_t q0 = recvStart_[c]; q0 < recvStart_[c + 1]; ++q0) {
-    const uint32_t j = receivers_[q0];
+  sched_.forEachReceiver(c, [&](uint32_t j, uint32_t first, uint32_t last) {
     Vec3 f = parts_.f[j], t = parts_.t[j];
     double r = parts_.roll[j];
     bool touched = false;
-    for (uint32_t q = inStart_[j]; q < inStart_[j + 1]; ++q) {
-      const Reaction& in = cross_[inSlot_[q]];
+    for (uint32_t q = first; q < last; ++q) {
+      const ChunkSchedule::Reaction& in = sched_.inReaction(q);
       if (!in.on) continue;
       f += in.force;
       t += in.torque;
@@ -500,163 +348,63 @@ void DemSystem::gatherChunk(size_t c) {
     parts_.t[j] = t;
     parts_.roll[j] = r;
     if (touched && parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
-  }
+  });
 }
 
-namespace {
-/// The chunks [lo, hi) not yet taken in one segment of a phase, packed in one word so that
-/// two threads can take from its two ends; on its own cache line.
-struct alignas(64) Segment {
-  std::atomic<uint64_t> range{0};
-  void reset(size_t lo, size_t hi) { range.store((static_cast<uint64_t>(hi) << 32) | lo, std::memory_order_relaxed); }
-};
+/// What the schedule's lock-step loop calls (ChunkSchedule::run): velocity Verlet in leapfrog
+/// form inside a run. The closing half-kick of a step and the opening half-kick of the next
+/// use the same forces and are done as one kick; the run starts and ends with a half-kick, so
+/// velocities are synchronous at run boundaries (the coupling windows). With the drag
+/// integrated exactly the two forms coincide.
+struct DemSystem::StepWork {
+  DemSystem& d;
+  uint64_t first;  // the run's first global step
+  bool relativeRolling;
 
-/// The force phase's chunks, in one segment per pair of threads (a lone last thread has its
-/// own): the home ranges of threads 2p and 2p + 1. The even thread takes chunks upward from
-/// the segment's start and the odd one downward from its end until they meet, each first
-/// taking its whole home range at once: a thread computes its own chunks (their particles
-/// stay in its core's cache), and one that comes free early takes its partner's last ones,
-/// one at a time, instead of waiting. Which thread runs a chunk changes no bit.
-class Phase {
- public:
-  Phase(int threads, const std::vector<uint32_t>& home)
-      : nt_(threads), home_(home), seg_(static_cast<size_t>((threads + 1) / 2)) {}
-  /// By the segment's even thread, while no thread takes from this phase.
-  void reset(int tid) {
-    if (tid % 2 != 0) return;
-    const auto [lo, hi] = bounds(tid);
-    seg_[static_cast<size_t>(tid / 2)].reset(lo, hi);
+  /// Gathers the last forces' reactions, kicks and drifts.
+  std::pair<double, int> kick(size_t c, uint64_t s) {
+    if (s > 0) d.gatherChunk(c);
+    return d.kickDrift(d.chunkBegin(c), d.chunkEnd(c), s == 0 ? 0.5 * d.dt_ : d.dt_);
   }
-  void resetAll() {
-    for (int t = 0; t < nt_; t += 2) reset(t);
+  bool serialDue(uint64_t s) const { return !d.nl_.valid() || d.insertion_.due(first + s); }
+  bool moved(double maxDisp2) const { return maxDisp2 > 0.25 * d.nl_.skin() * d.nl_.skin(); }
+  bool everyStep() const { return relativeRolling; }
+  void serial(uint64_t s, bool due) {
+    // The cdt_relative impulses belong to this kick: before the next forces, and before
+    // boundaries() may renumber the particles the contacts name.
+    if (relativeRolling) d.applyRelativeRolling(s == 0 ? 0.5 * d.dt_ : d.dt_);
+    if (!due) return;
+    d.boundaries();
+    d.insertion_.insert(first + s, d.parts_.x, d.statics_, [this](const Vec3& x, const Vec3& v) { d.addParticle(x, v); });
+    d.ensureNeighbors();
+    d.sched_.ensureHomes(d.nl_, d.parts_);
   }
-  /// The chunks of tid's segment, its own end first.
-  template <class Work>
-  void take(int tid, Work&& work) {
-    std::atomic<uint64_t>& r = seg_[static_cast<size_t>(tid / 2)].range;
-    const bool up = tid % 2 == 0;
-    const size_t homeEnd = home_[static_cast<size_t>(tid) + (up ? 1 : 0)];  // the home bound inside the segment
-    uint64_t cur = r.load(std::memory_order_relaxed);
-    bool first = true;
-    for (;;) {
-      const uint64_t lo = cur & 0xffffffffu, hi = cur >> 32;
-      if (lo >= hi) return;
-      uint64_t n = 1;
-      if (first) n = std::max<uint64_t>(1, up ? (homeEnd > lo ? homeEnd - lo : 0) : (hi > homeEnd ? hi - homeEnd : 0));
-      n = std::min<uint64_t>(n, hi - lo);
-      const uint64_t next = up ? (hi << 32) | (lo + n) : ((hi - n) << 32) | lo;
-      if (!r.compare_exchange_weak(cur, next, std::memory_order_relaxed)) continue;
-      first = false;
-      if (up) {
-        for (uint64_t c = lo; c < lo + n; ++c) work(static_cast<size_t>(c));
-      } else {
-        for (uint64_t c = hi; c-- > hi - n;) work(static_cast<size_t>(c));
-      }
-      cur = r.load(std::memory_order_relaxed);
-    }
+  void force(size_t c) { d.computeChunk(c); }
+  void finish(size_t c) {
+    d.gatherChunk(c);
+    d.halfKick(d.chunkBegin(c), d.chunkEnd(c), 0.5 * d.dt_);
   }
-
- private:
-  /// The chunks of tid's segment: the home ranges of threads 2p and 2p + 1 (p = tid / 2).
-  std::pair<size_t, size_t> bounds(int tid) const {
-    const size_t first = static_cast<size_t>(tid / 2 * 2), nt = static_cast<size_t>(nt_);
-    return {home_[first], home_[std::min(first + 2, nt)]};
-  }
-  int nt_;
-  const std::vector<uint32_t>& home_;
-  std::vector<Segment> seg_;
 };
-}  // namespace
 
 void DemSystem::run(uint64_t steps) {
   if (steps == 0) return;
-  const int nt = threads_;
-  if ((crossStale_ || home_.size() != static_cast<size_t>(nt) + 1) && nl_.valid() && nl_.particles() == parts_.size())
+  const size_t nt = static_cast<size_t>(threads_);
+  if ((sched_.stale() || sched_.homes().size() != nt + 1) && nl_.valid() && nl_.particles() == parts_.size())
     indexCrossPairs();
-  ensureHomes();
+  sched_.ensureHomes(nl_, parts_);
   // The particles may have been set between runs (a restore, a test): the ghosts from them.
-  exportGhosts(0, chunkCount());
+  sched_.exportGhosts(parts_, 0, chunkCount());
   if (!forcesValid_) {
     ensureNeighbors();
-    ensureHomes();
+    sched_.ensureHomes(nl_, parts_);
     for (size_t c = 0; c < chunkCount(); ++c) computeChunk(c);
     for (size_t c = 0; c < chunkCount(); ++c) gatherChunk(c);
     forcesValid_ = true;
   }
-  std::vector<ThreadSlot> slots(static_cast<size_t>(nt));
-  SpinBarrier barrier(nt);
-  // The chunks of the force phase (home ranges first, then whatever a free thread can take);
-  // its segments are reset during the kick phase (between two barriers that no thread
-  // crosses while it takes from them) and again after the serial part (which may change the
-  // particle count and the homes). Each thread kicks its home range.
-  Phase forcePhase(nt, home_);
   const uint64_t first = step_;
   const bool relativeRolling = law_.rolling == RollingKind::CdtRelative;
-  // Velocity Verlet in leapfrog form inside a run: the closing half-kick of a step and the
-  // opening half-kick of the next use the same forces and are done as one kick; the run
-  // starts and ends with a half-kick, so velocities are synchronous at run boundaries
-  // (the coupling windows). With the drag integrated exactly the two forms coincide.
-#pragma omp parallel num_threads(nt)
-  {
-    const int tid = omp_get_thread_num();
-    int sense = 0;
-    for (uint64_t s = 0; s < steps; ++s) {
-      forcePhase.reset(tid);
-      // Gather the last forces' reactions, kick and drift, chunk by chunk, and write the
-      // ghosts; note whether the serial part must run.
-      double md = 0;
-      int outside = 0;
-      const size_t h0 = home_[static_cast<size_t>(tid)], h1 = home_[static_cast<size_t>(tid) + 1];
-      if (s > 0) prefetchShared(tid, true);
-      for (size_t c = h0; c < h1; ++c) {
-        if (s > 0) gatherChunk(c);
-        const auto [m, o] = kickDrift(chunkBegin(c), chunkEnd(c), s == 0 ? 0.5 * dt_ : dt_);
-        exportGhosts(c, c + 1);
-        md = std::max(md, m);
-        outside |= o;
-      }
-      slots[static_cast<size_t>(tid)].maxDisp2 = md;
-      slots[static_cast<size_t>(tid)].outside = outside;
-      // Read before the barrier: after it, thread 0 may already be rebuilding the neighbour
-      // list and inserting (the serial part below). A thread that read them after that would
-      // take another decision, skip the serial part's barrier and compute forces during the
-      // rebuild (issue 11; the ThreadSanitizer test tsan_dem_threads).
-      bool serial = !nl_.valid() || insertion_.due(first + s);
-      barrier.wait(sense, tid);
-      double mdAll = 0;
-      for (const auto& sl : slots) {
-        if (sl.outside) serial = true;
-        mdAll = std::max(mdAll, sl.maxDisp2);
-      }
-      if (mdAll > 0.25 * nl_.skin() * nl_.skin()) serial = true;
-      if (serial || relativeRolling) {
-        // Every thread reached the same decision from the same slots.
-        if (tid == 0) {
-          // The cdt_relative impulses belong to this kick: before the next forces, and before
-          // boundaries() may renumber the particles the contacts name.
-          if (relativeRolling) applyRelativeRolling(s == 0 ? 0.5 * dt_ : dt_);
-          if (serial) {
-            boundaries();
-            insertion_.insert(first + s, parts_.x, statics_,
-                              [this](const Vec3& x, const Vec3& v) { addParticle(x, v); });
-            ensureNeighbors();
-            ensureHomes();
-            forcePhase.resetAll();
-          }
-          // Both may have changed particles after their kick: the ghosts again.
-          exportGhosts(0, chunkCount());
-        }
-        barrier.wait(sense, tid);
-      }
-      prefetchShared(tid, false);
-      forcePhase.take(tid, [&](size_t c) { computeChunk(c); });
-      barrier.wait(sense, tid);
-    }
-    for (size_t c = home_[static_cast<size_t>(tid)]; c < home_[static_cast<size_t>(tid) + 1]; ++c) {
-      gatherChunk(c);
-      halfKick(chunkBegin(c), chunkEnd(c), 0.5 * dt_);
-    }
-  }
+  StepWork work{*this, first, relativeRolling};
+  sched_.run(steps, parts_, work);
   if (relativeRolling) applyRelativeRolling(0.5 * dt_);
   // The last force pass saw every particle, those inserted during the run included (an
   // insertion clears the flag): the next run kicks with these forces, as after any other

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ChunkSchedule.hpp"
 #include "NeighborList.hpp"
 #include "ParticleStore.hpp"
 #include "cfddem/models/ContactLaw.hpp"
@@ -163,64 +164,21 @@ class DemSystem {
   };
   static constexpr uint32_t kFixedPartner = UINT32_MAX;
 
-  // ---- the force loop in fixed chunks (issue 11, item 4)
-  // The particles are cut into chunks of kChunkParticles consecutive indices, whatever the
-  // thread count; each thread computes its home chunks first and then takes those of another
-  // home that are still free (below). A chunk writes the forces of its
-  // own particles directly and the reaction of each pair whose partner lies in another chunk
-  // to that pair's slot; the partner's chunk adds its slots afterwards, in slot order (the
-  // pair order). Every sum is therefore formed in one fixed order: the same bits for any
-  // thread count, and no thread waits for a slower core's share.
-  static constexpr uint32_t kChunkParticles = 64;
-  static constexpr uint32_t kNoSlot = UINT32_MAX;
-  size_t chunkCount() const { return (parts_.size() + kChunkParticles - 1) / kChunkParticles; }
-  size_t chunkBegin(size_t c) const { return c * kChunkParticles; }
-  size_t chunkEnd(size_t c) const { return std::min(parts_.size(), (c + 1) * kChunkParticles); }
-  /// Slots of the cross-chunk pairs and, per particle, the slots that act on it (after a build).
+  // ---- the force loop in the fixed chunks of the thread schedule (ChunkSchedule.hpp): a
+  // chunk writes the forces of its own particles directly and the reaction of each pair whose
+  // partner lies in another chunk to that pair's slot; the partner's chunk adds its slots
+  // afterwards, in slot order (the pair order).
+  size_t chunkCount() const { return ChunkSchedule::chunkCount(parts_.size()); }
+  size_t chunkBegin(size_t c) const { return ChunkSchedule::chunkBegin(c); }
+  size_t chunkEnd(size_t c) const { return ChunkSchedule::chunkEnd(c, parts_.size()); }
+  /// The schedule's slots and ghosts for the current neighbour list, and the rolling pairs per chunk.
   void indexCrossPairs();
   void computeChunk(size_t c);
   /// Adds the cross-chunk reactions to the particles of chunk c, in slot order.
   void gatherChunk(size_t c);
-  std::vector<uint32_t> crossSlot_;          // per particle-particle pair: its slot or kNoSlot
-  std::vector<uint32_t> inStart_, inSlot_;   // CSR: the slots acting on particle j, ascending
-  std::vector<uint32_t> recvStart_, receivers_;  // CSR per chunk: its particles with slots
-  /// A cross-chunk pair's reaction on its partner, on one cache line: the chunk that computes
-  /// the pair writes one line and the partner's chunk reads one line. (Measured against four
-  /// arrays, which let gcc vectorise the force loop, 1 % fewer instructions than before the
-  /// records and 3 % fewer than with them: on two threads with a slow line between the cores
-  /// the records made 2.03-2.11e7 particle-steps/s, the arrays 1.84-1.92e7, also when the
-  /// arrays were kept for one thread only; the same with a fast line.)
-  struct alignas(64) Reaction {
-    Vec3 force, torque;
-    double roll = 0;
-    uint64_t on = 0;  // the pair interacted this step
-  };
-  std::vector<Reaction> cross_;              // per slot
-  std::vector<uint32_t> crossHomeStart_;     // nt + 1: the slots whose partner lies in home t, from another home
-  // ---- home chunks and ghosts (issue 11, item 4): a cache line that one core writes and
-  // the other reads costs up to 0.4 us on these machines (lockstep_bench core_round_trip_ns).
-  // Each thread has a home range of chunks, [home_[t], home_[t+1]), balanced by work: it
-  // kicks them, and takes them first in the force phase. A particle read by a pair of another
-  // home has a ghost, a packed copy of its position, velocity and spin that its home thread
-  // writes after the kick; the other thread reads the ghost (one line, in order) instead of
-  // three scattered lines of the particle arrays, so that those arrays stay in one core's
-  // cache. A ghost holds the same values as the particle: which one a pair reads changes no bit.
-  struct Kinematics {
-    Vec3 x, v, w;
-  };
-  std::vector<uint32_t> home_;               // nt + 1 chunk bounds
-  std::vector<uint32_t> pairGhost_;          // per particle-particle pair: the partner's ghost or kNoSlot
-  std::vector<uint32_t> ghostOf_;            // per ghost: its particle (ascending)
-  std::vector<uint32_t> ghostStart_;         // CSR per chunk: its particles' ghosts
-  std::vector<Kinematics> ghost_;
-  /// home_ for the current chunks and thread count (uniform shares if the pairs are not indexed).
-  void ensureHomes();
-  /// Copies the particles of chunks [c0, c1) into their ghosts.
-  void exportGhosts(size_t c0, size_t c1);
-  /// Prefetches the lines of other homes that thread tid's kick (or force) phase will read or write.
-  void prefetchShared(int tid, bool kickPhase) const;
+  struct StepWork;  // what the schedule's loop calls (DemSystem.cpp)
+  ChunkSchedule sched_;
   std::vector<std::vector<RollingPair>> rolling_;  // per chunk
-  bool crossStale_ = true;
 
   NeighborList nl_;
   Insertion insertion_;

@@ -56,7 +56,7 @@ void DemSystem::readState(const Hdf5File& f) {
   nl_.readState(f);
   // The cross-chunk slots are derived from the list; the chunks do not depend on the thread
   // count, so a state continues bit for bit with any number of threads.
-  crossStale_ = true;
+  sched_.invalidate();
   rolling_.assign(1, {});
   {
     const auto ids = f.read<uint64_t>("/rolling_pairs/particles");

@@ -28,8 +28,11 @@ inline Vec3 modelAForce(double volume, const Vec3& gradP, const Vec3& divTau) { 
 ///   v' = v + (1 - e^-z)(u - v) + h/m phi(z) F,  z = beta h / m,  phi = (1 - e^-z) / z,
 /// or implicit Euler v' = (v + h/m (F + beta u)) / (1 + h beta / m). Both tend to u + F / beta
 /// however short m / beta is against h. beta = 0: v + h/m F.
-inline Vec3 dragKick(DragIntegration mode, const Vec3& v, const Vec3& F, const Vec3& u, double beta, double m, double h) {
-  if (!(beta > 0)) return v + (h / m) * F;
+inline Vec3 dragKick(DragIntegration mode, const Vec3& v, const Vec3& F, const Vec3& u, double beta, double m, double h);
+
+/// The same for beta > 0 (the caller has checked it).
+inline Vec3 dragRelaxation(DragIntegration mode, const Vec3& v, const Vec3& F, const Vec3& u, double beta, double m,
+                           double h) {
   if (mode == DragIntegration::Exponential) {
     const double z = beta * h / m;
     const double e1 = -std::expm1(-z);
@@ -37,6 +40,10 @@ inline Vec3 dragKick(DragIntegration mode, const Vec3& v, const Vec3& F, const V
     return v + e1 * (u - v) + (h / m * phi) * F;
   }
   return (1.0 / (1.0 + h * beta / m)) * (v + (h / m) * (F + beta * u));
+}
+
+inline Vec3 dragKick(DragIntegration mode, const Vec3& v, const Vec3& F, const Vec3& u, double beta, double m, double h) {
+  return beta > 0 ? dragRelaxation(mode, v, F, u, beta, m, h) : v + (h / m) * F;
 }
 
 /// The drag impulse of that kick: the momentum change less what the other forces gave.
