@@ -1,20 +1,19 @@
 # Benchmark programs (not timed tests): each prints its figures; see README "Benchmarks".
 add_executable(coupling_bench coupling_bench.cpp)
-target_link_libraries(coupling_bench PRIVATE orchestrator_core PkgConfig::ZMQ cfddem_warnings)
+target_link_libraries(coupling_bench PRIVATE cfddem_orchestrator PkgConfig::ZMQ cfddem_warnings)
 target_compile_definitions(coupling_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(coupling_bench mock_dem mock_fluid)
 
 add_executable(dem_bench dem_bench.cpp)
-target_link_libraries(dem_bench PRIVATE dem_core cfddem_config cfddem_warnings)
+target_link_libraries(dem_bench PRIVATE cfddem_dem cfddem_config cfddem_warnings)
 target_compile_definitions(dem_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # The machine's ceiling for two threads in lock-step (the DEM's spin barrier, no shared data).
 add_executable(lockstep_bench lockstep_bench.cpp)
-target_include_directories(lockstep_bench PRIVATE ${PROJECT_SOURCE_DIR}/common/include)
-target_link_libraries(lockstep_bench PRIVATE Threads::Threads cfddem_warnings)
+target_link_libraries(lockstep_bench PRIVATE cfddem_common Threads::Threads cfddem_warnings)
 
 add_executable(fluid_bench fluid_bench.cpp)
-target_link_libraries(fluid_bench PRIVATE fluid_core cfddem_config cfddem_warnings)
+target_link_libraries(fluid_bench PRIVATE cfddem_fluid cfddem_config cfddem_warnings)
 target_compile_definitions(fluid_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(study_bench study_bench.cpp)

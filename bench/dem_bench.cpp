@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 #include "RunConfig.hpp"
 
 using namespace cfddem;

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 #include "RunConfig.hpp"
 
 using namespace cfddem;

@@ -1,4 +1,4 @@
-add_library(fluid_core
+add_library(cfddem_fluid
   src/Grid.cpp
   src/PressureSolver.cpp
   src/Stencil7.cpp
@@ -13,8 +13,8 @@ add_library(fluid_core
   src/FluidDiagnostics.cpp
   src/MacInterpolation.cpp
   src/FluidService.cpp)
-target_include_directories(fluid_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(fluid_core PUBLIC cfddem_models protocol cfddem_common OpenMP::OpenMP_CXX PRIVATE cfddem_warnings)
+target_include_directories(cfddem_fluid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cfddem_fluid PUBLIC cfddem_models cfddem_protocol cfddem_common OpenMP::OpenMP_CXX PRIVATE cfddem_warnings)
 
 add_executable(fluid_service src/main.cpp)
-target_link_libraries(fluid_service PRIVATE fluid_core cfddem_warnings)
+target_link_libraries(fluid_service PRIVATE cfddem_fluid cfddem_warnings)

@@ -8,7 +8,7 @@ add_library(cfddem_config
   config/FluidSetupFactory.cpp
   config/CaseOverrides.cpp)
 target_include_directories(cfddem_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config)
-target_link_libraries(cfddem_config PUBLIC cfddem_models protocol cfddem_common yaml-cpp PRIVATE cfddem_warnings)
+target_link_libraries(cfddem_config PUBLIC cfddem_models cfddem_protocol cfddem_common yaml-cpp PRIVATE cfddem_warnings)
 
 # The run-directory format (what a run leaves on disk): diagnostics series, snapshot index
 # and XDMF descriptors, summary.json keys and writing, the directory layout.
@@ -19,7 +19,7 @@ add_library(cfddem_rundir
   rundir/Xdmf.cpp)
 target_include_directories(cfddem_rundir PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/rundir)
 target_link_libraries(cfddem_rundir
-  PUBLIC protocol cfddem_common nlohmann_json::nlohmann_json
+  PUBLIC cfddem_protocol cfddem_common nlohmann_json::nlohmann_json
   PRIVATE cfddem_warnings)
 
 # Post-processing of a finished run: deposit analysis, the report, PNG plots and pictures.
@@ -35,7 +35,7 @@ target_link_libraries(cfddem_analysis
 
 # Run control: launching and supervising the services, coupling schemes, checkpoints,
 # signals and the window loop.
-add_library(orchestrator_core
+add_library(cfddem_orchestrator
   src/ChildProcess.cpp
   src/ServiceClient.cpp
   src/CouplingScheme.cpp
@@ -49,9 +49,9 @@ add_library(orchestrator_core
   src/Signals.cpp
   src/SnapshotSchedule.cpp
   src/Orchestrator.cpp)
-target_include_directories(orchestrator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(orchestrator_core
-  PUBLIC cfddem_config cfddem_rundir protocol cfddem_common nlohmann_json::nlohmann_json
+target_include_directories(cfddem_orchestrator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cfddem_orchestrator
+  PUBLIC cfddem_config cfddem_rundir cfddem_protocol cfddem_common nlohmann_json::nlohmann_json
   PRIVATE cfddem_warnings)
 
 # The rolling-friction sweep: child orchestrators (run control) and its tables and plots
@@ -60,7 +60,7 @@ add_library(cfddem_sweep sweep/Sweep.cpp sweep/SlurmEngine.cpp)
 target_include_directories(cfddem_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sweep)
 target_link_libraries(cfddem_sweep
   PUBLIC cfddem_config
-  PRIVATE orchestrator_core cfddem_analysis cfddem_rundir yaml-cpp nlohmann_json::nlohmann_json cfddem_warnings)
+  PRIVATE cfddem_orchestrator cfddem_analysis cfddem_rundir yaml-cpp nlohmann_json::nlohmann_json cfddem_warnings)
 
 add_executable(orchestrator src/main.cpp)
-target_link_libraries(orchestrator PRIVATE orchestrator_core cfddem_analysis cfddem_sweep cfddem_warnings)
+target_link_libraries(orchestrator PRIVATE cfddem_orchestrator cfddem_analysis cfddem_sweep cfddem_warnings)

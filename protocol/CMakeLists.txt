@@ -13,7 +13,7 @@ add_library(cfddem_proto_gen OBJECT ${PROTO_OUT}/cfddem/v1/cfddem.pb.cc)
 target_include_directories(cfddem_proto_gen SYSTEM PUBLIC ${PROTO_OUT})
 target_link_libraries(cfddem_proto_gen PUBLIC protobuf::libprotobuf)
 
-add_library(protocol
+add_library(cfddem_protocol
   src/Choices.cpp
   src/Codec.cpp
   src/Completeness.cpp
@@ -25,8 +25,8 @@ add_library(protocol
   src/ServiceRuntime.cpp
   src/StateFile.cpp
   $<TARGET_OBJECTS:cfddem_proto_gen>)
-target_include_directories(protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(protocol SYSTEM PUBLIC ${PROTO_OUT})
-target_link_libraries(protocol
+target_include_directories(cfddem_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cfddem_protocol SYSTEM PUBLIC ${PROTO_OUT})
+target_link_libraries(cfddem_protocol
   PUBLIC protobuf::libprotobuf cfddem_models cfddem_common
   PRIVATE cppzmq PkgConfig::ZMQ Threads::Threads cfddem_warnings)

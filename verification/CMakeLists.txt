@@ -7,4 +7,4 @@ add_library(cfddem_verification
   src/StreamlineCapture.cpp
   src/CaptureStudy.cpp)
 target_include_directories(cfddem_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cfddem_verification PUBLIC fluid_core dem_core cfddem_config PRIVATE cfddem_warnings)
+target_link_libraries(cfddem_verification PUBLIC cfddem_fluid cfddem_dem cfddem_config PRIVATE cfddem_warnings)

@@ -4,7 +4,7 @@
 // through its PLT) and throw a LiggghtsError with the message instead, so that the service
 // answers with a protocol error and stays up. Written here, not copied: each only builds the
 // message and throws.
-#include "LiggghtsEngine.hpp"
+#include "cfddem/liggghts/LiggghtsEngine.hpp"
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "LiggghtsEngine.hpp"
+#include "cfddem/liggghts/LiggghtsEngine.hpp"
 
 #include <mpi.h>
 

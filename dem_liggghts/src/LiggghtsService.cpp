@@ -1,4 +1,4 @@
-#include "LiggghtsService.hpp"
+#include "cfddem/liggghts/LiggghtsService.hpp"
 
 #include <algorithm>
 #include <chrono>

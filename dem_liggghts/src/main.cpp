@@ -4,7 +4,7 @@
 
 #include <climits>
 
-#include "LiggghtsService.hpp"
+#include "cfddem/liggghts/LiggghtsService.hpp"
 
 int main(int argc, char** argv) {
   // Open MPI's singleton start forks a helper that inherits this process's descriptors; one

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "LiggghtsEngine.hpp"
+#include "cfddem/liggghts/LiggghtsEngine.hpp"
 
 using cfddem::lig::LiggghtsEngine;
 using cfddem::lig::LiggghtsError;

@@ -1,4 +1,4 @@
-#include "ChunkSchedule.hpp"
+#include "cfddem/dem/ChunkSchedule.hpp"
 
 namespace cfddem::dem {
 

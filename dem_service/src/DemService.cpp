@@ -1,4 +1,4 @@
-#include "DemService.hpp"
+#include "cfddem/dem/DemService.hpp"
 
 #include <chrono>
 

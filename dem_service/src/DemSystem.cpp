@@ -1,4 +1,4 @@
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 
 #include <algorithm>
 #include <cmath>

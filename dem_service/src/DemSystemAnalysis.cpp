@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 #include "cfddem/protocol/Deposited.hpp"
 #include "cfddem/common/Strings.hpp"
 

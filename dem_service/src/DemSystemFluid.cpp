@@ -2,7 +2,7 @@
 // model A's force per particle, FluidForces.hpp) and the window's drag integral.
 #include <algorithm>
 
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 
 namespace cfddem::dem {
 

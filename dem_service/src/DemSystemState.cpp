@@ -4,7 +4,7 @@
 #include <string>
 #include <type_traits>
 
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 #include "StateArrays.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"

@@ -1,4 +1,4 @@
-#include "NeighborList.hpp"
+#include "cfddem/dem/NeighborList.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // dem_service: the DEM as a protocol service (thin main over dem_core).
-#include "DemService.hpp"
+#include "cfddem/dem/DemService.hpp"
 
 int main(int argc, char** argv) {
   cfddem::dem::DemService service;

@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-#include "FluidSolver.hpp"
+#include "cfddem/fluid/FluidSolver.hpp"
 
 namespace cfddem::fluid {
 

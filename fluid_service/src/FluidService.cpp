@@ -1,4 +1,4 @@
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,7 +1,7 @@
 // FluidSolver: set-up and state files. The other parts of the class live by job in
 // StaggeredUnknowns.cpp (unknowns, boundary kinds, Shortley-Weller arms), MomentumAssembly.cpp,
 // Piso.cpp (the time step), ParticleCoupling.cpp and FluidDiagnostics.cpp.
-#include "FluidSolver.hpp"
+#include "cfddem/fluid/FluidSolver.hpp"
 
 #include "cfddem/common/Hdf5File.hpp"
 

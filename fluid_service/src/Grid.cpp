@@ -1,4 +1,4 @@
-#include "Grid.hpp"
+#include "cfddem/fluid/Grid.hpp"
 
 #include <cmath>
 #include <stdexcept>

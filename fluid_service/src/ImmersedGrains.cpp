@@ -1,4 +1,4 @@
-#include "ImmersedGrains.hpp"
+#include "cfddem/fluid/ImmersedGrains.hpp"
 
 #include <algorithm>
 #include <cmath>

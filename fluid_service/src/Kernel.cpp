@@ -1,4 +1,4 @@
-#include "Kernel.hpp"
+#include "cfddem/fluid/Kernel.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "MacInterpolation.hpp"
+#include "cfddem/fluid/MacInterpolation.hpp"
 
 #include <algorithm>
 #include <cmath>

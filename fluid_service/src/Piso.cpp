@@ -5,7 +5,7 @@
 #include <cmath>
 #include <type_traits>
 
-#include "FluidSolver.hpp"
+#include "cfddem/fluid/FluidSolver.hpp"
 
 namespace cfddem::fluid {
 

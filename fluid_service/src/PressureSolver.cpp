@@ -1,4 +1,4 @@
-#include "PressureSolver.hpp"
+#include "cfddem/fluid/PressureSolver.hpp"
 
 #include <algorithm>
 #include <cmath>

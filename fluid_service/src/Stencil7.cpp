@@ -1,4 +1,4 @@
-#include "Stencil7.hpp"
+#include "cfddem/fluid/Stencil7.hpp"
 
 #include <algorithm>
 #include <array>

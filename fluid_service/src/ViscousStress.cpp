@@ -3,7 +3,7 @@
 // model A's particle force V_p div tau (Zhou et al. 2010, JFM 661; docs/physics.md §2).
 #include <cmath>
 
-#include "FluidSolver.hpp"
+#include "cfddem/fluid/FluidSolver.hpp"
 
 namespace cfddem::fluid {
 

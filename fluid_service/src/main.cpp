@@ -1,5 +1,5 @@
 // fluid_service: the volume-averaged CFD as a protocol service (thin main over fluid_core).
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 
 int main(int argc, char** argv) {
   cfddem::fluid::FluidService service;

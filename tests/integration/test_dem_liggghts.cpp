@@ -22,8 +22,8 @@
 #include "cfddem/protocol/SchemaFile.hpp"
 
 #ifdef CFDDEM_HAVE_LIGGGHTS
-#include "DemService.hpp"
-#include "LiggghtsService.hpp"
+#include "cfddem/dem/DemService.hpp"
+#include "cfddem/liggghts/LiggghtsService.hpp"
 #include "RunConfig.hpp"
 #include "cfddem/protocol/ProtocolError.hpp"
 #endif

@@ -9,7 +9,7 @@
 #include <hdf5.h>
 #include <nlohmann/json.hpp>
 
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 #include "cfddem/protocol/Codec.hpp"
 #include "cfddem/protocol/Messages.hpp"
 #include "RunConfig.hpp"

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
 #include "cfddem/common/Hdf5File.hpp"

@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "cfddem/verification/CaptureStudy.hpp"
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 #include "cfddem/verification/FiltrationTheory.hpp"
 #include "TestSupport.hpp"
 

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "cfddem/models/ContactKernels.hpp"
-#include "DemService.hpp"
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemService.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
 #include "cfddem/common/Hdf5File.hpp"

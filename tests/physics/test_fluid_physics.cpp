@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <functional>
 
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 #include "FluidSetupFactory.hpp"
-#include "FluidSolver.hpp"
+#include "cfddem/fluid/FluidSolver.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 
 using namespace cfddem;

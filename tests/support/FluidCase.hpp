@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 #include "RunConfig.hpp"
 
 namespace cfddem::test {

@@ -15,7 +15,7 @@
 #include <memory>
 #include <string>
 
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 #include "RunConfig.hpp"
 
 using namespace cfddem;

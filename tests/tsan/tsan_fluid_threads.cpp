@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include "FluidCase.hpp"
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 #include "ParticleCloud.hpp"
 #include "RunConfig.hpp"
 

@@ -2,7 +2,7 @@
 // DEM cannot work with, is a typed error naming the field (the service keeps no defaults).
 #include <gtest/gtest.h>
 
-#include "DemService.hpp"
+#include "cfddem/dem/DemService.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
 #include "cfddem/protocol/ProtocolError.hpp"

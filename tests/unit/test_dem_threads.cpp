@@ -10,7 +10,7 @@
 #include <cstring>
 #include <memory>
 
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
 #include "cfddem/common/Hdf5File.hpp"

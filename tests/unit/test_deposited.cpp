@@ -5,7 +5,7 @@
 
 #include <stdexcept>
 
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 #include "RunConfig.hpp"
 #include "TestSupport.hpp"
 #include "cfddem/protocol/Deposited.hpp"

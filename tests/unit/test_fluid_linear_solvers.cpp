@@ -7,8 +7,8 @@
 #include <cmath>
 #include <random>
 
-#include "PressureSolver.hpp"
-#include "Stencil7.hpp"
+#include "cfddem/fluid/PressureSolver.hpp"
+#include "cfddem/fluid/Stencil7.hpp"
 
 using namespace cfddem::fluid;
 

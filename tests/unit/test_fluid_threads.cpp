@@ -9,11 +9,11 @@
 #include <random>
 
 #include "FluidCase.hpp"
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 #include "ParticleCloud.hpp"
-#include "PressureSolver.hpp"
+#include "cfddem/fluid/PressureSolver.hpp"
 #include "RunConfig.hpp"
-#include "Team.hpp"
+#include "cfddem/fluid/Team.hpp"
 #include "TestSupport.hpp"
 
 using namespace cfddem;

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "CaseOverrides.hpp"
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 
 namespace cfddem::capture {
 

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "CaseOverrides.hpp"
-#include "FluidService.hpp"
+#include "cfddem/fluid/FluidService.hpp"
 #include "RunConfig.hpp"
 #include "cfddem/verification/StreamlineCapture.hpp"
 

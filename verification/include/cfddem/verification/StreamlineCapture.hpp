@@ -15,8 +15,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "ImmersedGrains.hpp"
-#include "MacInterpolation.hpp"
+#include "cfddem/fluid/ImmersedGrains.hpp"
+#include "cfddem/fluid/MacInterpolation.hpp"
 
 namespace cfddem::fluid {
 

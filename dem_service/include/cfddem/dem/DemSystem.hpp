@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "ChunkSchedule.hpp"
-#include "NeighborList.hpp"
-#include "ParticleStore.hpp"
+#include "cfddem/dem/ChunkSchedule.hpp"
+#include "cfddem/dem/NeighborList.hpp"
+#include "cfddem/dem/ParticleStore.hpp"
 #include "cfddem/models/ContactLaw.hpp"
 #include "cfddem/models/FluidForces.hpp"
 #include "cfddem/models/Geometry.hpp"

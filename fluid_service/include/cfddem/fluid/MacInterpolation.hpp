@@ -17,8 +17,8 @@
 #include <array>
 #include <vector>
 
-#include "Grid.hpp"
-#include "ImmersedGrains.hpp"
+#include "cfddem/fluid/Grid.hpp"
+#include "cfddem/fluid/ImmersedGrains.hpp"
 
 namespace cfddem::fluid {
 

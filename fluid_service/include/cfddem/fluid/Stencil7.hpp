@@ -10,8 +10,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "PressureSolver.hpp"
-#include "Team.hpp"
+#include "cfddem/fluid/PressureSolver.hpp"
+#include "cfddem/fluid/Team.hpp"
 
 namespace cfddem::fluid {
 

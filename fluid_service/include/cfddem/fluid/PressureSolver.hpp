@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "Team.hpp"
+#include "cfddem/fluid/Team.hpp"
 
 namespace cfddem::fluid {
 

@@ -2,7 +2,7 @@
 // fluid_service's protocol handler over FluidSolver (one step of dt_fluid per window).
 #include <memory>
 
-#include "FluidSolver.hpp"
+#include "cfddem/fluid/FluidSolver.hpp"
 #include "cfddem/protocol/ServiceRuntime.hpp"
 
 namespace cfddem::fluid {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "LiggghtsEngine.hpp"
+#include "cfddem/liggghts/LiggghtsEngine.hpp"
 #include "cfddem/models/FluidForces.hpp"
 #include "cfddem/models/Geometry.hpp"
 #include "cfddem/models/Insertion.hpp"

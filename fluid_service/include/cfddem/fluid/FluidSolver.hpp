@@ -32,12 +32,12 @@
 #include <vector>
 
 #include "cfddem/models/drag/DragRegistry.hpp"
-#include "Grid.hpp"
-#include "ImmersedGrains.hpp"
-#include "Kernel.hpp"
-#include "MacInterpolation.hpp"
-#include "PressureSolver.hpp"
-#include "Stencil7.hpp"
+#include "cfddem/fluid/Grid.hpp"
+#include "cfddem/fluid/ImmersedGrains.hpp"
+#include "cfddem/fluid/Kernel.hpp"
+#include "cfddem/fluid/MacInterpolation.hpp"
+#include "cfddem/fluid/PressureSolver.hpp"
+#include "cfddem/fluid/Stencil7.hpp"
 
 namespace cfddem {
 class Hdf5File;

@@ -3,7 +3,7 @@
 // onto a DemSystem. Tests drive it in-process through the same handler.
 #include <memory>
 
-#include "DemSystem.hpp"
+#include "cfddem/dem/DemSystem.hpp"
 #include "cfddem/protocol/ServiceRuntime.hpp"
 
 namespace cfddem::dem {

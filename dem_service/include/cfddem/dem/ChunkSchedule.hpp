@@ -23,8 +23,8 @@
 
 #include <omp.h>
 
-#include "NeighborList.hpp"
-#include "ParticleStore.hpp"
+#include "cfddem/dem/NeighborList.hpp"
+#include "cfddem/dem/ParticleStore.hpp"
 #include "cfddem/common/SpinBarrier.hpp"
 #include "cfddem/models/Vec3.hpp"
 

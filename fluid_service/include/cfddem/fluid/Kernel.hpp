@@ -15,7 +15,7 @@
 #include <limits>
 #include <vector>
 
-#include "Grid.hpp"
+#include "cfddem/fluid/Grid.hpp"
 
 namespace cfddem::fluid {
 
