@@ -31,7 +31,7 @@ add_library(cfddem_analysis
 target_include_directories(cfddem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/analysis)
 target_link_libraries(cfddem_analysis
   PUBLIC cfddem_rundir cfddem_config cfddem_common nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::CAIRO cfddem_warnings)
+  PRIVATE PkgConfig::CAIRO Eigen3::Eigen cfddem_warnings)
 
 # Run control: launching and supervising the services, coupling schemes, checkpoints,
 # signals and the window loop.

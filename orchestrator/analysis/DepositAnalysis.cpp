@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include <Eigen/Dense>
+
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
@@ -33,6 +35,95 @@ double porosityYang(double q) {
   const double x = (r - 1.0) / den;
   return x <= 1 ? 1.0 - std::pow(x, 0.25) : kNaN;
 }
+
+namespace {
+/// The morphology measures of DepositStats (DepositAnalysis.hpp) for the deposited particles.
+template <class Counts>
+void morphology(const Packing& p, DepositStats& s, Counts&& counts) {
+  const size_t n = p.radius.size();
+  s.heightMean = s.heightP95 = s.upstreamShare = s.depthMean = s.fabricAnisotropy = s.fabricAxisZ = kNaN;
+  s.depthMax = 0;
+  if (s.deposited == 0) return;
+  // Height above, and side of, the nearest grain.
+  std::vector<double> heights;
+  size_t upstream = 0;
+  if (!p.grainRadius.empty()) {
+    for (size_t i = 0; i < n; ++i) {
+      if (!s.isDeposited[i]) continue;
+      const Eigen::Vector3d x(p.position[i][0], p.position[i][1], p.position[i][2]);
+      double best = std::numeric_limits<double>::infinity();
+      size_t g = 0;
+      for (size_t k = 0; k < p.grainRadius.size(); ++k) {
+        const Eigen::Vector3d c(p.grainCentre[k][0], p.grainCentre[k][1], p.grainCentre[k][2]);
+        const double h = (x - c).norm() - p.grainRadius[k];
+        if (h < best) {
+          best = h;
+          g = k;
+        }
+      }
+      heights.push_back(best);
+      if (x.z() < p.grainCentre[g][2]) ++upstream;
+    }
+    std::sort(heights.begin(), heights.end());
+    double sum = 0;
+    for (double h : heights) sum += h;
+    s.heightMean = sum / static_cast<double>(heights.size());
+    // The 95th percentile, linear between order statistics (rank 0.95 (N - 1)).
+    const double rank = 0.95 * static_cast<double>(heights.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(rank));
+    const size_t hi = std::min(lo + 1, heights.size() - 1);
+    s.heightP95 = heights[lo] + (rank - static_cast<double>(lo)) * (heights[hi] - heights[lo]);
+    s.upstreamShare = static_cast<double>(upstream) / static_cast<double>(s.deposited);
+  }
+  // Contact generations from the grain, breadth-first over the live contacts.
+  std::vector<int> depth(n, 0);
+  std::vector<std::vector<uint32_t>> adj(n);
+  for (const auto& [a, b] : p.ppContacts) {
+    adj[a].push_back(b);
+    adj[b].push_back(a);
+  }
+  std::vector<uint32_t> queue;
+  for (const auto& [a, g] : p.pgContacts)
+    if (depth[a] == 0) {
+      depth[a] = 1;
+      queue.push_back(a);
+    }
+  for (size_t q = 0; q < queue.size(); ++q)
+    for (uint32_t b : adj[queue[q]])
+      if (depth[b] == 0) {
+        depth[b] = depth[queue[q]] + 1;
+        queue.push_back(b);
+      }
+  double depthSum = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (s.isDeposited[i]) {
+      depthSum += depth[i];
+      s.depthMax = std::max(s.depthMax, depth[i]);
+    }
+  s.depthMean = depthSum / static_cast<double>(s.deposited);
+  // Fabric tensor of the counted particle-particle contact normals (Eigen's symmetric eigensolver).
+  Eigen::Matrix3d fabric = Eigen::Matrix3d::Zero();
+  size_t normals = 0;
+  for (size_t c = 0; c < p.ppContacts.size(); ++c) {
+    const auto& [a, b] = p.ppContacts[c];
+    if (!s.isDeposited[a] || !counts(p.ppOverlap, c)) continue;
+    Eigen::Vector3d d(p.position[b][0] - p.position[a][0], p.position[b][1] - p.position[a][1],
+                      p.position[b][2] - p.position[a][2]);
+    const double len = d.norm();
+    if (!(len > 0)) continue;
+    d /= len;
+    fabric += d * d.transpose();
+    ++normals;
+  }
+  if (normals > 0) {
+    fabric /= static_cast<double>(normals);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(fabric);
+    const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
+    s.fabricAnisotropy = lambda(2) - lambda(0);
+    s.fabricAxisZ = std::fabs(eig.eigenvectors().col(2).z());
+  }
+}
+}  // namespace
 
 const char* contactDefinitionName(ContactDefinition d) {
   return d == ContactDefinition::Touching ? "touching" : "interacting";
@@ -108,6 +199,8 @@ DepositStats analyseDeposit(const Packing& p, const DepositOptions& o) {
   s.porosityYang = s.deposited ? porosityYang(s.meanCoordinationAll) : kNaN;
   s.porosityEq17PP = s.deposited ? porosityEq17(s.meanCoordinationPP) : kNaN;
   s.porosityYangPP = s.deposited ? porosityYang(s.meanCoordinationPP) : kNaN;
+
+  morphology(p, s, counts);
 
   // Geometric porosity on voxels: region = union of cubes around deposited particles,
   // outside the grains; solid = voxels inside a deposited sphere.

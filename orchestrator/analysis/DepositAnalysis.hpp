@@ -29,6 +29,17 @@
 //   on a voxel grid; the region is the union, outside the grains, of the cubes of half-side
 //   r + pad centred on deposited particles (for touching spheres on a simple cubic lattice
 //   this is exactly the lattice block, porosity 1 - pi/6).
+// - morphology (docs/results.md, "Morphology"), over deposited particles, the flow along +z:
+//   height: the centre's distance from the surface of its nearest grain (a monolayer of
+//   spheres of radius r on the grain: r), mean and 95th percentile;
+//   upstream_share: the share whose centre lies upstream of (z below) its nearest grain's
+//   centre;
+//   depth: contact generations from the grain (1: touches a grain; k + 1: a contact away
+//   from a particle of depth k; live contacts, as deposited), mean and largest;
+//   fabric: the fabric tensor F = <n n> of the counted particle-particle contacts among
+//   deposited particles (n the unit centre-to-centre vector); anisotropy = its largest
+//   minus its smallest eigenvalue (0 isotropic, 1 all normals along one line), axis_z =
+//   |z component| of the principal direction (1: chains along the flow).
 #include <array>
 #include <cstdint>
 #include <stdexcept>
@@ -73,6 +84,12 @@ struct DepositStats {
   double pmContactShare = 0;
   double porosityEq17 = 0, porosityYang = 0, porosityEq17PP = 0, porosityYangPP = 0;
   double porosityGeometric = 0;
+  // Morphology (see the header).
+  double heightMean = 0, heightP95 = 0;
+  double upstreamShare = 0;
+  double depthMean = 0;
+  int depthMax = 0;
+  double fabricAnisotropy = 0, fabricAxisZ = 0;
 };
 
 double porosityEq17(double q);

@@ -140,6 +140,20 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
   r[summary::kPorosityEq17] = num(last.porosityEq17);
   r[summary::kPorosityYang] = num(last.porosityYang);
   r[summary::kPorosityGeometric] = num(last.porosityGeometric);
+  r[summary::kMorphology] = {
+      {"height_mean", num(last.heightMean)},
+      {"height_p95", num(last.heightP95)},
+      {"upstream_share", num(last.upstreamShare)},
+      {"depth_mean", num(last.depthMean)},
+      {"depth_max", last.depthMax},
+      {"fabric_anisotropy", num(last.fabricAnisotropy)},
+      {"fabric_axis_z", num(last.fabricAxisZ)},
+      {"definition",
+       "over deposited particles, flow along +z: height = centre distance from the nearest grain's surface (m; a "
+       "monolayer: the radius), mean and 95th percentile; upstream_share = share with the centre upstream of the "
+       "nearest grain's centre; depth = contact generations from the grain (1 on a grain), mean and largest; "
+       "fabric = eigenvalues of <n n> over the counted particle-particle contacts: anisotropy = largest minus "
+       "smallest (0 isotropic), axis_z = |z| of the principal direction (docs/results.md, Morphology)"}};
   r["porosity_from_particles_only_q"] = {{"eq17", num(last.porosityEq17PP)}, {"yang", num(last.porosityYangPP)}};
   r["porosity_definitions"] = {
       {"porosity_eq17", "study eq. 17 with Q including grain contacts"},

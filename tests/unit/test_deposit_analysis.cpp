@@ -193,3 +193,43 @@ TEST(DepositAnalysis, OverlapListOfTheWrongLengthIsRefused) {
   p.ppOverlap.pop_back();
   EXPECT_THROW(analyseDeposit(p, DepositOptions{}), std::invalid_argument);
 }
+
+// The morphology measures (DepositAnalysis.hpp) on packings with known answers: a chain
+// standing upstream on a grain (a dendrite) and the cubic lattice (an isotropic block).
+TEST(DepositAnalysis, MorphologyOfAChainUpstreamOfAGrain) {
+  const double R = 5e-6;
+  Packing p;
+  p.grainCentre.push_back({0, 0, 0});
+  p.grainRadius.push_back(R);
+  for (int k = 0; k < 4; ++k) {
+    p.position.push_back({0, 0, -(R + r + 2 * r * k)});
+    p.radius.push_back(r);
+    if (k > 0) p.ppContacts.emplace_back(static_cast<uint32_t>(k - 1), static_cast<uint32_t>(k));
+  }
+  p.pgContacts.emplace_back(0, 0);
+  const DepositStats s = analyseDeposit(p, DepositOptions{});
+  ASSERT_EQ(s.deposited, 4u);
+  // Heights r, 3r, 5r, 7r: mean 4r; 95th percentile at rank 0.95 x 3 = 2.85: 5r + 0.85 x 2r.
+  EXPECT_NEAR(s.heightMean, 4 * r, 1e-15);
+  EXPECT_NEAR(s.heightP95, 6.7 * r, 1e-15);
+  EXPECT_DOUBLE_EQ(s.upstreamShare, 1.0);
+  EXPECT_DOUBLE_EQ(s.depthMean, 2.5);
+  EXPECT_EQ(s.depthMax, 4);
+  // Every contact normal along z: F = diag(0, 0, 1).
+  EXPECT_NEAR(s.fabricAnisotropy, 1.0, 1e-12);
+  EXPECT_NEAR(s.fabricAxisZ, 1.0, 1e-12);
+}
+
+TEST(DepositAnalysis, MorphologyOfTheCubicLatticeIsIsotropicAndLayered) {
+  const int n = 4;
+  const DepositStats s = analyseDeposit(cubicLattice(n), DepositOptions{});
+  // As many bonds along x, y and z: F = I / 3.
+  EXPECT_NEAR(s.fabricAnisotropy, 0.0, 1e-12);
+  // Layer k (z = (2k + 1) r) lies k + 1 contacts from the grain: depths 1..4, mean 2.5.
+  EXPECT_DOUBLE_EQ(s.depthMean, 2.5);
+  EXPECT_EQ(s.depthMax, n);
+  // Heights above the wide grain (its top at z = 0) are the layers' z to within the grain's
+  // curvature over the block, (4 r)^2 / (2 x 1 mm) = 2e-9 m: mean 4 r; none upstream.
+  EXPECT_NEAR(s.heightMean, 4 * r, 0.01 * r);
+  EXPECT_DOUBLE_EQ(s.upstreamShare, 0.0);
+}
