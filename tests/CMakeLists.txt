@@ -72,6 +72,8 @@ cfddem_test(test_dem_service_handler unit 60 unit/test_dem_service_handler.cpp)
 target_link_libraries(test_dem_service_handler PRIVATE cfddem_dem cfddem_config)
 cfddem_test(test_dem_physics physics 300 physics/test_dem_physics.cpp)
 target_link_libraries(test_dem_physics PRIVATE cfddem_dem cfddem_config)
+cfddem_test(test_dem_liquid physics 300 physics/test_dem_liquid.cpp)
+target_link_libraries(test_dem_liquid PRIVATE cfddem_dem cfddem_config)
 
 cfddem_test(test_capture_physics physics 300 physics/test_capture_physics.cpp)
 target_link_libraries(test_capture_physics PRIVATE cfddem_verification)

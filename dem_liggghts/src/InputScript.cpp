@@ -39,8 +39,9 @@ ModelScript mapContactModel(const pb::DemSetup& d) {
   const dem::EngineSupport& self = *dem::findEngine("dem_liggghts");
   const std::string cohesion = c.cohesion().empty() ? "none" : c.cohesion();
   const std::pair<const char*, std::string> chosen[] = {
-      {"normal", c.normal()}, {"damping", c.damping()}, {"tangential", c.tangential()}, {"rolling", c.rolling()},
-      {"cohesion", cohesion}};
+      {"normal", c.normal()},           {"damping", c.damping()},         {"tangential", c.tangential()},
+      {"rolling", c.rolling()},         {"rolling_adhesion", c.rolling_adhesion()},
+      {"lubrication", c.lubrication()}, {"cohesion", cohesion}};
   for (const auto& [key, value] : chosen) {
     const std::string problem = dem::supportProblem(self, key, value);
     if (!problem.empty()) throw SetupError(std::string("dem.contact.") + key + ": " + problem);

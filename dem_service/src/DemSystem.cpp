@@ -80,6 +80,8 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
                                                           {"damping", c.damping()},
                                                           {"tangential", c.tangential()},
                                                           {"rolling", c.rolling()},
+                                                          {"rolling_adhesion", c.rolling_adhesion()},
+                                                          {"lubrication", c.lubrication()},
                                                           {"cohesion", c.cohesion().empty() ? "none" : c.cohesion()}};
     for (const auto& [key, value] : chosen) {
       const std::string problem = supportProblem(self, key, value);
@@ -89,8 +91,20 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
 
   try {
     const auto& c = d.contact();
-    law_.init(c.normal(), c.damping(), c.tangential(), c.rolling());
+    law_.init(c.normal(), c.damping(), c.tangential(), c.rolling(), c.rolling_adhesion(), c.lubrication());
     law_.restThreshold = c.rolling_rest_threshold();
+    law_.criticalRollingDisplacement = c.critical_rolling_displacement();
+    law_.lubricationMinGap = c.lubrication_min_gap();
+    law_.lubricationMaxGap = c.lubrication_max_gap();
+    law_.lubricationViscosity = c.lubrication_viscosity();
+    // What would divide by zero in the film force; the ranges are the config factory's.
+    if (law_.lubrication != LubricationKind::None &&
+        !(law_.lubricationViscosity > 0 && law_.lubricationMinGap > 0 && law_.lubricationMaxGap > law_.lubricationMinGap))
+      throw SetupError(strformat("dem.contact.lubrication: needs viscosity > 0 and 0 < lubrication_min_gap < "
+                                 "lubrication_max_gap; got %s Pa s, %s m, %s m",
+                                 formatDouble(law_.lubricationViscosity).c_str(),
+                                 formatDouble(law_.lubricationMinGap).c_str(),
+                                 formatDouble(law_.lubricationMaxGap).c_str()));
     law_.setOptions(c.rolling_load(), c.sliding_load(), c.jkr_variant());
   } catch (const std::invalid_argument& e) {
     throw SetupError(e.what());
@@ -125,8 +139,8 @@ DemSystem::DemSystem(const pb::Configure& configure) : cfg_(configure) {
   // ---- neighbour lists
   const double skin = d.neighbor_skin();
   std::vector<double> reachPS;
-  for (const auto& p : ps_) reachPS.push_back(p.reach);
-  nl_.configure(box_, pp_.reach, reachPS, skin);
+  for (const auto& p : ps_) reachPS.push_back(std::max(p.reach, p.lubReach));
+  nl_.configure(box_, std::max(pp_.reach, pp_.lubReach), reachPS, skin);
   // Positions beyond these need the serial boundary pass (wrap, reflect, remove).
   for (int a = 0; a < 3; ++a) {
     if (box_.periodic[a]) {
@@ -200,6 +214,28 @@ void DemSystem::applyRelativeRolling(double h) {
     }
 }
 
+void DemSystem::applyLubrication(double h, double drift) {
+  // The squeeze film, implicit in each pair's normal relative velocity (LubricationReynolds.hpp):
+  // after the kick, v_n -> v_n / (1 + h beta / m*) by an equal and opposite impulse; the drift
+  // that used the kicked velocity is corrected by the same change times `drift`. One pass, pairs
+  // in a fixed order (a pair sees the velocities its predecessors in the pass left).
+  const double m = mass_;
+  for (const std::vector<FilmPair>& chunk : films_)
+    for (const FilmPair& c : chunk) {
+      const bool fixed = c.j == kFixedPartner;
+      const double vn = dot(fixed ? parts_.v[c.i] : parts_.v[c.i] - parts_.v[c.j], c.n);
+      const double mStar = fixed ? m : 0.5 * m;
+      const double J = contact::lubricationImpulse(mStar, c.beta, vn, h);
+      const Vec3 dv = (J / m) * c.n;
+      parts_.v[c.i] += dv;
+      parts_.x[c.i] += drift * dv;
+      if (!fixed) {
+        parts_.v[c.j] -= dv;
+        parts_.x[c.j] -= drift * dv;
+      }
+    }
+}
+
 void DemSystem::boundaries() {
   // Periodic wrap, reflection, outlet removal (the faces, Geometry.hpp; serial: it may
   // compact the arrays).
@@ -238,6 +274,7 @@ void DemSystem::ensureNeighbors() {
 void DemSystem::indexCrossPairs() {
   sched_.index(nl_, parts_);
   rolling_.resize(chunkCount());
+  films_.resize(chunkCount());
 }
 
 void DemSystem::computeChunk(size_t c) {
@@ -247,6 +284,9 @@ void DemSystem::computeChunk(size_t c) {
   // The contacts' rolling limits are kept only for cdt_relative (applyRelativeRolling).
   std::vector<RollingPair>* rollingPairs = law_.rolling == RollingKind::CdtRelative ? &rolling_[c] : nullptr;
   if (rollingPairs) rollingPairs->clear();
+  // The pairs across a lubricating film (empty without lubrication).
+  std::vector<FilmPair>& lubricated = films_[c];
+  lubricated.clear();
   const Vec3 mg = mass_ * gravity_;
   for (size_t i = b; i < e; ++i) {
     parts_.f[i] = mg + parts_.fp[i];
@@ -256,6 +296,7 @@ void DemSystem::computeChunk(size_t c) {
   // A new contact forms from the overlap deltaForm (0, or EDEM JKR's delta_c < 0).
   const double touch2 = (2.0 * radius_ - pp_.deltaForm) * (2.0 * radius_ - pp_.deltaForm);
   const double reach2 = pp_.reach * pp_.reach;
+  const double lubReach2 = pp_.lubReach * pp_.lubReach;  // 0 without lubrication
   ContactResult out;
   const Vec3 zero{};
   // A partner of another home is read from its ghost (the same values).
@@ -274,32 +315,40 @@ void DemSystem::computeChunk(size_t c) {
       ContactHistory& h = nl_.history(k);
       const Vec3 r = box_.minimumImage(xj - xi);
       const double r2 = norm2(r);
-      // Cheap rejection before the square root: not within forming range, not held by adhesion.
-      if (r2 >= (h.alive != 0.0 ? reach2 : touch2)) {
+      // Cheap rejection before the square root: not within forming range, not held by
+      // adhesion, and not within the lubrication film's reach.
+      const bool contactRange = r2 < (h.alive != 0.0 ? reach2 : touch2);
+      if (!contactRange) {
         if (h.alive != 0.0) h = ContactHistory{};
-        continue;
+        if (r2 >= lubReach2) continue;
       }
       const double dist = std::sqrt(r2);
       const Vec3& vj = g == ChunkSchedule::kNoSlot ? parts_.v[j] : sched_.ghost(g).v;
       const Vec3& wj = g == ChunkSchedule::kNoSlot ? parts_.w[j] : sched_.ghost(g).w;
-      if (!law_.evaluate(pp_, r, dist, vi - vj, wi, wj, dt_, h, out)) continue;
-      if (rollingPairs && out.rollLimit > 0)
-        rollingPairs->push_back({static_cast<uint32_t>(i), j, out.normal, out.rollLimit, pp_.Ii, pp_.Ij});
-      fi += out.force;
-      ti += out.torqueI;
-      ri += out.rollI;
-      if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = ParticleFirst;
-      if (slot == ChunkSchedule::kNoSlot) {
-        parts_.f[j] -= out.force;
-        parts_.t[j] += out.torqueJ;
-        parts_.roll[j] += out.rollJ;
-        if (parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
-      } else {
-        ChunkSchedule::Reaction& q = sched_.reaction(slot);
-        q.force = -out.force;
-        q.torque = out.torqueJ;
-        q.roll = out.rollJ;
-        q.on = 1;
+      if (contactRange && law_.evaluate(pp_, r, dist, vi - vj, wi, wj, dt_, h, out)) {
+        if (rollingPairs && out.rollLimit > 0)
+          rollingPairs->push_back({static_cast<uint32_t>(i), j, out.normal, out.rollLimit, pp_.Ii, pp_.Ij});
+        fi += out.force;
+        ti += out.torqueI;
+        ri += out.rollI;
+        if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = ParticleFirst;
+        if (slot == ChunkSchedule::kNoSlot) {
+          parts_.f[j] -= out.force;
+          parts_.t[j] += out.torqueJ;
+          parts_.roll[j] += out.rollJ;
+          if (parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
+        } else {
+          ChunkSchedule::Reaction& q = sched_.reaction(slot);
+          q.force = -out.force;
+          q.torque = out.torqueJ;
+          q.roll = out.rollJ;
+          q.on = 1;
+        }
+      }
+      if (r2 < lubReach2) {
+        // The squeeze film across the gap (LubricationReynolds.hpp), applied after the kick.
+        const double beta = contact::lubricationCoefficient(pp_, dist - 2.0 * radius_);
+        if (beta > 0) lubricated.push_back({static_cast<uint32_t>(i), j, (1.0 / dist) * r, beta});
       }
     }
     for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i); ++k) {
@@ -312,18 +361,24 @@ void DemSystem::computeChunk(size_t c) {
       else r = box_.minimumImage(sp.centre - xi);
       const double r2 = norm2(r);
       const double touch = p.Ri + p.Rj - p.deltaForm;
-      if (r2 >= (h.alive != 0.0 ? p.reach * p.reach : touch * touch)) {
+      const bool contactRange = r2 < (h.alive != 0.0 ? p.reach * p.reach : touch * touch);
+      if (!contactRange) {
         if (h.alive != 0.0) h = ContactHistory{};
-        continue;
+        if (r2 >= p.lubReach * p.lubReach) continue;
       }
       const double dist = std::sqrt(r2);
-      if (!law_.evaluate(p, r, dist, vi, wi, zero, dt_, h, out)) continue;
-      if (rollingPairs && out.rollLimit > 0)
-        rollingPairs->push_back({static_cast<uint32_t>(i), kFixedPartner, out.normal, out.rollLimit, p.Ii, 0.0});
-      fi += out.force;
-      ti += out.torqueI;
-      ri += out.rollI;
-      if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = sp.plane ? WallFirst : GrainFirst;
+      if (contactRange && law_.evaluate(p, r, dist, vi, wi, zero, dt_, h, out)) {
+        if (rollingPairs && out.rollLimit > 0)
+          rollingPairs->push_back({static_cast<uint32_t>(i), kFixedPartner, out.normal, out.rollLimit, p.Ii, 0.0});
+        fi += out.force;
+        ti += out.torqueI;
+        ri += out.rollI;
+        if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = sp.plane ? WallFirst : GrainFirst;
+      }
+      if (r2 < p.lubReach * p.lubReach) {
+        const double beta = contact::lubricationCoefficient(p, dist - p.Ri - p.Rj);
+        if (beta > 0) lubricated.push_back({static_cast<uint32_t>(i), kFixedPartner, (1.0 / dist) * r, beta});
+      }
     }
     parts_.f[i] = fi;
     parts_.t[i] = ti;
@@ -368,11 +423,13 @@ struct DemSystem::StepWork {
   }
   bool serialDue(uint64_t s) const { return !d.nl_.valid() || d.insertion_.due(first + s); }
   bool moved(double maxDisp2) const { return maxDisp2 > 0.25 * d.nl_.skin() * d.nl_.skin(); }
-  bool everyStep() const { return relativeRolling; }
+  bool lubricated;
+  bool everyStep() const { return relativeRolling || lubricated; }
   void serial(uint64_t s, bool due) {
-    // The cdt_relative impulses belong to this kick: before the next forces, and before
-    // boundaries() may renumber the particles the contacts name.
+    // The cdt_relative and the film impulses belong to this kick: before the next forces, and
+    // before boundaries() may renumber the particles the contacts name.
     if (relativeRolling) d.applyRelativeRolling(s == 0 ? 0.5 * d.dt_ : d.dt_);
+    if (lubricated) d.applyLubrication(s == 0 ? 0.5 * d.dt_ : d.dt_, d.dt_);
     if (!due) return;
     d.boundaries();
     d.insertion_.insert(first + s, d.parts_.x, d.statics_, [this](const Vec3& x, const Vec3& v) { d.addParticle(x, v); });
@@ -403,9 +460,11 @@ void DemSystem::run(uint64_t steps) {
   }
   const uint64_t first = step_;
   const bool relativeRolling = law_.rolling == RollingKind::CdtRelative;
-  StepWork work{*this, first, relativeRolling};
+  const bool lubricated = law_.lubrication != LubricationKind::None;
+  StepWork work{*this, first, relativeRolling, lubricated};
   sched_.run(steps, parts_, work);
   if (relativeRolling) applyRelativeRolling(0.5 * dt_);
+  if (lubricated) applyLubrication(0.5 * dt_, 0.0);  // the closing half-kick: no drift after it
   // The last force pass saw every particle, those inserted during the run included (an
   // insertion clears the flag): the next run kicks with these forces, as after any other
   // window, instead of a second pass at the same positions that would advance the

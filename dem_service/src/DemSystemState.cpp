@@ -39,6 +39,16 @@ void DemSystem::writeState(Hdf5File& f) const {
     }
   f.write<uint64_t>("/rolling_pairs/particles", pairIds, {pairIds.size() / 2, 2});
   f.write<double>("/rolling_pairs/normal_limit_inertia", pairData, {pairData.size() / 6, 6});
+  // The film pairs of the last force pass likewise (applyLubrication).
+  std::vector<uint64_t> filmIds;
+  std::vector<double> filmData;
+  for (const std::vector<FilmPair>& chunk : films_)
+    for (const FilmPair& c : chunk) {
+      filmIds.insert(filmIds.end(), {c.i, c.j});
+      filmData.insert(filmData.end(), {c.n.x, c.n.y, c.n.z, c.beta});
+    }
+  f.write<uint64_t>("/lubrication_pairs/particles", filmIds, {filmIds.size() / 2, 2});
+  f.write<double>("/lubrication_pairs/normal_beta", filmData, {filmData.size() / 4, 4});
 }
 
 void DemSystem::readState(const Hdf5File& f) {
@@ -67,6 +77,18 @@ void DemSystem::readState(const Hdf5File& f) {
         throw SetupError(strformat("/rolling_pairs/particles: pair %zu names particle %u or %u of %zu", q, i, j, n));
       const double* d = &data[6 * q];
       rolling_[0].push_back({i, j, Vec3{d[0], d[1], d[2]}, d[3], d[4], d[5]});
+    }
+  }
+  films_.assign(1, {});
+  {
+    const auto ids = f.read<uint64_t>("/lubrication_pairs/particles");
+    const auto data = f.readExact<double>("/lubrication_pairs/normal_beta", 2 * ids.size());
+    for (size_t q = 0; q < ids.size() / 2; ++q) {
+      const uint32_t i = static_cast<uint32_t>(ids[2 * q]), j = static_cast<uint32_t>(ids[2 * q + 1]);
+      if (i >= n || (j != kFixedPartner && j >= n))
+        throw SetupError(strformat("/lubrication_pairs/particles: pair %zu names particle %u or %u of %zu", q, i, j, n));
+      const double* d = &data[4 * q];
+      films_[0].push_back({i, j, Vec3{d[0], d[1], d[2]}, d[3]});
     }
   }
   const auto r = f.readExact<uint64_t>("/rng", 4);

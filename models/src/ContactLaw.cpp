@@ -5,8 +5,10 @@
 namespace cfddem::dem {
 
 void ContactLaw::init(const std::string& normalKey, const std::string& dampingKey, const std::string& tangentialKey,
-                      const std::string& rollingKey) {
-  const ContactChoice c = ContactChoice::resolve(normalKey, dampingKey, tangentialKey, rollingKey);
+                      const std::string& rollingKey, const std::string& rollingAdhesionKey,
+                      const std::string& lubricationKey) {
+  const ContactChoice c =
+      ContactChoice::resolve(normalKey, dampingKey, tangentialKey, rollingKey, rollingAdhesionKey, lubricationKey);
   // Combination check, once, through the registry (the config factory runs the same).
   const auto problems = combinationProblems(c);
   if (!problems.empty()) throw std::invalid_argument("contact." + problems[0].slot + ": " + problems[0].message);
@@ -15,6 +17,8 @@ void ContactLaw::init(const std::string& normalKey, const std::string& dampingKe
   damping = static_cast<DampingKind>(c.rows[1]->kind);
   tangential = static_cast<TangentialKind>(c.rows[2]->kind);
   rolling = static_cast<RollingKind>(c.rows[3]->kind);
+  rollingAdhesion = static_cast<RollingAdhesionKind>(c.rows[4]->kind);
+  lubrication = static_cast<LubricationKind>(c.rows[5]->kind);
   setOptions(contactOption("rolling_load").defaultValue, contactOption("sliding_load").defaultValue,
              contactOption("jkr_variant").defaultValue);
 }
@@ -66,6 +70,16 @@ PairParams ContactLaw::makePair(const MaterialProps& mi, double Ri, const Materi
   p.fourSqrtPiGammaE = 4.0 * std::sqrt(M_PI * p.gamma * p.Es);
   p.etaNPerU = -2.0 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(2.0 * p.Es * p.ms);
   p.etaTPerQ = -2.0 * std::sqrt(5.0 / 6.0) * p.beta * std::sqrt(8.0 * p.Gs * p.ms);
+  // The adhesive contact's own rolling resistance, M = 2 F_pulloff xi_crit: with the law's
+  // pull-off 3 pi gamma R*, Dominik & Tielens' 6 pi gamma R* xi_crit (docs/physics.md §1).
+  if (rollingAdhesion == RollingAdhesionKind::DominikTielens) p.rollAdhesion = 2.0 * p.pulloff * criticalRollingDisplacement;
+  // The squeeze film, c = 6 pi mu R*^2 (R* the particle's radius against a plane).
+  if (lubrication == LubricationKind::Reynolds) {
+    p.lubCoeff = 6.0 * M_PI * lubricationViscosity * p.Rs * p.Rs;
+    p.lubMinGap = lubricationMinGap;
+    p.lubMaxGap = lubricationMaxGap;
+    p.lubReach = p.Ri + p.Rj + lubricationMaxGap;
+  }
   return p;
 }
 

@@ -24,6 +24,13 @@ const ParamSpec kSurfaceEnergy{"surface_energy", ParamScope::Interaction, false,
                                "surface energy gamma of the pair, the study's eq. 6 (docs/physics.md §1)"};
 const ParamSpec kRollingDamping{"rolling_damping", ParamScope::Interaction, false, 0.3, Range{0.0, kInf, false, false}, "1",
                                 "viscous damping ratio eta_r of the epsd rolling damper (Ai et al. 2011)"};
+const ParamSpec kCriticalRollingDisplacement{
+    "critical_rolling_displacement", ParamScope::Contact, true, 1.0e-9, Range{0.0, kInf, true, false}, "m",
+    "xi_crit, the rolling displacement at which an adhesive contact yields (0.2-3 nm measured, Heim et al. 1999)"};
+const ParamSpec kLubricationMinGap{"lubrication_min_gap", ParamScope::Contact, true, 1.0e-9, Range{0.0, kInf, true, false},
+                                   "m", "h_min, the surface roughness at which the film force is regularised"};
+const ParamSpec kLubricationMaxGap{"lubrication_max_gap", ParamScope::Contact, true, 1.0e-7, Range{0.0, kInf, true, false},
+                                   "m", "h_max, the gap beyond which the film force is the unresolved drag's, not added"};
 const ParamSpec kRestThreshold{"rolling_rest_threshold", ParamScope::Contact, false, 0.0, Range{0.0, kInf, false, false},
                                "rad/s", "|w| below which a body under cdt rolling resistance is brought to rest"};
 
@@ -68,6 +75,18 @@ const std::vector<SubModelInfo>& subModelRegistry() {
        "elastic-plastic spring-dashpot, k_r = 2.25 k_n mu_r^2 R*^2 (Ai et al. 2011)"},
       {"rolling", "epsd2", static_cast<int>(RollingKind::Epsd2), false, false, 3, "tangential", {&kRollingFriction},
        "LIGGGHTS epsd2, k_r = k_t R*^2, no damper"},
+      {"rolling_adhesion", "none", static_cast<int>(RollingAdhesionKind::None), false, false, 0, "", {},
+       "no adhesive rolling resistance"},
+      {"rolling_adhesion", "dominik_tielens", static_cast<int>(RollingAdhesionKind::DominikTielens), false, false, 0,
+       "rolling", {&kCriticalRollingDisplacement},
+       "the rolling resistance of the adhesive contact itself, M = 6 pi gamma R* xi_crit = 2 F_pulloff xi_crit, added "
+       "to the rolling limit (Dominik & Tielens 1995; Marshall 2009; docs/physics.md §1)"},
+      {"lubrication", "none", static_cast<int>(LubricationKind::None), false, false, 0, "", {},
+       "no lubrication: the approach before contact feels the unresolved drag only"},
+      {"lubrication", "reynolds", static_cast<int>(LubricationKind::Reynolds), false, false, 0, "",
+       {&kLubricationMinGap, &kLubricationMaxGap},
+       "squeeze film F = -6 pi mu R*^2 v_n / max(h, h_min) for 0 < h <= h_max (Brenner 1961, leading order), "
+       "integrated as the exact relaxation of the normal relative velocity over a step (docs/physics.md §1)"},
   };
   return table;
 }
@@ -103,10 +122,11 @@ const SubModelInfo& findSubModel(const std::string& slot, const std::string& key
 }
 
 ContactChoice ContactChoice::resolve(const std::string& normal, const std::string& damping,
-                                     const std::string& tangential, const std::string& rolling) {
+                                     const std::string& tangential, const std::string& rolling,
+                                     const std::string& rollingAdhesion, const std::string& lubrication) {
   ContactChoice c;
-  const std::string* keys[4] = {&normal, &damping, &tangential, &rolling};
-  for (size_t s = 0; s < 4; ++s) c.rows[s] = &findSubModel(contactSlots()[s], *keys[s]);
+  const std::string* keys[kContactSlots] = {&normal, &damping, &tangential, &rolling, &rollingAdhesion, &lubrication};
+  for (size_t s = 0; s < kContactSlots; ++s) c.rows[s] = &findSubModel(contactSlots()[s], *keys[s]);
   return c;
 }
 
@@ -118,7 +138,11 @@ bool ContactChoice::takes(const std::string& parameter) const {
 
 std::string ContactChoice::describe() const {
   std::string s;
-  for (const auto* m : rows) s += (s.empty() ? "" : ", ") + std::string(m->slot) + "=" + m->key;
+  for (size_t k = 0; k < kContactSlots; ++k) {
+    const SubModelInfo* m = rows[k];
+    if (k >= 4 && std::string(m->key) == "none") continue;  // the later slots only when chosen
+    s += (s.empty() ? "" : ", ") + std::string(m->slot) + "=" + m->key;
+  }
   return s;
 }
 
@@ -136,6 +160,11 @@ std::vector<ContactProblem> combinationProblems(const ContactChoice& c) {
         problems.push_back({m->slot, strformat("'%s' needs a %s model, but contact.%s is 'none'", m->key,
                                                needs.c_str(), needs.c_str())});
     }
+    // The adhesive rolling resistance is the adhesive contact's: it takes the normal model's
+    // pull-off force.
+    if (std::string(m->slot) == "rolling_adhesion" && std::string(m->key) != "none" && !c.rows[0]->cohesive)
+      problems.push_back({m->slot, strformat("'%s' needs a cohesive normal model (its pull-off force): normal jkr, "
+                                             "not '%s'", m->key, c.rows[0]->key)});
     if (m->historySize > historyCapacity(m->slot))
       problems.push_back({m->slot, strformat("'%s' keeps %d doubles of contact history, the %s slot holds %d", m->key,
                                              m->historySize, m->slot, historyCapacity(m->slot))});

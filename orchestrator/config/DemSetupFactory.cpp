@@ -77,12 +77,14 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
   // ---- contact law: keys and combinations through the registry
   ConfigNode contact = d.childOrEmpty("contact");
   auto* cm = dem.mutable_contact();
-  // The law when the case names none: the study's (docs/case.md).
-  const std::pair<const char*, const char*> defaults[] = {
-      {"normal", "jkr"}, {"damping", "hertz_mindlin"}, {"tangential", "mindlin"}, {"rolling", "cdt"}};
-  std::string keys[4];
+  // The law when the case names none: the study's (docs/case.md), without the adhesive
+  // rolling resistance and the lubrication its software (EDEM) does not have.
+  const std::pair<const char*, const char*> defaults[dem::kContactSlots] = {
+      {"normal", "jkr"}, {"damping", "hertz_mindlin"},    {"tangential", "mindlin"},
+      {"rolling", "cdt"}, {"rolling_adhesion", "none"}, {"lubrication", "none"}};
+  std::string keys[dem::kContactSlots];
   bool allKnown = true;
-  for (size_t s = 0; s < 4; ++s) {
+  for (size_t s = 0; s < dem::kContactSlots; ++s) {
     const std::string& slot = dem::contactSlots()[s];
     const auto known = dem::subModelKeys(slot);
     const size_t before = contact.context().problems.size();
@@ -93,7 +95,9 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
   cm->set_damping(keys[1]);
   cm->set_tangential(keys[2]);
   cm->set_rolling(keys[3]);
-  const ContactChoice choice = ContactChoice::resolve(keys[0], keys[1], keys[2], keys[3]);
+  cm->set_rolling_adhesion(keys[4]);
+  cm->set_lubrication(keys[5]);
+  const ContactChoice choice = ContactChoice::resolve(keys[0], keys[1], keys[2], keys[3], keys[4], keys[5]);
   // With an unknown key the law is not known: check parameters by range only.
   const ContactChoice* law = allKnown ? &choice : nullptr;
   if (law != nullptr)
@@ -101,9 +105,20 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
   for (const ParamSpec* spec : dem::contactParameters()) {
     if (spec->scope != ParamScope::Contact) continue;
     const double v = readParameter(contact, *spec, law);
-    if (std::string(spec->key) == "rolling_rest_threshold") cm->set_rolling_rest_threshold(v);
+    const std::string key = spec->key;
+    if (key == "rolling_rest_threshold") cm->set_rolling_rest_threshold(v);
+    else if (key == "critical_rolling_displacement") cm->set_critical_rolling_displacement(v);
+    else if (key == "lubrication_min_gap") cm->set_lubrication_min_gap(v);
+    else if (key == "lubrication_max_gap") cm->set_lubrication_max_gap(v);
     else contact.problem(spec->key, "registry parameter without a field in ContactModel");
   }
+  if (keys[5] != "none" && cm->lubrication_max_gap() <= cm->lubrication_min_gap() && cm->lubrication_min_gap() > 0)
+    contact.problem("lubrication_max_gap", strformat("%s m is not above lubrication_min_gap %s m; expected h_max > h_min",
+                                                     formatDouble(cm->lubrication_max_gap()).c_str(),
+                                                     formatDouble(cm->lubrication_min_gap()).c_str()));
+  // The film's viscosity is the fluid's (RunConfig copies fluid.viscosity after the fluid
+  // section is read); 0 until then.
+  cm->set_lubrication_viscosity(0.0);
 
   // Named options (load measures, JKR variant): values and defaults from the registry; given
   // for a law that does not take them, refused like a parameter.
@@ -134,7 +149,7 @@ void readDemSection(ConfigNode d, const std::array<double, 3>& lo, const std::ar
 
   // What the engine the case runs implements (EngineSupport.cpp), when the command names one.
   if (const dem::EngineSupport* engine = dem::findEngine(engineExecutable); engine != nullptr && allKnown) {
-    for (size_t s = 0; s < 4; ++s) {
+    for (size_t s = 0; s < dem::kContactSlots; ++s) {
       const std::string problem = dem::supportProblem(*engine, dem::contactSlots()[s], keys[s]);
       if (!problem.empty()) contact.problem(dem::contactSlots()[s], problem);
     }

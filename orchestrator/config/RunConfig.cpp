@@ -296,6 +296,12 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
     {
       ConfigNode f = root.child("fluid");
       readFluidSetup(f, dem.particle_diameter(), rc.dtFluid, fl);
+      // The lubrication film's viscosity is the fluid's: one value in the case.
+      if (dem.contact().lubrication() != "none") {
+        if (fl.viscosity() > 0) dem.mutable_contact()->set_lubrication_viscosity(fl.viscosity());
+        else root.child("dem").childOrEmpty("contact").problem(
+                 "lubrication", "'" + dem.contact().lubrication() + "' needs the fluid's viscosity (fluid.viscosity > 0)");
+      }
     }
 
     // ---- fill the shared parts

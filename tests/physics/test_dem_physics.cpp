@@ -560,6 +560,39 @@ TEST(DemPhysics, CdtRollingThresholdFollowsTheRollingLoad) {
       }
 }
 
+TEST(DemPhysics, AdhesiveRollingResistanceAddsToTheCdtThreshold) {
+  // Dominik & Tielens (1995): the adhesive contact resists rolling by itself with
+  // M_adh = 6 pi gamma R* xi_crit = 2 F_pulloff xi_crit (docs/physics.md §1; the law's pull-off
+  // 3 pi gamma R*). With cdt on each body: at rest the tangential contact force balances F_t,
+  // its torque about the centre is d_i F_t, and the sphere rolls iff
+  // d_i F_t > mu_r F_load d_i + M_adh, i.e. F_t > F_t* = mu_r F_load + M_adh / d_i. Here
+  // mu_r = 0.1 on the net load of a small normal load: both parts of F_t* are of one size.
+  // Checked at 0.98 F_t* (at rest) and 1.02 F_t* (rolls).
+  for (Partner partner : {Partner::Grain, Partner::FixedSphere}) {
+    pb::Configure c = partnerSetup(partner, "net", "repulsive", 2.0, 0.1, "cdt");
+    c.mutable_dem()->mutable_contact()->set_rolling_adhesion("dominik_tielens");
+    c.mutable_dem()->mutable_contact()->set_critical_rolling_displacement(1e-9);
+    const PairParams p = DemSystem(c).pairStatic(0);
+    const double Fc = kernels::jkrPulloffForce(p.Rs, p.gamma);
+    EXPECT_NEAR(p.rollAdhesion, 6.0 * M_PI * p.gamma * p.Rs * 1e-9, 1e-12 * p.rollAdhesion) << "6 pi gamma R* xi_crit";
+    const double FN = 0.1 * Fc;
+    const double dist = p.Ri + p.Rj - kernels::jkrOverlap(jkrRadiusForLoad(p, FN), p.Es, p.Rs, p.gamma);
+    const double di = dist * p.Ri / (p.Ri + p.Rj);
+    const double threshold = 0.1 * restingLoad(p, "net", FN) + p.rollAdhesion / di;
+    ASSERT_LT(threshold, 2.0 * restingLoad(p, "repulsive", FN)) << "sliding would come first";
+    const PushOutcome below = push(c, FN, 0.98 * threshold), above = push(c, FN, 1.02 * threshold);
+    std::printf("adhesive cdt %-12s M_adh %.4g N m  F_t* %.4g N (mu_r F_load part %.3g N)  0.98: |w|max %.3g travel %.3g"
+                "  1.02: |w|max %.3g travel %.3g\n",
+                name(partner), p.rollAdhesion, threshold, 0.1 * FN, below.maxSpin, below.travel, above.maxSpin,
+                above.travel);
+    const double R = 0.5e-6;
+    EXPECT_LT(below.maxSpin, 1.0) << name(partner) << ": rolls below the threshold";
+    EXPECT_LT(below.travel, 1e-3 * R) << name(partner);
+    EXPECT_GT(above.maxSpin, 1e4) << name(partner) << ": does not roll above the threshold";
+    EXPECT_GT(above.travel, 1e-2 * R) << name(partner);
+  }
+}
+
 TEST(DemPhysics, CoulombCapFollowsTheSlidingLoad) {
   // The Coulomb cap |F_t| <= mu_s F_load (docs/physics.md §1): at rest the tangential contact
   // force equals F_t, so the sphere slides iff F_t > mu_s F_load (restingLoad()). Rolling is

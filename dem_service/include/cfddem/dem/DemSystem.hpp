@@ -124,6 +124,9 @@ class DemSystem {
   void buildStatics();
   void halfKick(size_t begin, size_t end, double h);
   void applyRelativeRolling(double h);
+  /// The lubrication impulses of the last force pass's film pairs over a kick of length h, the
+  /// positions corrected by `drift` times the velocity change.
+  void applyLubrication(double h, double drift);
   std::pair<double, int> kickDrift(size_t begin, size_t end, double h);
   void boundaries();
   void ensureNeighbors();
@@ -179,6 +182,14 @@ class DemSystem {
   struct StepWork;  // what the schedule's loop calls (DemSystem.cpp)
   ChunkSchedule sched_;
   std::vector<std::vector<RollingPair>> rolling_;  // per chunk
+  // A pair across a lubricating film found by the force loop (LubricationReynolds.hpp): its
+  // impulse is applied after the kick (applyLubrication), in chunk order then pair order.
+  struct FilmPair {
+    uint32_t i, j;  // j = kFixedPartner for a grain or wall
+    Vec3 n;         // unit normal from i to j
+    double beta;    // 6 pi mu R*^2 / max(h, h_min) (kg/s)
+  };
+  std::vector<std::vector<FilmPair>> films_;  // per chunk
 
   NeighborList nl_;
   Insertion insertion_;

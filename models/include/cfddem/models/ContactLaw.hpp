@@ -15,6 +15,7 @@
 #include "cfddem/models/Vec3.hpp"
 #include "cfddem/models/contact/DampingHertzMindlin.hpp"
 #include "cfddem/models/contact/LoadMeasure.hpp"
+#include "cfddem/models/contact/LubricationReynolds.hpp"
 #include "cfddem/models/contact/NormalHertz.hpp"
 #include "cfddem/models/contact/NormalJkr.hpp"
 #include "cfddem/models/contact/RollingCdt.hpp"
@@ -42,7 +43,13 @@ class ContactLaw {
   DampingKind damping = DampingKind::None;
   TangentialKind tangential = TangentialKind::None;
   RollingKind rolling = RollingKind::None;
-  double restThreshold = 0;  // |w| below which a CDT-rolling body is brought to rest
+  RollingAdhesionKind rollingAdhesion = RollingAdhesionKind::None;
+  LubricationKind lubrication = LubricationKind::None;
+  // The law's parameters (dem.contact, set before makePair).
+  double restThreshold = 0;                // |w| below which a CDT-rolling body is brought to rest
+  double criticalRollingDisplacement = 0;  // xi_crit of rolling_adhesion (m)
+  double lubricationMinGap = 0, lubricationMaxGap = 0;  // h_min, h_max of lubrication (m)
+  double lubricationViscosity = 0;         // the fluid's, mu (Pa s)
   // The named options: init() sets the registry's defaults (contactOptions()), setOptions
   // the Configure message's values.
   LoadMeasure rollingLoad = LoadMeasure::Net;         // F_load of the rolling limit
@@ -53,7 +60,8 @@ class ContactLaw {
   /// for unknown keys or a combination that does not work (combinationProblems: a slot
   /// needed but 'none', a history larger than its slot's ContactHistory field).
   void init(const std::string& normalKey, const std::string& dampingKey, const std::string& tangentialKey,
-            const std::string& rollingKey);
+            const std::string& rollingKey, const std::string& rollingAdhesionKey = "none",
+            const std::string& lubricationKey = "none");
   /// The named options by their registry keys (contactOptions()); throws
   /// std::invalid_argument naming the option and the allowed values.
   void setOptions(const std::string& rollingLoadKey, const std::string& slidingLoadKey, const std::string& jkrVariantKey);
@@ -130,13 +138,14 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
     case RollingKind::None:
       break;
     case RollingKind::Cdt:
-      // Magnitudes only: the integrator applies them against each body's spin.
-      out.rollI = contact::cdtRollingResistance(p, rollLoad, di);
-      out.rollJ = contact::cdtRollingResistance(p, rollLoad, dj);
+      // Magnitudes only: the integrator applies them against each body's spin; the adhesive
+      // contact's own resistance (rolling_adhesion, 0 without) adds to each.
+      out.rollI = contact::cdtRollingResistance(p, rollLoad, di) + p.rollAdhesion;
+      out.rollJ = contact::cdtRollingResistance(p, rollLoad, dj) + p.rollAdhesion;
       break;
     case RollingKind::CdtRelative:
       // The limit only: the integrator applies it against the pair's relative spin.
-      out.rollLimit = contact::cdtRelativeLimit(p, rollLoad);
+      out.rollLimit = contact::cdtRelativeLimit(p, rollLoad) + p.rollAdhesion;
       out.normal = n;
       break;
     case RollingKind::Epsd:
@@ -145,7 +154,7 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
       const double kr =
           rolling == RollingKind::Epsd ? contact::epsdRollingStiffness(p, a) : contact::epsd2RollingStiffness(p, delta);
       bool plastic = false;
-      const Vec3 m = contact::epsdSpringTorque(h.rolling, n, wr, kr, dt, p.muR * p.Rs * rollLoad, plastic);
+      const Vec3 m = contact::epsdSpringTorque(h.rolling, n, wr, kr, dt, p.muR * p.Rs * rollLoad + p.rollAdhesion, plastic);
       h.rolling = m;
       Vec3 total = m;
       if (rolling == RollingKind::Epsd && !plastic) total -= contact::epsdDamperCoefficient(p, di, dj, kr) * wr;

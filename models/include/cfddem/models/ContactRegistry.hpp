@@ -19,6 +19,8 @@ enum class NormalKind { None, Hertz, Jkr };
 enum class DampingKind { None, HertzMindlin };
 enum class TangentialKind { None, Mindlin };
 enum class RollingKind { None, Cdt, CdtRelative, Epsd, Epsd2 };
+enum class RollingAdhesionKind { None, DominikTielens };
+enum class LubricationKind { None, Reynolds };
 /// The load that multiplies mu_r (rolling limit) or mu_s (Coulomb cap): docs/physics.md §1,
 /// "Load measure in the friction and rolling limits".
 enum class LoadMeasure { Net, Repulsive, PulloffOffset };
@@ -28,9 +30,13 @@ enum class JkrVariant { Hysteretic, Edem };
 /// Cohesion added to the normal model: LIGGGHTS' SJKR models (dem_liggghts); none elsewhere.
 enum class CohesionKind { None, Sjkr, Sjkr2 };
 
-/// The slots of a contact law, in the order they compose.
+/// The slots of a contact law, in the order they compose: the contact's own four, the
+/// adhesive rolling resistance added to the rolling limit, and the lubrication of the fluid
+/// film before contact.
+inline constexpr size_t kContactSlots = 6;
 inline const std::vector<std::string>& contactSlots() {
-  static const std::vector<std::string> slots = {"normal", "damping", "tangential", "rolling"};
+  static const std::vector<std::string> slots = {"normal",  "damping",          "tangential",
+                                                 "rolling", "rolling_adhesion", "lubrication"};
   return slots;
 }
 
@@ -79,16 +85,18 @@ std::vector<std::string> subModelKeys(const std::string& slot);
 /// Looks up slot/key; throws std::invalid_argument listing the known keys.
 const SubModelInfo& findSubModel(const std::string& slot, const std::string& key);
 
-/// The four chosen sub-models of a law, in contactSlots() order.
+/// The chosen sub-models of a law, one per slot in contactSlots() order.
 struct ContactChoice {
-  const SubModelInfo* rows[4] = {nullptr, nullptr, nullptr, nullptr};
+  const SubModelInfo* rows[kContactSlots] = {nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
   const SubModelInfo& normal() const { return *rows[0]; }
-  /// Resolves the four keys; throws std::invalid_argument for an unknown one.
+  /// Resolves the keys; throws std::invalid_argument for an unknown one.
   static ContactChoice resolve(const std::string& normal, const std::string& damping, const std::string& tangential,
-                               const std::string& rolling);
+                               const std::string& rolling, const std::string& rollingAdhesion = "none",
+                               const std::string& lubrication = "none");
   /// Does any chosen sub-model take this parameter?
   bool takes(const std::string& parameter) const;
-  /// "normal=jkr, damping=hertz_mindlin, ..."
+  /// "normal=jkr, damping=hertz_mindlin, tangential=mindlin, rolling=cdt" and the later slots
+  /// where they are not none.
   std::string describe() const;
 };
 

@@ -34,7 +34,11 @@ struct PairParams {
   double deltaForm = 0;      // overlap from which a new contact forms (0; edem JKR: delta_c < 0)
   double Ii = 0, Ij = 0;     // moments of inertia (Ij = 0: fixed partner)
   double mi = 0, mj = 0;     // masses (mj = 0: fixed partner)
-  double reach = 0;          // largest centre distance at which the pair interacts
+  double reach = 0;          // largest centre distance at which the pair's contact acts
+  double rollAdhesion = 0;   // the adhesive contact's rolling resistance 2 F_pulloff xi_crit (N m; 0 without)
+  double lubCoeff = 0;       // squeeze film 6 pi mu R*^2 (N s; 0 without lubrication)
+  double lubMinGap = 0, lubMaxGap = 0;  // h_min, h_max (m)
+  double lubReach = 0;       // largest centre distance of the film force, Ri + Rj + h_max (0 without)
   // Derived constants of the hot loop (set by ContactLaw::makePair).
   double jkrC = 0;           // 2 R* sqrt(pi gamma / E*): u^4 - c u - R* delta = 0, u = sqrt(a)
   double fourEOver3R = 0;    // 4 E* / (3 R*)
