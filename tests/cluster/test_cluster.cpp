@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -193,6 +194,17 @@ class SlurmCluster : public ::testing::Test {
     auto r = run({"squeue", "-h", "-j", job, "-o", "%i"});
     return r.exitCode == 0 && trimmed(r.output).empty();
   }
+  /// Slurm holds a requeued batch job about two minutes before it is eligible again; the
+  /// tests make it eligible at once instead. Not within the second of the requeue, though:
+  /// slurmd refuses a job credential created in or before the second its previous one was
+  /// revoked (slurm_cred.c: ctime <= revoked), and the job then ends "non-startable"
+  /// instead of running again. `requeuedBy` is a time at or after the requeue.
+  void makeEligibleNow(const std::string& task, std::time_t requeuedBy) {
+    ASSERT_TRUE(test::waitFor([&] { return squeueState(task) == "PD"; }, 30s)) << squeueState(task);
+    ASSERT_TRUE(test::waitFor([&] { return std::time(nullptr) > requeuedBy; }, 5s));
+    auto r = run({"scontrol", "update", "JobId=" + task, "StartTime=now"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+  }
 
   std::unique_ptr<test::TempDir> dir_;
   std::unique_ptr<test::BackgroundProcess> munged_, ctld_, slurmd_;
@@ -260,15 +272,13 @@ TEST_F(SlurmCluster, TermedTaskCheckpointsIsRequeuedAndResumesIdentical) {
   ASSERT_EQ(sc.exitCode, 0) << sc.output;
   ASSERT_TRUE(test::waitFor([&] { return test::contains(test::slurp(taskLog), "task requeued"); }, 60s))
       << test::slurp(taskLog) << test::slurp(out + "/cases/pp0.6_pm1.log");
+  const std::time_t requeued = std::time(nullptr);
   EXPECT_TRUE(test::contains(test::slurp(out + "/cases/pp0.6_pm1.log"), "interrupted; checkpoint written at window"));
   const auto stopped = nlohmann::json::parse(test::slurp(caseDir + "/summary.json"));
   EXPECT_EQ(stopped["status"], "stopped");
   auto st = run({test::bin("orchestrator"), "sweep", "status", out});
   EXPECT_TRUE(test::contains(st.output, "pending") || test::contains(st.output, "running")) << st.output;
-  // Slurm holds a requeued batch job for about two minutes before it is eligible again;
-  // the test makes it eligible now instead of waiting.
-  test::waitFor([&] { return squeueState(task) == "PD"; }, 30s);
-  run({"scontrol", "update", "JobId=" + task, "StartTime=now"});
+  ASSERT_NO_FATAL_FAILURE(makeEligibleNow(task, requeued));
   // Meanwhile the uninterrupted reference.
   auto loc = run({test::bin("orchestrator"), "sweep", file, "--out", local, "--quiet"}, 300s);
   ASSERT_EQ(loc.exitCode, 0) << loc.output;
