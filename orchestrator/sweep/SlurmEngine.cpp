@@ -206,6 +206,18 @@ std::string summaryStatus(const std::string& caseDir) {
   }
 }
 
+/// This task's own id for scontrol: JOB_TASK for an array task. Its SLURM_JOB_ID alone
+/// will not do: one task of every array carries the array's id there, and `scontrol
+/// requeue` of that id requeues the whole array, cancelling the other tasks in mid-run.
+/// Empty outside Slurm.
+std::string slurmTaskId() {
+  const char* arrayJob = std::getenv("SLURM_ARRAY_JOB_ID");
+  const char* arrayTask = std::getenv("SLURM_ARRAY_TASK_ID");
+  if (arrayJob && *arrayJob && arrayTask && *arrayTask) return std::string(arrayJob) + "_" + arrayTask;
+  const char* job = std::getenv("SLURM_JOB_ID");
+  return job && *job ? std::string(job) : std::string();
+}
+
 volatile sig_atomic_t gTaskStop = 0;
 void onTaskSignal(int) { gTaskStop = 1; }
 
@@ -416,14 +428,14 @@ int runSweepTask(const std::string& dirIn, int index, const std::string& exeDir)
     return 0;
   }
   if (exited0 && gTaskStop) {
-    const char* job = std::getenv("SLURM_JOB_ID");
-    if (job && *job) {
+    const std::string job = slurmTaskId();
+    if (!job.empty()) {
       const Captured rq = capture({"scontrol", "requeue", job});
       if (rq.status == 0)
-        std::printf("case %s: stopped with a checkpoint; task requeued (job %s)\n", k.name.c_str(), job);
+        std::printf("case %s: stopped with a checkpoint; task requeued (%s)\n", k.name.c_str(), job.c_str());
       else
-        std::printf("case %s: stopped with a checkpoint; requeue of job %s failed: %s (resubmit the sweep to resume)\n",
-                    k.name.c_str(), job, trim(rq.err).c_str());
+        std::printf("case %s: stopped with a checkpoint; requeue of %s failed: %s (resubmit the sweep to resume)\n",
+                    k.name.c_str(), job.c_str(), trim(rq.err).c_str());
     } else {
       std::printf("case %s: stopped with a checkpoint; run the task again to resume\n", k.name.c_str());
     }

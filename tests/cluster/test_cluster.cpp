@@ -292,6 +292,63 @@ TEST_F(SlurmCluster, TermedTaskCheckpointsIsRequeuedAndResumesIdentical) {
   EXPECT_TRUE(finalStatesEqual(caseDir, local + "/cases/pp0.6_pm1", &why)) << why;
 }
 
+// A TERMed array task requeues itself and only itself. The task whose SLURM_JOB_ID is the
+// array's own id is the one that used to requeue the whole array (scontrol requeue of that
+// id), cancelling the other task "DUE TO JOB REQUEUE" in mid-run: it is the one TERMed here,
+// while the other runs on.
+TEST_F(SlurmCluster, TermedArrayTaskRequeuesOnlyItselfAndTheOtherRunsOn) {
+  test::TempDir dir("slurm-array-term");
+  const std::string file = writeSweep(dir, "two", "[0.1, 3.0]", "4.0e-5");
+  const std::string out = dir / "slurm";
+  auto sub = run({test::bin("orchestrator"), "sweep", file, "--out", out, "--engine", "slurm"});
+  ASSERT_EQ(sub.exitCode, 0) << sub.output;
+  const std::string job = trimmed(test::slurp(out + "/slurm/job_id"));
+  const std::vector<std::string> names{"pp0.1_pm1", "pp3_pm1"};
+  auto caseDir = [&](int i) { return out + "/cases/" + names[static_cast<size_t>(i)]; };
+  auto taskLog = [&](int i) { return out + strformat("/slurm/logs/task-%d.out", i); };
+  // Both tasks past their first periodic checkpoint, both still running.
+  ASSERT_TRUE(test::waitFor(
+      [&] {
+        return fs::exists(caseDir(0) + "/checkpoints/500/manifest.json") &&
+               fs::exists(caseDir(1) + "/checkpoints/500/manifest.json");
+      },
+      180s))
+      << run({"squeue", "-j", job}).output << test::slurp(taskLog(0)) << test::slurp(taskLog(1));
+  ASSERT_FALSE(fs::exists(caseDir(0) + "/summary.json") || fs::exists(caseDir(1) + "/summary.json"))
+      << "a case ended before the TERM";
+  // squeue: "JOBID JOB_TASK" per task; the target is the task that carries the array's id.
+  int target = -1;
+  const std::string listing = run({"squeue", "-h", "-r", "-j", job, "-o", "%A %i"}).output;
+  for (int i : {0, 1})
+    if (test::contains(listing, job + " " + job + "_" + std::to_string(i))) target = i;
+  ASSERT_GE(target, 0) << "no task with the array's own job id:\n" << listing;
+  const int other = 1 - target;
+  const std::string targetTask = job + "_" + std::to_string(target);
+  auto sc = run({"scancel", "--signal=TERM", "--batch", targetTask});
+  ASSERT_EQ(sc.exitCode, 0) << sc.output;
+  ASSERT_TRUE(test::waitFor([&] { return test::contains(test::slurp(taskLog(target)), "task requeued"); }, 60s))
+      << test::slurp(taskLog(target));
+  const std::time_t requeued = std::time(nullptr);
+  EXPECT_TRUE(test::contains(test::slurp(taskLog(target)), "task requeued (" + targetTask + ")"))
+      << test::slurp(taskLog(target));
+  // The other task was not touched: it runs to its end in its first allocation.
+  ASSERT_TRUE(test::waitFor([&] { return fs::exists(caseDir(other) + "/summary.json"); }, 240s))
+      << test::slurp(taskLog(other));
+  const std::string otherLog = test::slurp(taskLog(other));
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(caseDir(other) + "/summary.json"))["status"], "complete") << otherLog;
+  EXPECT_FALSE(test::contains(otherLog, "DUE TO JOB REQUEUE")) << otherLog;
+  EXPECT_FALSE(test::contains(otherLog, "TERM received")) << otherLog;
+  EXPECT_FALSE(test::contains(otherLog, "resuming")) << otherLog;
+  // The TERMed one resumes from its checkpoint and completes.
+  ASSERT_NO_FATAL_FAILURE(makeEligibleNow(targetTask, requeued));
+  ASSERT_TRUE(test::waitFor([&] { return queueEmpty(job); }, 240s)) << test::slurp(taskLog(target));
+  const std::string targetLog = test::slurp(taskLog(target));
+  EXPECT_TRUE(test::contains(targetLog, "resuming from its newest checkpoint")) << targetLog;
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(caseDir(target) + "/summary.json"))["status"], "complete") << targetLog;
+  auto st = run({test::bin("orchestrator"), "sweep", "status", out});
+  EXPECT_TRUE(test::contains(st.output, "2 done, 0 running, 0 pending, 0 failed")) << st.output;
+}
+
 namespace {
 
 /// Two network namespaces joined by a veth pair with an address at each end (a private
