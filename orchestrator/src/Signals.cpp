@@ -11,13 +11,20 @@ namespace {
 
 volatile std::sig_atomic_t gStopSignals = 0;
 
-void onStopSignal(int) {
+void say(const char* msg, size_t n) { (void)!::write(STDERR_FILENO, msg, n); }
+
+void onStopSignal(int sig) {
+  const bool repeat = gStopSignals > 0;
   gStopSignals = gStopSignals + 1;
-  if (gStopSignals >= 2) {
+  if (!repeat) return;
+  if (sig == SIGINT) {
     const char msg[] = "\norchestrator: second interrupt, aborting without a checkpoint\n";
-    (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
+    say(msg, sizeof msg - 1);
     ::_exit(130);  // the services die with us (PR_SET_PDEATHSIG)
   }
+  const char msg[] = "\norchestrator: SIGTERM again: still finishing the window and writing the checkpoint "
+                     "(a second Ctrl-C or SIGKILL ends the run without one)\n";
+  say(msg, sizeof msg - 1);
 }
 
 }  // namespace

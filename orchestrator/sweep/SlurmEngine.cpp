@@ -429,7 +429,16 @@ int runSweepTask(const std::string& dirIn, int index, const std::string& exeDir)
   }
   if (exited0 && gTaskStop) {
     const std::string job = slurmTaskId();
-    if (!job.empty()) {
+    // A plain scancel TERMs every process of the job (the run has checkpointed all the
+    // same) and leaves it COMPLETING: cancelled by its owner, not to be brought back. The
+    // TERM before the time limit and scancel --signal=TERM --batch leave it RUNNING.
+    const Captured state = job.empty() ? Captured{} : capture({"squeue", "-h", "-j", job, "-o", "%T"});
+    const std::string jobState = state.status == 0 ? trim(state.out) : std::string();
+    if (!job.empty() && !jobState.empty() && jobState != "RUNNING") {
+      std::printf("case %s: stopped with a checkpoint; %s is %s (cancelled), so it is not requeued: submit the sweep "
+                  "again to resume it\n",
+                  k.name.c_str(), job.c_str(), jobState.c_str());
+    } else if (!job.empty()) {
       const Captured rq = capture({"scontrol", "requeue", job});
       if (rq.status == 0)
         std::printf("case %s: stopped with a checkpoint; task requeued (%s)\n", k.name.c_str(), job.c_str());

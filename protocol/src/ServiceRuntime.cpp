@@ -1,7 +1,9 @@
 #include "cfddem/protocol/ServiceRuntime.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <exception>
@@ -23,6 +25,13 @@ namespace {
 
 enum class Phase { Unconfigured, Ready, Failed };
 
+// SIGTERM (ServiceRuntime.hpp, runService): noted here, acted on by the loop.
+volatile std::sig_atomic_t gTermReceived = 0;
+void onTerm(int) { gTermReceived = 1; }
+constexpr std::chrono::seconds kTermGrace{30};
+constexpr std::chrono::milliseconds kReceiveSlice{200};
+constexpr int kExitTerminated = 128 + SIGTERM;
+
 class Loop {
  public:
   Loop(ServiceHandler& h, const ServiceOptions& o, FaultInjector* f)
@@ -30,20 +39,41 @@ class Loop {
 
   int run() {
     if (!handshake()) return 3;
+    using Clock = std::chrono::steady_clock;
+    auto lastMessage = Clock::now();
+    std::optional<Clock::time_point> termDeadline;
     while (true) {
-      std::optional<pb::Envelope> req;
-      try {
-        req = channel_.receive(options_.idleTimeout);
-      } catch (const ProtocolError& e) {
-        log::error(std::string("rejected a message: ") + e.what());
-        sendSafely(makeError(nullptr, e.code(), e.what()));
-        continue;
+      const auto now = Clock::now();
+      if (gTermReceived && !termDeadline) {
+        termDeadline = now + kTermGrace;
+        log::warn(strformat("SIGTERM: serving the orchestrator until it shuts this service down (it finishes the "
+                            "window and writes a checkpoint first), for at most %lld s",
+                            static_cast<long long>(kTermGrace.count())));
       }
-      if (!req) {
+      if (termDeadline && now >= *termDeadline) {
+        log::error(strformat("SIGTERM %lld s ago and no shutdown from the orchestrator; exiting",
+                             static_cast<long long>(kTermGrace.count())));
+        return kExitTerminated;
+      }
+      if (now - lastMessage >= options_.idleTimeout) {
         log::error(strformat("no message from the orchestrator for %lld s; exiting",
                              static_cast<long long>(options_.idleTimeout.count() / 1000)));
         return 4;
       }
+      // In slices, so that a SIGTERM is seen while the orchestrator is silent.
+      auto slice = std::min<Clock::duration>(kReceiveSlice, options_.idleTimeout - (now - lastMessage));
+      if (termDeadline) slice = std::min<Clock::duration>(slice, *termDeadline - now);
+      std::optional<pb::Envelope> req;
+      try {
+        req = channel_.receive(std::chrono::ceil<std::chrono::milliseconds>(slice));
+      } catch (const ProtocolError& e) {
+        log::error(std::string("rejected a message: ") + e.what());
+        sendSafely(makeError(nullptr, e.code(), e.what()));
+        lastMessage = Clock::now();
+        continue;
+      }
+      if (!req) continue;
+      lastMessage = Clock::now();
       if (!dispatch(*req)) return exitCode_;
     }
   }
@@ -240,6 +270,17 @@ double parsePositive(const std::string& flag, const std::string& v) {
 
 int runService(ServiceHandler& handler, const ServiceOptions& options, FaultInjector* faults) {
   tuneAllocatorForMessages();
+  // The orchestrator handles Ctrl-C and tells us to checkpoint and stop.
+  std::signal(SIGINT, SIG_IGN);
+  // A TERM sent to the whole job (Slurm's scancel, a process manager) reaches us together
+  // with the orchestrator, which then finishes its window and checkpoints: we keep serving
+  // it until its shutdown, at most kTermGrace. SA_RESTART: the computation's own system
+  // calls go on; the loop's receive returns and sees the flag.
+  struct sigaction sa {};
+  sa.sa_handler = onTerm;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGTERM, &sa, nullptr);
   try {
     Loop loop(handler, options, faults);
     return loop.run();
@@ -290,8 +331,6 @@ ServiceOptions parseServiceOptions(int argc, char** argv, std::vector<std::strin
 
 int serviceMain(int argc, char** argv, ServiceHandler& handler, FaultInjector* faults) {
   log::setComponent(serviceKindName(handler.kind()));
-  // The orchestrator handles Ctrl-C and tells us to checkpoint and stop.
-  std::signal(SIGINT, SIG_IGN);
   std::vector<std::string> rest;
   ServiceOptions options;
   try {

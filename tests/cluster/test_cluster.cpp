@@ -15,6 +15,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "TestSupport.hpp"
 #include "cfddem/common/Strings.hpp"
@@ -347,6 +348,57 @@ TEST_F(SlurmCluster, TermedArrayTaskRequeuesOnlyItselfAndTheOtherRunsOn) {
   EXPECT_EQ(nlohmann::json::parse(test::slurp(caseDir(target) + "/summary.json"))["status"], "complete") << targetLog;
   auto st = run({test::bin("orchestrator"), "sweep", "status", out});
   EXPECT_TRUE(test::contains(st.output, "2 done, 0 running, 0 pending, 0 failed")) << st.output;
+}
+
+// A plain scancel TERMs every process of the task at once: the orchestrator (twice: the
+// task runner forwards its own TERM), both services and the runner. The run still finishes
+// its window and checkpoints (Signals.hpp, ServiceRuntime.hpp); the task is not requeued
+// (its owner cancelled it), and submitting the sweep again resumes it to the same end as an
+// uninterrupted run. It used to abort on the second TERM ("second interrupt"), losing the
+// work since the last periodic checkpoint.
+TEST_F(SlurmCluster, PlainScancelCheckpointsAndResubmittingResumesIdentical) {
+  test::TempDir dir("slurm-scancel");
+  const std::string file = writeSweep(dir, "one", "[0.6]", "4.0e-5");
+  const std::string out = dir / "slurm", local = dir / "local";
+  const std::string caseDir = out + "/cases/pp0.6_pm1", taskLog = out + "/slurm/logs/task-0.out";
+  const std::string caseLog = out + "/cases/pp0.6_pm1.log";
+  auto sub = run({test::bin("orchestrator"), "sweep", file, "--out", out, "--engine", "slurm"});
+  ASSERT_EQ(sub.exitCode, 0) << sub.output;
+  const std::string job = trimmed(test::slurp(out + "/slurm/job_id"));
+  ASSERT_TRUE(test::waitFor(
+      [&] { return fs::exists(caseDir + "/checkpoints/500/manifest.json") || fs::exists(caseDir + "/summary.json"); },
+      120s))
+      << test::slurp(taskLog);
+  ASSERT_FALSE(fs::exists(caseDir + "/summary.json")) << "the run ended before the scancel";
+  auto sc = run({"scancel", job + "_0"});
+  ASSERT_EQ(sc.exitCode, 0) << sc.output;
+  ASSERT_TRUE(test::waitFor([&] { return queueEmpty(job); }, 120s)) << test::slurp(taskLog);
+  const std::string tlog = test::slurp(taskLog), clog = test::slurp(caseLog);
+  EXPECT_TRUE(test::contains(tlog, "stopped with a checkpoint; " + job + "_0 is")) << tlog;
+  EXPECT_TRUE(test::contains(tlog, "so it is not requeued")) << tlog;
+  EXPECT_FALSE(test::contains(clog, "aborting without a checkpoint")) << clog;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(clog, m, std::regex("interrupted; checkpoint written at window ([0-9]+)"))) << clog;
+  const int stoppedAt = std::stoi(m[1]);
+  EXPECT_GT(stoppedAt, 500) << "the work since the periodic checkpoint was kept";
+  EXPECT_TRUE(fs::exists(caseDir + strformat("/checkpoints/%d/manifest.json", stoppedAt)));
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(caseDir + "/summary.json"))["status"], "stopped");
+  auto st = run({test::bin("orchestrator"), "sweep", "status", out});
+  EXPECT_TRUE(test::contains(st.output, "submit the sweep again to resume it")) << st.output;
+  // Submitting again runs the case on from that checkpoint.
+  auto again = run({test::bin("orchestrator"), "sweep", file, "--out", out, "--engine", "slurm"});
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  const std::string job2 = trimmed(test::slurp(out + "/slurm/job_id"));
+  ASSERT_NE(job2, job);
+  auto loc = run({test::bin("orchestrator"), "sweep", file, "--out", local, "--quiet"}, 300s);
+  ASSERT_EQ(loc.exitCode, 0) << loc.output;
+  ASSERT_TRUE(test::waitFor([&] { return queueEmpty(job2); }, 240s)) << test::slurp(taskLog);
+  const std::string tlog2 = test::slurp(taskLog);
+  EXPECT_TRUE(test::contains(tlog2, "case pp0.6_pm1 (task 0): resuming from its newest checkpoint")) << tlog2;
+  EXPECT_TRUE(test::contains(test::slurp(caseLog), strformat("checkpoints/%d (window %d", stoppedAt, stoppedAt)));
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(caseDir + "/summary.json"))["status"], "complete");
+  std::string why;
+  EXPECT_TRUE(finalStatesEqual(caseDir, local + "/cases/pp0.6_pm1", &why)) << why;
 }
 
 namespace {

@@ -127,6 +127,123 @@ TEST(Backbone, InterruptedAndResumedRunIsBitIdentical) {
   EXPECT_EQ(s["status"], "complete");
 }
 
+namespace {
+
+/// PID of a service as the orchestrator's log names it ("started dem service (pid N)").
+int servicePid(const std::string& log, const std::string& name) {
+  std::smatch m;
+  const std::regex re("started " + name + " service \\(pid ([0-9]+)\\)");
+  return std::regex_search(log, m, re) ? std::stoi(m[1]) : -1;
+}
+
+/// Sends `sig` to `pid` and waits until it has been delivered (no longer pending in
+/// /proc/PID/status): two signals sent back to back would otherwise merge into one.
+bool signalDelivered(int pid, int sig) {
+  if (::kill(pid, sig) != 0) return false;
+  const unsigned long long bit = 1ull << (sig - 1);
+  return test::waitFor(
+      [&] {
+        const std::string st = test::slurp("/proc/" + std::to_string(pid) + "/status");
+        if (st.empty() || test::contains(st, "\nState:\tZ")) return true;  // it has ended
+        for (const char* field : {"\nShdPnd:\t", "\nSigPnd:\t"}) {
+          const size_t at = st.find(field);
+          if (at != std::string::npos && (std::stoull(st.substr(at + 9, 16), nullptr, 16) & bit)) return false;
+        }
+        return true;
+      },
+      10s);
+}
+
+/// A mock run whose DEM answers window 300 late (0.3 s), started in the background; the
+/// stop signals of these tests are sent while the orchestrator waits for that reply, so the
+/// orderly stop ends at window 301.
+struct SlowWindowRun {
+  explicit SlowWindowRun(const std::string& tag)
+      : dir(tag), out(dir / "out"),
+        file(test::writeMockCase(dir, {{"services.dem.command", "[mock_dem, --slow-at-window, 300]"}})),
+        proc({test::bin("orchestrator"), "run", file, "--out", out, "--quiet"}, dir / "stdout.txt") {}
+  /// Waits until the DEM is in its late reply of window 300.
+  bool inTheSlowWindow() {
+    return test::waitFor(
+        [&] { return test::contains(test::slurp(out + "/logs/dem.stderr.log"), "replying 0.3 s late") || !proc.running(); },
+        60s) &&
+           proc.running();
+  }
+  test::TempDir dir;
+  std::string out, file;
+  test::BackgroundProcess proc;
+};
+
+}  // namespace
+
+// A repeated SIGTERM never aborts the orderly stop (Signals.hpp): Slurm's scancel TERMs the
+// orchestrator and the task runner forwards its own TERM, two in a row. The run finishes
+// its window, checkpoints and exits 0; it used to take the second as "second interrupt"
+// and abort without a checkpoint (exit 130).
+TEST(Backbone, RepeatedTermStillEndsWithACheckpoint) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  SlowWindowRun run("term-twice");
+  ASSERT_TRUE(run.inTheSlowWindow()) << test::slurp(run.dir / "stdout.txt");
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(signalDelivered(run.proc.pid(), SIGTERM));
+  auto res = run.proc.wait(60s);
+  ASSERT_FALSE(res.timedOut);
+  ASSERT_EQ(res.exitCode, 0) << res.output;
+  EXPECT_TRUE(test::contains(res.output, "SIGTERM again: still finishing the window")) << res.output;
+  EXPECT_TRUE(test::contains(res.output, "stopped at window 301")) << res.output;
+  EXPECT_TRUE(fs::exists(run.out + "/checkpoints/301/manifest.json"));
+  EXPECT_EQ(summaryOf(run.out)["status"], "stopped");
+  RunOutcome resumed = runOrchestrator(run.file, run.out, {"--resume"});
+  ASSERT_EQ(resumed.result.exitCode, 0) << resumed.result.output;
+  EXPECT_TRUE(test::contains(resumed.log(), "checkpoints/301 (window 301")) << resumed.log();
+  expectSameFinalState(ref.out, run.out);
+}
+
+// A TERM to every process of the run at once (what scancel does to a Slurm job): the
+// services keep answering until the orchestrator has finished its window and checkpointed
+// (ServiceRuntime.hpp); they used to die of the TERM, and the work since the last periodic
+// checkpoint was lost.
+TEST(Backbone, TermToTheWholeJobEndsWithACheckpoint) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  SlowWindowRun run("term-job");
+  ASSERT_TRUE(run.inTheSlowWindow()) << test::slurp(run.dir / "stdout.txt");
+  const std::string log = test::slurp(run.out + "/orchestrator.log");
+  const int fluid = servicePid(log, "fluid"), dem = servicePid(log, "dem");
+  ASSERT_GT(fluid, 0) << log;
+  ASSERT_GT(dem, 0) << log;
+  ::kill(fluid, SIGTERM);
+  ::kill(dem, SIGTERM);
+  run.proc.signal(SIGTERM);
+  auto res = run.proc.wait(60s);
+  ASSERT_FALSE(res.timedOut);
+  ASSERT_EQ(res.exitCode, 0) << res.output;
+  EXPECT_TRUE(test::contains(res.output, "stopped at window 301")) << res.output;
+  EXPECT_TRUE(fs::exists(run.out + "/checkpoints/301/manifest.json")) << res.output;
+  EXPECT_FALSE(test::contains(res.output, "relaunching")) << res.output;
+  for (const char* svc : {"fluid", "dem"}) {
+    const std::string err = test::slurp(run.out + "/logs/" + svc + ".stderr.log");
+    EXPECT_TRUE(test::contains(err, "SIGTERM: serving the orchestrator until it shuts this service down")) << err;
+    EXPECT_TRUE(test::contains(res.output, std::string(svc) + " service ended (exit status 0)")) << res.output;
+  }
+  RunOutcome resumed = runOrchestrator(run.file, run.out, {"--resume"});
+  ASSERT_EQ(resumed.result.exitCode, 0) << resumed.result.output;
+  expectSameFinalState(ref.out, run.out);
+}
+
+// A second Ctrl-C still gives up on the orderly stop at once (Signals.hpp).
+TEST(Backbone, SecondInterruptAbortsWithoutACheckpoint) {
+  SlowWindowRun run("int-twice");
+  ASSERT_TRUE(run.inTheSlowWindow()) << test::slurp(run.dir / "stdout.txt");
+  ASSERT_TRUE(signalDelivered(run.proc.pid(), SIGINT));
+  ::kill(run.proc.pid(), SIGINT);
+  auto res = run.proc.wait(60s);
+  ASSERT_FALSE(res.timedOut);
+  EXPECT_EQ(res.exitCode, 130) << res.output;
+  EXPECT_TRUE(test::contains(res.output, "second interrupt, aborting without a checkpoint")) << res.output;
+  EXPECT_FALSE(fs::exists(run.out + "/checkpoints/301"));
+}
+
 TEST(Backbone, RestartFromAGivenCheckpointIsBitIdentical) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);

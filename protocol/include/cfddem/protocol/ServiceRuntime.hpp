@@ -53,7 +53,11 @@ struct ServiceOptions {
   std::chrono::milliseconds idleTimeout{std::chrono::hours(24)};
 };
 
-/// Runs the loop until Shutdown; returns the process exit code.
+/// Runs the loop until Shutdown; returns the process exit code. Sets up the signals every
+/// service shares: SIGINT is ignored (the orchestrator handles Ctrl-C and asks for a
+/// checkpoint); after a SIGTERM the service goes on answering the orchestrator until its
+/// Shutdown, for at most 30 s, then exits with status 143 (a TERM to the whole job reaches
+/// the orchestrator too, which finishes its window and checkpoints first).
 int runService(ServiceHandler& handler, const ServiceOptions& options, FaultInjector* faults = nullptr);
 
 /// Parses the common service flags (--endpoint ADDR, --handshake-timeout S, --idle-timeout S,
