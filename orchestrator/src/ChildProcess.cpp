@@ -3,12 +3,16 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -24,8 +28,18 @@ std::string describeWaitStatus(int status) {
   return strformat("wait status %d", status);
 }
 
-ChildProcess::~ChildProcess() {
-  if (!ended_) kill();
+ChildProcess::~ChildProcess() { kill(); }
+
+int openLogForAppend(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0) return -1;
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    errno = EINVAL;
+    return -1;
+  }
+  return fd;
 }
 
 void ChildProcess::start(const std::vector<std::string>& argv, const std::vector<std::string>& env,
@@ -42,12 +56,17 @@ void ChildProcess::start(const std::vector<std::string>& argv, const std::vector
   for (const auto& e : envStore) cenv.push_back(const_cast<char*>(e.c_str()));
   cenv.push_back(nullptr);
 
-  const int outFd = ::open(stdoutPath.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  const int errFd = ::open(stderrPath.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  const int outFd = openLogForAppend(stdoutPath);
+  const int outErr = errno;
+  const int errFd = outFd < 0 ? -1 : openLogForAppend(stderrPath);
   if (outFd < 0 || errFd < 0) {
+    const int err = outFd < 0 ? outErr : errno;
     if (outFd >= 0) ::close(outFd);
-    if (errFd >= 0) ::close(errFd);
-    throw std::runtime_error(strformat("cannot open log files for '%s': %s", argv[0].c_str(), std::strerror(errno)));
+    throw std::runtime_error(strformat("cannot open the log file '%s' for '%s': %s",
+                                       (outFd < 0 ? stdoutPath : stderrPath).c_str(), argv[0].c_str(),
+                                       err == ELOOP    ? "it is a symbolic link (not followed)"
+                                       : err == EINVAL ? "it is not a regular file"
+                                                       : std::strerror(err)));
   }
   // A pipe reports exec failure to the parent (closed on successful exec).
   int pipeFds[2];
@@ -74,6 +93,7 @@ void ChildProcess::start(const std::vector<std::string>& argv, const std::vector
     (void)!::write(pipeFds[1], &err, sizeof err);
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // also here, so that the group exists before we could signal it
   ::close(pipeFds[1]);
   ::close(outFd);
   ::close(errFd);
@@ -125,16 +145,65 @@ bool ChildProcess::waitExit(double seconds) {
   }
 }
 
-void ChildProcess::stop(double graceSeconds) {
-  if (ended_ || pid_ < 0) return;
-  ::kill(pid_, SIGTERM);
-  if (!waitExit(graceSeconds)) kill();
+std::vector<std::string> ChildProcess::groupMembers() const {
+  std::vector<std::string> out;
+  if (pid_ <= 0) return out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "stat");
+    std::string stat;
+    if (!std::getline(in, stat)) continue;
+    // "PID (COMM) STATE PPID PGRP ...": COMM may hold spaces and parentheses.
+    const size_t open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos || close < open) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    std::string state;
+    long ppid = 0, pgrp = 0;
+    if (!(rest >> state >> ppid >> pgrp)) continue;
+    if (pgrp != pid_ || state == "Z" || state == "X") continue;
+    out.push_back("pid " + name + " (" + stat.substr(open + 1, close - open - 1) + ")");
+  }
+  return out;
 }
 
-void ChildProcess::kill() {
-  if (ended_ || pid_ < 0) return;
-  ::kill(pid_, SIGKILL);
-  reap(true);
+bool ChildProcess::signalGroupAndWait(int sig, double seconds) {
+  // Once the process itself is reaped, its number stays reserved only while the group has
+  // members: signal the group only while it has some.
+  if (!ended_ || !groupMembers().empty()) ::kill(-pid_, sig);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (true) {
+    reap(false);
+    if (ended_ && groupMembers().empty()) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+std::string ChildProcess::stop(double graceSeconds) {
+  if (pid_ < 0) return {};
+  reap(false);
+  const auto members = groupMembers();
+  if (ended_ && members.empty()) return {};
+  const std::string who = members.empty() ? "pid " + std::to_string(pid_) : join(members, ", ");
+  if (signalGroupAndWait(SIGTERM, graceSeconds)) return who + " ended by SIGTERM";
+  const std::string left = join(groupMembers(), ", ");
+  signalGroupAndWait(SIGKILL, 2.0);
+  if (!ended_) reap(true);
+  return who + " sent SIGTERM; " + (left.empty() ? "pid " + std::to_string(pid_) : left) + " still there after " +
+         formatDouble(graceSeconds) + " s, ended by SIGKILL";
+}
+
+std::string ChildProcess::kill() {
+  if (pid_ < 0) return {};
+  reap(false);
+  const auto members = groupMembers();
+  if (ended_ && members.empty()) return {};
+  const std::string who = members.empty() ? "pid " + std::to_string(pid_) : join(members, ", ");
+  signalGroupAndWait(SIGKILL, 2.0);
+  if (!ended_) reap(true);
+  return who + " ended by SIGKILL";
 }
 
 }  // namespace cfddem::orch

@@ -48,6 +48,7 @@ std::string ServiceClient::endpointFor(int attempt) const {
 void ServiceClient::start(int attempt) {
   if (child_) kill();
   nextSequence_ = 1;
+  greeted_ = false;
   const std::string bindAt = endpointFor(attempt);
   // Over tcp, any local process can reach the port: CURVE with keys made for this launch
   // lets only the launched service in (the keys go to it in a 0600 file in the private
@@ -155,6 +156,7 @@ void ServiceClient::start(int attempt) {
     ack.mutable_hello_ack()->set_orchestrator(strformat("cfddem orchestrator (protocol %u.%u)", protocol::kMajor,
                                                         protocol::kMinor));
     channel_->send(ack);
+    greeted_ = true;
     if (!keyFile.empty() && !launch_.launcher.empty()) ::unlink(keyFile.c_str());  // read by the service at start-up
     log::info(strformat("%s service is '%s' [%s]", name_.c_str(), implementation_.c_str(),
                         join(capabilities_, ", ").c_str()));
@@ -233,7 +235,9 @@ protocol::pb::Envelope ServiceClient::await(uint64_t sequence, const std::string
 void ServiceClient::stop(const std::string& reason, double graceSeconds) {
   if (!child_) return;
   const double grace = graceSeconds > 0 ? graceSeconds : settings_.shutdownGrace;
-  if (child_->running() && channel_) {
+  // A service that never said hello has no peer to take a shutdown message (the send
+  // would wait out the reply timeout): its process group is ended at once.
+  if (greeted_ && child_->running() && channel_) {
     try {
       auto env = protocol::makeEnvelope(0);
       env.mutable_shutdown()->set_reason(reason);
@@ -242,14 +246,20 @@ void ServiceClient::stop(const std::string& reason, double graceSeconds) {
       log::warn(strformat("%s service did not acknowledge shutdown: %s", name_.c_str(), e.what()));
     }
   }
-  if (!child_->waitExit(grace)) child_->stop(grace);
+  if (greeted_) child_->waitExit(grace);
+  // Whatever is left of its process group (the service, a launcher's children).
+  const std::string ended = child_->stop(grace);
   if (auto st = child_->exitDescription()) log::info(strformat("%s service ended (%s)", name_.c_str(), st->c_str()));
+  if (!ended.empty()) log::info(strformat("%s service: ended its process group: %s", name_.c_str(), ended.c_str()));
   child_.reset();
   channel_.reset();
 }
 
 void ServiceClient::kill() {
-  if (child_) child_->kill();
+  if (child_) {
+    const std::string ended = child_->kill();
+    if (!ended.empty()) log::info(strformat("%s service: ended its process group: %s", name_.c_str(), ended.c_str()));
+  }
   child_.reset();
   channel_.reset();
 }

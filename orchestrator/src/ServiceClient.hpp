@@ -31,10 +31,11 @@ class ServiceClient final : public CouplingPeer {
   const std::string& name() const override { return name_; }
   /// Launches the process and completes the handshake. `attempt` counts launches (0 first).
   void start(int attempt);
-  /// Shutdown message, then SIGTERM/SIGKILL after the grace period (default: the
-  /// configured shutdown grace).
+  /// Shutdown message (to a service that has said hello), then whatever is left of its
+  /// process group gets SIGTERM and, after the grace period (default: the configured
+  /// shutdown grace), SIGKILL; what was ended is logged.
   void stop(const std::string& reason, double graceSeconds = -1);
-  /// Immediate SIGKILL (after a failure).
+  /// Immediate SIGKILL to its process group (after a failure); what was ended is logged.
   void kill();
   bool started() const { return child_ != nullptr; }
 
@@ -66,6 +67,7 @@ class ServiceClient final : public CouplingPeer {
   std::vector<std::string> capabilities_;
   std::string stderrPath_;
   std::string sending_;  // what send() is sending, for the watch's message
+  bool greeted_ = false;  // the handshake of the current launch is done
 };
 
 }  // namespace cfddem::orch

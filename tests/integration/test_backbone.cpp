@@ -15,6 +15,7 @@
 #include <random>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include "TestSupport.hpp"
 #include "DiagnosticsSeries.hpp"
@@ -357,6 +358,54 @@ TEST(Backbone, ServiceDyingDuringASendIsNamedAtOnceAndTheRunRecovers) {
   // the relaunch and 100 windows again, a few seconds at most.
   EXPECT_LT(r.result.seconds, ref.result.seconds + 8.0) << "reference " << ref.result.seconds << " s";
   expectSameFinalState(ref.out, r.out);
+}
+
+namespace {
+
+/// A process that is gone, or a zombie nobody reaps (what init leaves here): not running.
+bool processAlive(int pid) {
+  const std::string stat = test::slurp("/proc/" + std::to_string(pid) + "/stat");
+  const size_t close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
+}
+
+}  // namespace
+
+// A launcher that never starts the service and keeps a child (here a shell waiting on a
+// `sleep`): the start-up timeout ends the try, and the teardown ends the launcher's whole
+// process group (the child too, named in the log) at once, with no reply timeout spent on
+// a shutdown message that nobody can take. It used to signal the launcher alone, leave each
+// try's `sleep` running under init and take the reply timeout more per try (10 s here).
+TEST(Backbone, HangingLauncherIsEndedWithItsChildrenAndTeardownIsBounded) {
+  test::TempDir dir("hanging-launcher");
+  const std::string children = dir / "children";
+  const std::string file = test::writeMockCase(
+      dir, {{"services.fluid.launcher", "[/bin/sh, -c, 'sleep 1000 & echo $! >> " + children + "; wait', launcher]"},
+            {"supervision.startup_timeout", "2"},
+            {"supervision.max_consecutive_failures", "3"}});
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  std::vector<int> pids;
+  {
+    std::istringstream in(test::slurp(children));
+    for (int p; in >> p;) pids.push_back(p);
+  }
+  std::vector<int> survivors;
+  for (int p : pids)
+    if (processAlive(p)) survivors.push_back(p);
+  for (int p : survivors) ::kill(p, SIGKILL);  // (only when the test fails)
+  EXPECT_FALSE(r.result.timedOut);
+  EXPECT_EQ(r.result.exitCode, 1) << r.result.output;
+  EXPECT_TRUE(test::contains(r.result.output, "stopping after 3 consecutive failures")) << r.result.output;
+  ASSERT_EQ(pids.size(), 3u) << test::slurp(children);
+  EXPECT_TRUE(survivors.empty()) << survivors.size() << " of the launchers' children outlived the run";
+  for (int p : pids) {
+    EXPECT_TRUE(test::contains(r.log(), "pid " + std::to_string(p) + " (sleep)")) << r.log();
+  }
+  EXPECT_TRUE(test::contains(r.log(), "fluid service: ended its process group: ")) << r.log();
+  EXPECT_TRUE(test::contains(r.log(), "ended by SIGTERM")) << r.log();
+  // Three tries of the 2 s start-up timeout, and a teardown of well under a second each
+  // (the reply timeout is 10 s: one of those per try used to be spent on the teardown).
+  EXPECT_LT(r.result.seconds, 3 * 2.0 + 5.0) << r.result.output;
 }
 
 namespace {
