@@ -65,6 +65,13 @@ void prepareRunDirectory(const std::string& out, StartMode start, const std::str
   fs::create_directories(path(out, kLogs));
   fs::create_directories(path(out, kSnapshots));
   log::setFile(path(out, kLog));
+  // Key files of launched services (ServiceClient) that a killed session left: each holds
+  // a service's secret; the lock we hold says no session uses them.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(path(out, kLogs), ec)) {
+    if (e.path().extension() != ".keys" || !e.is_regular_file(ec) || e.is_symlink(ec)) continue;
+    if (fs::remove(e.path(), ec)) log::info("removed " + e.path().string() + ", a key file left by an earlier session");
+  }
   const std::string config = path(out, kConfig);
   if (start == StartMode::Fresh || !fs::exists(config)) {
     writeFileAtomically(config, yamlText);

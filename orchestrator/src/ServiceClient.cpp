@@ -22,9 +22,7 @@ ServiceClient::ServiceClient(std::string name, pb::ServiceKind kind, ServiceLaun
     : name_(std::move(name)), kind_(kind), launch_(std::move(launch)), settings_(s), logDir_(std::move(logDir)),
       socketDir_(std::move(socketDir)), exeDir_(std::move(exeDir)) {}
 
-ServiceClient::~ServiceClient() {
-  if (child_) kill();
-}
+ServiceClient::~ServiceClient() { kill(); }
 
 void ServiceClient::fail(ServiceFailure::Kind kind, const std::string& what, bool retryable) {
   throw ServiceFailure(name_, kind, name_ + " service: " + what, retryable);
@@ -54,7 +52,7 @@ void ServiceClient::start(int attempt) {
   // lets only the launched service in (the keys go to it in a 0600 file in the private
   // socket directory). ipc sockets sit in that 0700 directory already.
   std::optional<protocol::CurveKeys> curve;
-  std::string keyFile;
+  removeKeyFile();
   if (bindAt.rfind("tcp://", 0) == 0) {
     if (protocol::CurveKeys::available()) {
       try {
@@ -62,9 +60,9 @@ void ServiceClient::start(int attempt) {
         // A launcher may run the service on another host: its key file goes beside the
         // run's logs (the run directory is shared with the compute nodes on a cluster) and
         // is removed once the service has said hello.
-        keyFile = (launch_.launcher.empty() ? socketDir_ : logDir_) + "/" + name_ + "-" + std::to_string(attempt) +
+        keyFile_ = (launch_.launcher.empty() ? socketDir_ : logDir_) + "/" + name_ + "-" + std::to_string(attempt) +
                   ".keys";
-        curve->writeServiceFile(keyFile);
+        curve->writeServiceFile(keyFile_);
       } catch (const ProtocolError& e) {
         fail(ServiceFailure::Kind::Launch, e.what(), false);
       }
@@ -105,7 +103,7 @@ void ServiceClient::start(int attempt) {
   child_ = std::make_unique<ChildProcess>();
   try {
     std::vector<std::string> env{"CFDDEM_LAUNCH=" + std::to_string(attempt), "CFDDEM_SERVICE=" + name_};
-    if (curve) env.push_back("CFDDEM_CURVE_KEYS=" + keyFile);
+    if (curve) env.push_back("CFDDEM_CURVE_KEYS=" + keyFile_);
     child_->start(argv, env, outPath, stderrPath_);
   } catch (const std::exception& e) {
     child_.reset();
@@ -157,7 +155,7 @@ void ServiceClient::start(int attempt) {
                                                         protocol::kMinor));
     channel_->send(ack);
     greeted_ = true;
-    if (!keyFile.empty() && !launch_.launcher.empty()) ::unlink(keyFile.c_str());  // read by the service at start-up
+    removeKeyFile();  // read by the service at start-up
     log::info(strformat("%s service is '%s' [%s]", name_.c_str(), implementation_.c_str(),
                         join(capabilities_, ", ").c_str()));
     return;
@@ -232,7 +230,13 @@ protocol::pb::Envelope ServiceClient::await(uint64_t sequence, const std::string
   }
 }
 
+void ServiceClient::removeKeyFile() {
+  if (!keyFile_.empty()) ::unlink(keyFile_.c_str());
+  keyFile_.clear();
+}
+
 void ServiceClient::stop(const std::string& reason, double graceSeconds) {
+  removeKeyFile();
   if (!child_) return;
   const double grace = graceSeconds > 0 ? graceSeconds : settings_.shutdownGrace;
   // A service that never said hello has no peer to take a shutdown message (the send
@@ -256,6 +260,7 @@ void ServiceClient::stop(const std::string& reason, double graceSeconds) {
 }
 
 void ServiceClient::kill() {
+  removeKeyFile();
   if (child_) {
     const std::string ended = child_->kill();
     if (!ended.empty()) log::info(strformat("%s service: ended its process group: %s", name_.c_str(), ended.c_str()));

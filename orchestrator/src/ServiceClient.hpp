@@ -68,6 +68,10 @@ class ServiceClient final : public CouplingPeer {
   std::string stderrPath_;
   std::string sending_;  // what send() is sending, for the watch's message
   bool greeted_ = false;  // the handshake of the current launch is done
+  /// The CURVE key file of the current launch (0600, the service's secret): removed once
+  /// the service has said hello, and on every other way out (a failed start, stop, kill).
+  std::string keyFile_;
+  void removeKeyFile();
 };
 
 }  // namespace cfddem::orch

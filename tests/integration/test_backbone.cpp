@@ -410,6 +410,54 @@ TEST(Backbone, HangingLauncherIsEndedWithItsChildrenAndTeardownIsBounded) {
 
 namespace {
 
+std::vector<std::string> keyFilesIn(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".keys") out.push_back(e.path().filename().string());
+  return out;
+}
+
+}  // namespace
+
+// The key file of a launched tcp service (its CURVE secret, beside the logs) goes away on
+// every path, not only after the service's hello: a launcher that exits at once, one that
+// hangs, and a session killed while it waited for a hello (the next session removes it).
+TEST(Backbone, KeyFilesOfServicesThatNeverSaidHelloAreRemoved) {
+  test::TempDir dir("keys");
+  const Overrides tcp{{"services.fluid.endpoint", "tcp"}, {"supervision.startup_timeout", "2"},
+                      {"supervision.max_consecutive_failures", "2"}};
+  for (const std::string launcher : {"[/bin/sh, -c, 'exit 3', launcher]", "[/bin/sh, -c, 'sleep 1000', launcher]"}) {
+    SCOPED_TRACE(launcher);
+    Overrides o = tcp;
+    o.push_back({"services.fluid.launcher", launcher});
+    const std::string out = dir / ("out" + std::to_string(launcher.size()));
+    RunOutcome r = runOrchestrator(test::writeMockCase(dir, o), out);
+    EXPECT_EQ(r.result.exitCode, 1) << r.result.output;
+    EXPECT_TRUE(test::contains(r.log(), "started fluid service")) << r.log();
+    EXPECT_EQ(keyFilesIn(out + "/logs"), std::vector<std::string>{}) << r.log();
+  }
+  // kill -9 of the orchestrator while its launched service has not said hello.
+  Overrides o = tcp;
+  o.push_back({"services.fluid.launcher", "[/bin/sh, -c, 'sleep 1000', launcher]"});
+  o.push_back({"supervision.startup_timeout", "60"});
+  const std::string out = dir / "killed";
+  {
+    test::BackgroundProcess p({test::bin("orchestrator"), "run", test::writeMockCase(dir, o), "--out", out, "--quiet"},
+                              dir / "killed.txt");
+    ASSERT_TRUE(test::waitFor([&] { return !keyFilesIn(out + "/logs").empty() || !p.running(); }, 30s));
+    p.signal(SIGKILL);
+    p.wait(30s);
+  }
+  ASSERT_EQ(keyFilesIn(out + "/logs").size(), 1u) << "the killed session left its key file";
+  RunOutcome resumed = runOrchestrator(test::writeMockCase(dir, {}, "plain.yaml"), out, {"--resume"});
+  EXPECT_EQ(resumed.result.exitCode, 0) << resumed.result.output;
+  EXPECT_EQ(keyFilesIn(out + "/logs"), std::vector<std::string>{});
+  EXPECT_TRUE(test::contains(resumed.log(), "a key file left by an earlier session")) << resumed.log();
+}
+
+namespace {
+
 /// Connects to 127.0.0.1:port, writes `n` random bytes, closes.
 void sendRandomBytes(int port, std::mt19937& rng, size_t n) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
