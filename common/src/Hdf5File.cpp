@@ -1,6 +1,7 @@
 #include "cfddem/common/Hdf5File.hpp"
 
 #include <hdf5.h>
+#include <sys/stat.h>
 
 #include <mutex>
 
@@ -75,6 +76,13 @@ Handle datasetCreatePlist() {
 
 Hdf5File::Hdf5File(const std::string& path, Mode mode) : path_(path) {
   silenceHdf5();
+  if (mode != Mode::ReadOnly) {
+    // Written only as a regular file of its own: never through a symbolic link.
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      throw Hdf5Error(strformat("HDF5: refusing to write '%s': it is %s", path.c_str(),
+                                S_ISLNK(st.st_mode) ? "a symbolic link (not followed)" : "not a regular file"));
+  }
   if (mode == Mode::Create) {
     Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
     H5Pset_obj_track_times(fcpl.get(), 0);

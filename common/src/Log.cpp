@@ -1,5 +1,8 @@
 #include "cfddem/common/Log.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -14,7 +17,7 @@ struct State {
   std::string component = "cfddem";
   Level level = Level::Info;
   bool toStderr = true;
-  std::ofstream file;
+  int fd = -1;  // the log file (setFile), appended to
 };
 State& state() {
   static State s;
@@ -42,8 +45,9 @@ void setLevel(Level level) {
 void setFile(const std::string& path) {
   std::lock_guard lock(state().mutex);
   auto& s = state();
-  if (s.file.is_open()) s.file.close();
-  if (!path.empty()) s.file.open(path, std::ios::app);
+  if (s.fd >= 0) ::close(s.fd);
+  s.fd = -1;
+  if (!path.empty()) s.fd = openForWriting(path, true);
 }
 void setStderr(bool enabled) {
   std::lock_guard lock(state().mutex);
@@ -67,9 +71,14 @@ void write(Level level, const std::string& text) {
     std::fputs(line.c_str(), stderr);
     std::fflush(stderr);
   }
-  if (s.file.is_open()) {
-    s.file << line;
-    s.file.flush();
+  if (s.fd >= 0) {
+    size_t done = 0;
+    while (done < line.size()) {
+      const ssize_t n = ::write(s.fd, line.data() + done, line.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;  // a full disk: the record is lost from the file, not from stderr
+      done += static_cast<size_t>(n);
+    }
   }
 }
 

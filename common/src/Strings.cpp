@@ -10,6 +10,10 @@
 #include <cstring>
 #include <cerrno>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace cfddem {
 
 std::string strformat(const char* fmt, ...) {
@@ -61,11 +65,44 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
+int openForWriting(const std::string& path, bool append) {
+  // O_NONBLOCK: opening a FIFO for writing would wait for a reader; it is refused below.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK | (append ? O_APPEND : 0),
+                        0644);
+  if (fd < 0) {
+    const int err = errno;
+    throw std::runtime_error(strformat("cannot write '%s': %s", path.c_str(),
+                                       err == ELOOP ? "it is a symbolic link (not followed)" : std::strerror(err)));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw std::runtime_error(strformat("cannot write '%s': it is not a regular file", path.c_str()));
+  }
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  if (!append && ::ftruncate(fd, 0) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw std::runtime_error(strformat("cannot truncate '%s': %s", path.c_str(), std::strerror(err)));
+  }
+  return fd;
+}
+
 void writeFile(const std::string& path, const std::string& data) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error(strformat("cannot write '%s': %s", path.c_str(), std::strerror(errno)));
-  out << data;
-  if (!out) throw std::runtime_error(strformat("write to '%s' failed", path.c_str()));
+  const int fd = openForWriting(path, false);
+  size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw std::runtime_error(strformat("write to '%s' failed: %s", path.c_str(), std::strerror(err)));
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::close(fd) != 0) throw std::runtime_error(strformat("write to '%s' failed: %s", path.c_str(), std::strerror(errno)));
 }
 
 std::string tailFile(const std::string& path, int n) {

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "cfddem/common/Strings.hpp"
+
 namespace cfddem::orch::plot {
 
 namespace {
@@ -153,8 +155,15 @@ double Canvas::text(double x, double y, const std::string& s, Rgb c, double size
 void Canvas::save(const std::string& file) {
   toCairo();
   cairo_surface_flush(impl_->surface);
-  const cairo_status_t st = cairo_surface_write_to_png(impl_->surface, file.c_str());
+  // Encoded in memory, then written by writeFile (never through a symbolic link).
+  std::string png;
+  const auto append = [](void* closure, const unsigned char* data, unsigned int length) {
+    static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+    return CAIRO_STATUS_SUCCESS;
+  };
+  const cairo_status_t st = cairo_surface_write_to_png_stream(impl_->surface, append, &png);
   if (st != CAIRO_STATUS_SUCCESS) throw std::runtime_error(file + ": cannot write the PNG (" + cairo_status_to_string(st) + ")");
+  writeFile(file, png);
 }
 
 std::vector<double> niceTicks(double lo, double hi, int target) {

@@ -18,7 +18,11 @@ void writeFileAtomically(const std::string& path, const std::string& data) {
     ::unlink(tmp.c_str());
     throw WriteError(strformat("cannot %s '%s': %s", step.c_str(), path.c_str(), std::strerror(err)), path, err);
   };
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // A fresh temporary (whatever has its name is removed first, a symbolic link as a link),
+  // created exclusively: nothing is written through a link. The rename replaces a link at
+  // `path` itself, never its target.
+  ::unlink(tmp.c_str());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) fail("write", errno, -1);
   size_t done = 0;
   while (done < data.size()) {

@@ -30,18 +30,6 @@ std::string describeWaitStatus(int status) {
 
 ChildProcess::~ChildProcess() { kill(); }
 
-int openLogForAppend(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
-  if (fd < 0) return -1;
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    errno = EINVAL;
-    return -1;
-  }
-  return fd;
-}
-
 void ChildProcess::start(const std::vector<std::string>& argv, const std::vector<std::string>& env,
                          const std::string& stdoutPath, const std::string& stderrPath) {
   if (argv.empty()) throw std::runtime_error("empty command");
@@ -56,17 +44,13 @@ void ChildProcess::start(const std::vector<std::string>& argv, const std::vector
   for (const auto& e : envStore) cenv.push_back(const_cast<char*>(e.c_str()));
   cenv.push_back(nullptr);
 
-  const int outFd = openLogForAppend(stdoutPath);
-  const int outErr = errno;
-  const int errFd = outFd < 0 ? -1 : openLogForAppend(stderrPath);
-  if (outFd < 0 || errFd < 0) {
-    const int err = outFd < 0 ? outErr : errno;
+  int outFd = -1, errFd = -1;
+  try {
+    outFd = openForWriting(stdoutPath, true);
+    errFd = openForWriting(stderrPath, true);
+  } catch (const std::exception& e) {
     if (outFd >= 0) ::close(outFd);
-    throw std::runtime_error(strformat("cannot open the log file '%s' for '%s': %s",
-                                       (outFd < 0 ? stdoutPath : stderrPath).c_str(), argv[0].c_str(),
-                                       err == ELOOP    ? "it is a symbolic link (not followed)"
-                                       : err == EINVAL ? "it is not a regular file"
-                                                       : std::strerror(err)));
+    throw std::runtime_error(strformat("cannot open the log files of '%s': %s", argv[0].c_str(), e.what()));
   }
   // A pipe reports exec failure to the parent (closed on successful exec).
   int pipeFds[2];

@@ -22,7 +22,7 @@ class ChildProcess {
 
   /// Starts argv[0] (searched in PATH when it has no '/'); throws std::runtime_error if
   /// it cannot be started. `env` entries "KEY=VALUE" are added to the environment. The log
-  /// files are opened without following a symbolic link, and must be regular files.
+  /// files are opened with openForWriting (never through a symbolic link).
   void start(const std::vector<std::string>& argv, const std::vector<std::string>& env,
              const std::string& stdoutPath, const std::string& stderrPath);
 
@@ -59,10 +59,5 @@ class ChildProcess {
 
 /// Describes a wait status in words.
 std::string describeWaitStatus(int status);
-
-/// Opens `path` for appending (created 0644 when missing) without following a symbolic
-/// link; -1 with errno set when it cannot (ELOOP for a link, EINVAL for a file that is not
-/// a regular file).
-int openLogForAppend(const std::string& path);
 
 }  // namespace cfddem::orch

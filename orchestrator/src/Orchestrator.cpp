@@ -75,7 +75,8 @@ void Orchestrator::openDiagnostics(const std::optional<CheckpointInfo>& from) {
   writing_ = path;
   if (from && from->manifest.at("files").contains(kDiagnosticsCopy)) {
     const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-    fs::copy_file(from->path + "/" + kDiagnosticsCopy, tmp, fs::copy_options::overwrite_existing);
+    fs::remove(tmp);  // then created exclusively by the copy, never through a link
+    fs::copy_file(from->path + "/" + kDiagnosticsCopy, tmp);
     fs::rename(tmp, path);
     log::info(strformat("%s rebuilt from the checkpoint at window %llu", path.c_str(),
                         static_cast<unsigned long long>(from->window)));

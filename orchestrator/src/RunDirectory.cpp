@@ -46,9 +46,41 @@ bool hasCompleteCheckpoint(const std::string& out) {
   return false;
 }
 
+std::string linkedEntryProblem(const std::string& out) {
+  using namespace layout;
+  auto kind = [](const fs::path& p, std::error_code& ec) { return fs::symlink_status(p, ec).type(); };
+  auto problem = [&](const fs::path& p, const char* what) {
+    return "'" + p.string() + "' is " + what +
+           ": the orchestrator writes its files in a run directory only as regular files and directories of their own, "
+           "never through a link; remove it, or choose another --out (nothing was changed)";
+  };
+  std::error_code ec;
+  for (const char* f : {kConfig, kConfigResumed, kLog, kDiagnostics, kSummary}) {
+    const auto t = kind(path(out, f), ec);
+    if (t == fs::file_type::symlink) return problem(path(out, f), "a symbolic link");
+    if (t != fs::file_type::not_found && t != fs::file_type::none && t != fs::file_type::regular)
+      return problem(path(out, f), "not a regular file");
+  }
+  for (const char* d : {kLogs, kSnapshots, kPlots, kCheckpoints, kFinal}) {
+    const fs::path dir = path(out, d);
+    const auto t = kind(dir, ec);
+    if (t == fs::file_type::not_found || t == fs::file_type::none) continue;
+    if (t == fs::file_type::symlink) return problem(dir, "a symbolic link");
+    if (t != fs::file_type::directory) return problem(dir, "not a directory");
+    const bool files = std::string(d) == kLogs || std::string(d) == kSnapshots || std::string(d) == kPlots;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const auto et = kind(e.path(), ec);
+      if (et == fs::file_type::symlink) return problem(e.path(), "a symbolic link");
+      if (files && et != fs::file_type::regular) return problem(e.path(), "not a regular file");
+    }
+  }
+  return {};
+}
+
 void prepareRunDirectory(const std::string& out, StartMode start, const std::string& yamlText) {
   using namespace layout;
   fs::create_directories(out);
+  if (const std::string p = linkedEntryProblem(out); !p.empty()) throw UsageError(p);
   const bool complete = hasCompleteCheckpoint(out) || fs::exists(path(out, kFinal));
   const bool started = complete || fs::exists(path(out, kCheckpoints)) || fs::exists(path(out, kDiagnostics)) ||
                        fs::exists(path(out, kSummary));
@@ -64,7 +96,11 @@ void prepareRunDirectory(const std::string& out, StartMode start, const std::str
                    "without --resume");
   fs::create_directories(path(out, kLogs));
   fs::create_directories(path(out, kSnapshots));
-  log::setFile(path(out, kLog));
+  try {
+    log::setFile(path(out, kLog));
+  } catch (const std::exception& e) {
+    throw RunError(std::string("cannot open the log: ") + e.what());
+  }
   // Key files of launched services (ServiceClient) that a killed session left: each holds
   // a service's secret; the lock we hold says no session uses them.
   std::error_code ec;

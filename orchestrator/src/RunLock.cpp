@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -26,9 +27,22 @@ std::string holderOf(int fd) {
 
 RunLock::RunLock(const std::string& runDir, const std::string& purpose)
     : path_(layout::path(runDir, layout::kLock)) {
-  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw RunError(strformat("cannot open the lock file '%s': %s", path_.c_str(), std::strerror(errno)));
+  // Never through a symbolic link (it would write our PID into its target), and only a
+  // regular file; O_NONBLOCK: a FIFO there must not block the open.
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
+  const char* notOurs = ": the orchestrator writes its files in a run directory only as regular files of its own, "
+                        "never through a link; remove it, or choose another --out (nothing was changed)";
+  if (fd_ < 0) {
+    const int err = errno;
+    if (err == ELOOP) throw UsageError("'" + path_ + "' is a symbolic link" + notOurs);
+    throw RunError(strformat("cannot open the lock file '%s': %s", path_.c_str(), std::strerror(err)));
+  }
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw UsageError("'" + path_ + "' is not a regular file" + notOurs);
+  }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     const std::string holder = err == EWOULDBLOCK ? holderOf(fd_) : std::string();

@@ -92,13 +92,14 @@ void ServiceClient::start(int attempt) {
   argv.push_back(connectTo);
   stderrPath_ = logDir_ + "/" + name_ + ".stderr.log";
   const std::string outPath = logDir_ + "/" + name_ + ".stdout.log";
-  {
+  try {
     // Mark where this launch starts in the shared stderr log.
-    FILE* f = std::fopen(stderrPath_.c_str(), "a");
-    if (f) {
-      std::fprintf(f, "----- launch %d: %s\n", attempt, join(argv, " ").c_str());
-      std::fclose(f);
-    }
+    const int fd = openForWriting(stderrPath_, true);
+    const std::string mark = strformat("----- launch %d: %s\n", attempt, join(argv, " ").c_str());
+    (void)!::write(fd, mark.data(), mark.size());
+    ::close(fd);
+  } catch (const std::exception&) {
+    // The launch below names the problem with the log file.
   }
   child_ = std::make_unique<ChildProcess>();
   try {

@@ -81,6 +81,9 @@ int main(int argc, char** argv) {
     } catch (const orch::ConfigError& e) {
       std::fprintf(stderr, "%s", e.what());
       return 2;
+    } catch (const orch::UsageError& e) {
+      std::fprintf(stderr, "orchestrator report: %s\n", e.what());
+      return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "orchestrator report: %s\n", e.what());
       return 1;
@@ -216,6 +219,9 @@ int main(int argc, char** argv) {
   try {
     orch::Orchestrator o(std::move(cfg), opts);
     return o.run();
+  } catch (const orch::UsageError& e) {
+    log::error(e.what());
+    return 2;
   } catch (const orch::RunError& e) {
     log::error(e.what());
     return 1;

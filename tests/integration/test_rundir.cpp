@@ -301,6 +301,47 @@ TEST(RunDirectory, EtaAfterARelaunchUsesThisProcessRate) {
   EXPECT_GT(lines, 0u) << r.output;
 }
 
+// A symbolic link where a session writes one of its files (ln -s victim DIR/run.lock) is
+// never followed: the run is refused before anything is written, naming the link, and the
+// link's target is left as it was (the lock used to write its PID into it, the log and the
+// services' logs and snapshots to append or write through theirs). A dangling link is not
+// followed either (nothing is created at its target).
+TEST(RunDirectory, SymbolicLinksInTheRunDirectoryAreNeverFollowed) {
+  test::TempDir dir("symlinks");
+  const std::string file = test::writeMockCase(dir, {{"run.end_time", "2.0e-6"}});
+  const std::string precious = "precious contents\n";
+  int n = 0;
+  for (const std::string entry : {"run.lock", "orchestrator.log", "config.yaml", "logs/fluid.stderr.log",
+                                  "logs/dem.stdout.log", "snapshots/particles_000000000200.h5",
+                                  "plots/pressure_drop.png", "logs", "snapshots"}) {
+    SCOPED_TRACE(entry);
+    const std::string out = dir / ("out" + std::to_string(n)), victim = dir / ("victim" + std::to_string(n));
+    ++n;
+    const bool isDir = entry == "logs" || entry == "snapshots";
+    if (isDir) fs::create_directories(victim);
+    else std::ofstream(victim) << precious;
+    fs::create_directories(fs::path(out + "/" + entry).parent_path());
+    fs::create_symlink(victim, out + "/" + entry);
+    const auto r = runOrchestrator(file, out);
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(test::contains(r.output, out + "/" + entry + "' is a symbolic link")) << r.output;
+    EXPECT_TRUE(test::contains(r.output, "nothing was changed")) << r.output;
+    if (isDir) EXPECT_TRUE(fs::is_empty(victim)) << "written into the linked directory";
+    else EXPECT_EQ(test::slurp(victim), precious) << "written through the link";
+    EXPECT_FALSE(fs::exists(out + "/summary.json"));
+  }
+  // A dangling link: its target must not come into existence.
+  const std::string out = dir / "dangling", target = dir / "created-through-the-link";
+  fs::create_directories(out);
+  fs::create_symlink(target, out + "/orchestrator.log");
+  const auto r = runOrchestrator(file, out);
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_FALSE(fs::exists(target));
+  // The same directory runs once the link is gone.
+  fs::remove(out + "/orchestrator.log");
+  EXPECT_EQ(runOrchestrator(file, out).exitCode, 0);
+}
+
 TEST(RunDirectory, OutOnAFileOrAReadOnlyFilesystemIsAUsageError) {
   test::TempDir dir("bad-out");
   const std::string file = test::writeMockCase(dir, {});

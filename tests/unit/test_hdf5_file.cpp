@@ -1,9 +1,13 @@
 // The HDF5 wrapper (common/Hdf5File.hpp): round trip of datasets and attributes, type
 // names, and errors that name what is wrong.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
 
 #include "TestSupport.hpp"
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/Strings.hpp"
 
 using namespace cfddem;
 
@@ -33,4 +37,33 @@ TEST(Hdf5File, RoundTripAndTypedErrors) {
   }
   EXPECT_THROW(f.read<double>("/missing"), Hdf5Error);
   EXPECT_THROW(Hdf5File(d / "absent.h5", Hdf5File::Mode::ReadOnly), Hdf5Error);
+}
+
+// A file opened for writing is never a symbolic link's target (run directories: a link
+// there would have a service or the orchestrator write into whatever it points to):
+// Hdf5File, writeFile and openForWriting refuse one, naming it, and leave the target alone.
+TEST(Hdf5File, WritingThroughASymbolicLinkIsRefused) {
+  test::TempDir dir("hdf5-link");
+  const std::string victim = dir / "victim", link = dir / "link.h5";
+  writeFile(victim, "precious");
+  std::filesystem::create_symlink(victim, link);
+  for (auto mode : {Hdf5File::Mode::Create, Hdf5File::Mode::ReadWrite}) {
+    try {
+      Hdf5File f(link, mode);
+      ADD_FAILURE() << "opened for writing through a link";
+    } catch (const Hdf5Error& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + link + "': it is a symbolic link"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(writeFile(link, "overwritten"), std::runtime_error);
+  EXPECT_THROW(openForWriting(link, true), std::runtime_error);
+  EXPECT_EQ(readFile(victim), "precious");
+  // A dangling link: nothing is created at its target.
+  std::filesystem::create_symlink(dir / "absent", dir / "dangling.h5");
+  EXPECT_THROW(Hdf5File(dir / "dangling.h5", Hdf5File::Mode::Create), Hdf5Error);
+  EXPECT_THROW(writeFile(dir / "dangling.h5", "x"), std::runtime_error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "absent"));
+  // A FIFO is not a regular file: refused at once, not waited on.
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
+  EXPECT_THROW(writeFile(dir / "fifo", "x"), std::runtime_error);
 }

@@ -11,7 +11,9 @@ enum class Level { Debug = 0, Info = 1, Warn = 2, Error = 3 };
 
 void setComponent(const std::string& name);
 void setLevel(Level level);
-/// Also append records to this file (empty path: stop).
+/// Also append records to this file (empty path: stop). The file is opened as
+/// openForWriting does (never through a symbolic link); throws std::runtime_error when it
+/// cannot be, and then logs to stderr only.
 void setFile(const std::string& path);
 /// Write records to stderr (default true).
 void setStderr(bool enabled);

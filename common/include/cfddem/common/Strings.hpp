@@ -20,8 +20,15 @@ std::string formatDuration(double seconds);
 /// Reads a whole file; throws std::runtime_error naming the file on failure.
 std::string readFile(const std::string& path);
 
-/// Writes a whole file atomically enough for logs (no rename); throws on failure.
+/// Writes a whole file atomically enough for logs (no rename); throws on failure. Like
+/// openForWriting, it never writes through a symbolic link.
 void writeFile(const std::string& path, const std::string& data);
+
+/// Opens `path` for writing, created 0644 when missing, truncated (or appended to with
+/// `append`), without following a symbolic link at `path` and only when it is a regular
+/// file (never blocks on a FIFO). Returns the descriptor (O_CLOEXEC); throws
+/// std::runtime_error naming the file and why ("it is a symbolic link (not followed)").
+int openForWriting(const std::string& path, bool append);
 
 /// Last `n` lines of a file (empty when it cannot be read).
 std::string tailFile(const std::string& path, int n);
