@@ -1,9 +1,14 @@
 #include "ConfigNode.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <yaml-cpp/eventhandler.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <sstream>
 
@@ -446,7 +451,53 @@ std::vector<std::string> duplicateKeys(const std::string& yamlText, const std::s
   return std::move(finder.problems);
 }
 
+namespace {
+std::string tooLong(const std::string& file, const std::string& size) {
+  return strformat("%s: %s; a configuration or sweep file holds at most %zu bytes (1 MiB)", file.c_str(), size.c_str(),
+                   kMaxConfigBytes);
+}
+}  // namespace
+
+std::string readConfigFile(const std::string& file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0)
+    throw ConfigError({file + ": cannot open the file: " + std::strerror(errno)});
+  if (!S_ISREG(st.st_mode)) {
+    const char* what = S_ISDIR(st.st_mode)    ? "a directory"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw ConfigError({file + ": is " + what + "; expected a YAML file (a regular file)"});
+  }
+  if (static_cast<uint64_t>(st.st_size) > kMaxConfigBytes)
+    throw ConfigError({tooLong(file, std::to_string(st.st_size) + " bytes")});
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw ConfigError({file + ": cannot open the file: " + std::strerror(errno)});
+  std::string text;
+  char buf[65536];
+  while (true) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw ConfigError({file + ": cannot read the file: " + std::strerror(err)});
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<size_t>(n));
+    if (text.size() > kMaxConfigBytes) {
+      ::close(fd);
+      throw ConfigError({tooLong(file, "more than that while it was read")});
+    }
+  }
+  ::close(fd);
+  return text;
+}
+
 YAML::Node loadYamlText(const std::string& yamlText, const std::string& file) {
+  if (yamlText.size() > kMaxConfigBytes) throw ConfigError({tooLong(file, std::to_string(yamlText.size()) + " bytes")});
   YAML::Node root;
   try {
     root = YAML::Load(yamlText);
@@ -458,14 +509,6 @@ YAML::Node loadYamlText(const std::string& yamlText, const std::string& file) {
   return root;
 }
 
-YAML::Node loadYamlFile(const std::string& file) {
-  std::string text;
-  try {
-    text = readFile(file);
-  } catch (const std::exception&) {
-    throw ConfigError({file + ": cannot open the file"});
-  }
-  return loadYamlText(text, file);
-}
+YAML::Node loadYamlFile(const std::string& file) { return loadYamlText(readConfigFile(file), file); }
 
 }  // namespace cfddem::orch

@@ -108,11 +108,23 @@ class ConfigNode {
   bool finished_ = false;
 };
 
-/// Parses a YAML file; syntax errors and duplicate keys become ConfigError naming file and line.
+/// The largest configuration or sweep file accepted (README, "Limits"): the shipped ones
+/// are under 5 KB; a parser given gigabytes (or /dev/zero) would take that much memory
+/// and minutes before it could say anything.
+inline constexpr size_t kMaxConfigBytes = 1024 * 1024;
+
+/// Reads a configuration or sweep file: a regular file of at most kMaxConfigBytes, checked
+/// before a byte is parsed (and while reading, should it grow); ConfigError naming the file
+/// and what was expected otherwise.
+std::string readConfigFile(const std::string& file);
+
+/// Parses a YAML file (readConfigFile); syntax errors and duplicate keys become
+/// ConfigError naming file and line.
 YAML::Node loadYamlFile(const std::string& file);
 
 /// Parses YAML text (`file` names it in messages); syntax errors become ConfigError.
-/// Keys given twice in one mapping are refused too (see duplicateKeys).
+/// Keys given twice in one mapping are refused too (see duplicateKeys), and so is a text
+/// longer than kMaxConfigBytes.
 YAML::Node loadYamlText(const std::string& yamlText, const std::string& file);
 
 /// Every key given twice in one mapping of the first document, one message each naming

@@ -326,14 +326,6 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
   return rc;
 }
 
-RunConfig loadRunConfig(const std::string& file) {
-  std::string text;
-  try {
-    text = readFile(file);
-  } catch (const std::exception& e) {
-    throw ConfigError({e.what()});
-  }
-  return parseRunConfig(text, file);
-}
+RunConfig loadRunConfig(const std::string& file) { return parseRunConfig(readConfigFile(file), file); }
 
 }  // namespace cfddem::orch

@@ -189,15 +189,12 @@ std::string describeGridRuns(std::vector<double> grid, const std::vector<double>
 std::string sweepCaseName(double pp, double pm) { return "pp" + shortNumber(pp) + "_pm" + shortNumber(pm); }
 
 SweepConfig loadSweepConfig(const std::string& file) {
-  YAML::Node rootYaml = loadYamlFile(file);
-  auto ctx = std::make_shared<ConfigContext>();
-  ctx->file = file;
   SweepConfig c;
   c.file = file;
-  try {
-    c.yamlText = readFile(file);
-  } catch (...) {
-  }
+  c.yamlText = readConfigFile(file);
+  YAML::Node rootYaml = loadYamlText(c.yamlText, file);
+  auto ctx = std::make_shared<ConfigContext>();
+  ctx->file = file;
   {
     ConfigNode root(rootYaml, "", ctx);
     if (root.has("engine")) readEngine(root.child("engine"), c.slurm);

@@ -647,6 +647,17 @@ TEST(Backbone, BadConfigStartsNothing) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// `orchestrator check /dev/zero` used to read for ever (4.2 GB after 8 s): refused at once.
+TEST(Backbone, CheckOfAnUnboundedInputAnswersAtOnce) {
+  for (const char* input : {"/dev/zero", "/dev/urandom"}) {
+    auto r = test::runProcess({test::bin("orchestrator"), "check", input}, 30s);
+    EXPECT_FALSE(r.timedOut) << input;
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(test::contains(r.output, std::string(input) + ": is a character device; expected a YAML file"))
+        << r.output;
+  }
+}
+
 TEST(Backbone, FreshRunRefusesToOverwriteAnExistingRun) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);

@@ -2,10 +2,14 @@
 // that names the file, the key path, the value and what was expected (issue 2, item 3).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <fstream>
+#include <functional>
 
 #include "ConfigNode.hpp"
 #include "RunConfig.hpp"
+#include "Sweep.hpp"
 #include "TestSupport.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -169,6 +173,50 @@ TEST(Config, YamlSyntaxErrorNamesTheLine) {
     EXPECT_NE(std::string(e.what()).find("bad.yaml:"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos);
   }
+}
+
+namespace {
+std::string configErrorOf(const std::function<void()>& load) {
+  try {
+    load();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// Inputs are bounded before a byte is parsed (README, "Limits"): a config or sweep file
+// that is not a regular file (/dev/zero used to be read for ever, 4.2 GB after 8 s; a FIFO
+// would block) or that is larger than 1 MiB (a 50 MB one took 14 s and 2.5 GB) is refused
+// naming the file and what was expected. A file of exactly the limit is read.
+TEST(Config, NonRegularOrOversizedInputIsRefusedBeforeParsing) {
+  test::TempDir dir("config-limits");
+  ASSERT_EQ(::mkfifo((dir / "fifo.yaml").c_str(), 0600), 0);
+  for (const auto& [file, what] : std::vector<std::pair<std::string, std::string>>{
+           {"/dev/zero", "/dev/zero: is a character device; expected a YAML file"},
+           {dir / "fifo.yaml", "fifo.yaml: is a FIFO; expected a YAML file"},
+           {dir.path(), ": is a directory; expected a YAML file"}}) {
+    SCOPED_TRACE(file);
+    EXPECT_NE(configErrorOf([&] { loadRunConfig(file); }).find(what), std::string::npos);
+    EXPECT_NE(configErrorOf([&] { loadSweepConfig(file); }).find(what), std::string::npos);
+  }
+  // The mock base case padded with comments to the limit, and one byte more.
+  const std::string base = readFile(baseCase());
+  std::string atLimit = base;
+  while (atLimit.size() < kMaxConfigBytes) atLimit += std::string(std::min<size_t>(79, kMaxConfigBytes - atLimit.size() - 1), '#') + "\n";
+  ASSERT_EQ(atLimit.size(), kMaxConfigBytes);
+  writeFile(dir / "at_limit.yaml", atLimit);
+  EXPECT_NO_THROW(loadRunConfig(dir / "at_limit.yaml"));
+  writeFile(dir / "over.yaml", atLimit + "#");
+  const std::string msg = configErrorOf([&] { loadRunConfig(dir / "over.yaml"); });
+  EXPECT_NE(msg.find("over.yaml: 1048577 bytes; a configuration or sweep file holds at most 1048576 bytes"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(configErrorOf([&] { loadSweepConfig(dir / "over.yaml"); }).find("holds at most 1048576 bytes"),
+            std::string::npos);
+  EXPECT_NE(configErrorOf([&] { parseRunConfig(atLimit + "#", "text.yaml"); }).find("text.yaml: 1048577 bytes"),
+            std::string::npos);
 }
 
 TEST(Config, ValidCaseBuildsBothSetups) {
