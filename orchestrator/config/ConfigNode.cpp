@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "cfddem/common/Strings.hpp"
@@ -496,13 +497,69 @@ std::string readConfigFile(const std::string& file) {
   return text;
 }
 
+namespace {
+
+/// The first byte that YAML does not allow in a text (its printable set: tab, line feed,
+/// carriage return and no other control character), as a problem naming line and column.
+/// yaml-cpp would take a NUL as the end of a scalar: 'seed: 2024\0 0601' read as 2024.
+std::string controlCharacterProblem(const std::string& text, const std::string& file) {
+  int line = 1, column = 1;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
+      return strformat("%s:%d:%d: %s in the text; YAML allows no control character but tab, line feed and carriage "
+                       "return (a NUL would cut the value there short)",
+                       file.c_str(), line, column, c == 0 ? "a NUL byte (\\0)" : strformat("the control byte 0x%02x", c).c_str());
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {};
+}
+
+/// Notes where a document starts; nothing else.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::optional<YAML::Mark> start;
+  void OnDocumentStart(const YAML::Mark& m) override {
+    if (!start) start = m;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// A second YAML document ('---' after the first), which YAML::Load would drop silently.
+std::string secondDocumentProblem(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts first, second;
+  if (!parser.HandleNextDocument(first) || !parser.HandleNextDocument(second)) return {};
+  const YAML::Mark m = second.start.value_or(YAML::Mark());
+  return strformat("%s:%d:%d: a second YAML document begins here ('---'); a configuration holds one document, and "
+                   "nothing after the first would be read",
+                   file.c_str(), m.line + 1, m.column + 1);
+}
+
+}  // namespace
+
 YAML::Node loadYamlText(const std::string& yamlText, const std::string& file) {
   if (yamlText.size() > kMaxConfigBytes) throw ConfigError({tooLong(file, std::to_string(yamlText.size()) + " bytes")});
+  if (const std::string p = controlCharacterProblem(yamlText, file); !p.empty()) throw ConfigError({p});
   YAML::Node root;
   try {
     root = YAML::Load(yamlText);
     auto dups = duplicateKeys(yamlText, file);
     if (!dups.empty()) throw ConfigError(dups);
+    if (const std::string p = secondDocumentProblem(yamlText, file); !p.empty()) throw ConfigError({p});
   } catch (const YAML::ParserException& e) {
     throw syntaxError(file, e);
   }

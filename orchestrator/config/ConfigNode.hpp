@@ -123,8 +123,9 @@ std::string readConfigFile(const std::string& file);
 YAML::Node loadYamlFile(const std::string& file);
 
 /// Parses YAML text (`file` names it in messages); syntax errors become ConfigError.
-/// Keys given twice in one mapping are refused too (see duplicateKeys), and so is a text
-/// longer than kMaxConfigBytes.
+/// Keys given twice in one mapping are refused too (see duplicateKeys), and so are a text
+/// longer than kMaxConfigBytes, a control character (a NUL byte included) and a second
+/// document (YAML::Load would drop it silently), each naming line and column.
 YAML::Node loadYamlText(const std::string& yamlText, const std::string& file);
 
 /// Every key given twice in one mapping of the first document, one message each naming

@@ -4,6 +4,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 
@@ -217,6 +218,41 @@ TEST(Config, NonRegularOrOversizedInputIsRefusedBeforeParsing) {
             std::string::npos);
   EXPECT_NE(configErrorOf([&] { parseRunConfig(atLimit + "#", "text.yaml"); }).find("text.yaml: 1048577 bytes"),
             std::string::npos);
+}
+
+// What YAML::Load would drop or cut without a word: a second document ('---' and more keys
+// after the first document) and a NUL byte ('seed: 2024\0 0601' read as seed 2024, the same
+// config hash as 'seed: 2024'); any other control byte. Each refused naming line and column.
+TEST(Config, SecondDocumentAndControlBytesAreRefused) {
+  const std::string base = readFile(baseCase());
+  const std::string secondDoc = base + "---\nrun: {seed: 7}\n";
+  const std::string lines = std::to_string(std::count(base.begin(), base.end(), '\n') + 1);
+  std::string msg = configErrorOf([&] { parseRunConfig(secondDoc, "two.yaml"); });
+  EXPECT_NE(msg.find("two.yaml:" + lines + ":1: a second YAML document begins here"), std::string::npos) << msg;
+  // A leading '---' before the one document, and a closing '...', are fine.
+  EXPECT_NO_THROW(parseRunConfig("---\n" + base + "...\n", "one.yaml"));
+  const size_t at = base.find("seed: 12345");
+  ASSERT_NE(at, std::string::npos);
+  const size_t line = static_cast<size_t>(std::count(base.begin(), base.begin() + static_cast<long>(at), '\n') + 1);
+  const size_t column = at - (base.rfind('\n', at) + 1) + 1;  // of the key
+  // Both used to be read as seed 12345, with the hash of 'seed: 12345'.
+  for (const std::string value : {std::string("\"12345\0 0601\"", 13), std::string("12345\0" "0601", 10)}) {
+    std::string nul = base;
+    nul.replace(at, 11, "seed: " + value);
+    msg = configErrorOf([&] { parseRunConfig(nul, "nul.yaml"); });
+    const size_t nulColumn = column + 6 + value.find('\0');
+    EXPECT_NE(msg.find(strformat("nul.yaml:%zu:%zu: a NUL byte (\\0) in the text", line, nulColumn)), std::string::npos)
+        << msg;
+  }
+  std::string bell = base;
+  bell.replace(bell.find("mock_base"), 9, "mock\x07" "base");
+  msg = configErrorOf([&] { parseRunConfig(bell, "bell.yaml"); });
+  EXPECT_NE(msg.find("the control byte 0x07 in the text"), std::string::npos) << msg;
+  // Tabs, CR LF line ends and UTF-8 stay accepted.
+  std::string crlf;
+  for (char c : base) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_NO_THROW(parseRunConfig(crlf, "crlf.yaml"));
+  EXPECT_NO_THROW(parseRunConfig(base + "# \u03bc_r, tab:\t.\n", "utf8.yaml"));
 }
 
 TEST(Config, ValidCaseBuildsBothSetups) {
