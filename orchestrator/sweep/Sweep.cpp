@@ -208,6 +208,23 @@ SweepConfig loadSweepConfig(const std::string& file) {
     c.muPM = s.numbers("mu_r_pm", Range::nonNegative());
     if (c.muPP.empty()) s.problem("mu_r_pp", "expected at least one value");
     if (c.muPM.empty()) s.problem("mu_r_pm", "expected at least one value");
+    // Each grid value is one case directory, named by the value at 6 significant digits:
+    // two values with one name would share it (one refused by its lock, both listed).
+    for (const auto& [key, values] : {std::pair<const char*, const std::vector<double>&>{"mu_r_pp", c.muPP},
+                                      std::pair<const char*, const std::vector<double>&>{"mu_r_pm", c.muPM}})
+      for (size_t i = 0; i < values.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+          if (shortNumber(values[i]) == shortNumber(values[j])) {
+            s.problem(key, strformat("[%zu] %s repeats [%zu] %s%s; each value of the grid must be distinct (one "
+                                     "case directory each)",
+                                     i, formatDouble(values[i]).c_str(), j, formatDouble(values[j]).c_str(),
+                                     values[i] == values[j]
+                                         ? ""
+                                         : strformat(" at the 6 significant digits that name the case ('%s')",
+                                                     shortNumber(values[i]).c_str())
+                                               .c_str()));
+            break;
+          }
     if (s.has("overrides")) {
       YAML::Node ov = rootYaml["sweep"]["overrides"];
       if (!ov.IsMap()) s.problem("overrides", "expected a mapping of dotted keys to values");

@@ -119,3 +119,24 @@ TEST(SlurmEngine, BatchScriptIsOneArrayOfResumableTasks) {
   EXPECT_FALSE(test::contains(t, "--account")) << t;
   EXPECT_FALSE(test::contains(t, "#   0 ")) << t;
 }
+
+// Each grid value is one case directory (named by the value at 6 significant digits): a
+// value given twice, or two that name the same case, would share one directory (one run
+// refused by the other's lock, yet both listed as complete). Refused, naming both.
+TEST(SweepGrid, RepeatedValuesAreRefusedNamingBoth) {
+  test::TempDir dir("sweep-grid");
+  auto grid = [&](const std::string& pp, const std::string& pm) {
+    const std::string f = dir / "grid.yaml";
+    writeFile(f, "sweep:\n  name: g\n  base: " + tinyCase() + "\n  mu_r_pp: " + pp + "\n  mu_r_pm: " + pm + "\n");
+    return loadError(f);
+  };
+  const std::string same = grid("[0.5, 0.5]", "[1.0]");
+  EXPECT_TRUE(test::contains(same, "grid.yaml:4:")) << same;
+  EXPECT_TRUE(test::contains(same, "sweep.mu_r_pp: [1] 0.5 repeats [0] 0.5; each value of the grid must be distinct"))
+      << same;
+  const std::string named = grid("[0.1, 0.3]", "[1.0, 2.0, 1.0000001]");
+  EXPECT_TRUE(test::contains(named, "sweep.mu_r_pm: [2] 1.0000001 repeats [0] 1 at the 6 significant digits that "
+                                    "name the case ('1')"))
+      << named;
+  EXPECT_EQ(grid("[0.1, 0.3, 3.0]", "[1.0, 2.0]"), "");
+}
