@@ -157,8 +157,9 @@ bool sweepCaseComplete(const SweepConfig& c, const SweepCase& k, const std::stri
   try {
     const RunConfig rc = parseRunConfig(caseYaml(c, k.pp, k.pm), outDir + "/cases/" + k.name + ".yaml");
     const auto j = nlohmann::json::parse(readFile(sp));
-    return j.value(summary::kStatus, "") == "complete" && rc.matchesHash(j.value(summary::kConfigHash, "")) &&
-           j.contains(summary::kPorosityEq17);
+    // Complete is what the run says, not what its deposit analysis holds: a DEM without a
+    // contact network (mock_dem) completes without porosity_eq17.
+    return j.value(summary::kStatus, "") == "complete" && rc.matchesHash(j.value(summary::kConfigHash, ""));
   } catch (...) {
     return false;
   }
@@ -292,18 +293,8 @@ int runSweep(const SweepConfig& c, const SweepOptions& o) {
     }
   // Resumability: a case whose summary says complete for the same configuration is done.
   for (auto& k : cases) {
-    const RunConfig rc = parseRunConfig(k.yaml, k.configFile);
-    const std::string sp = layout::path(k.dir, layout::kSummary);
-    if (fs::exists(sp)) {
-      try {
-        const auto j = nlohmann::json::parse(readFile(sp));
-        if (j.value(summary::kStatus, "") == "complete" && rc.matchesHash(j.value(summary::kConfigHash, "")) &&
-            j.contains(summary::kPorosityEq17))
-          k.state = Case::Done;
-      } catch (...) {
-      }
-    }
-    if (k.state != Case::Done) writeFile(k.configFile, k.yaml);
+    if (sweepCaseComplete(c, {k.name, k.pp, k.pm}, o.outDir)) k.state = Case::Done;
+    else writeFile(k.configFile, k.yaml);
   }
   std::signal(SIGINT, onSweepSignal);
   std::signal(SIGTERM, onSweepSignal);

@@ -701,6 +701,33 @@ TEST(Backbone, CorruptNewestCheckpointFallsBackToThePreviousOne) {
   expectSameFinalState(referenceRun("serial", {}).out, out);
 }
 
+// A sweep of mock cases (mock_dem writes no contact network, so its summaries have no
+// porosity_eq17): complete cases count as done by their status. Running the finished sweep
+// again skips both (final/ untouched), and `sweep status` counts them done; they used to
+// be re-run every time and counted as "other".
+TEST(Backbone, FinishedMockSweepIsSkippedOnRerunAndCountedDone) {
+  test::TempDir dir("mock-sweep");
+  const std::string base = test::writeMockCase(dir, {{"run.end_time", "2.0e-6"}, {"output.plots", "false"}}, "base.yaml");
+  const std::string file = dir / "sweep.yaml";
+  writeFile(file, "sweep:\n  name: mocks\n  base: " + base + "\n  mu_r_pp: [0.5, 1.5]\n  mu_r_pm: [1.0]\n");
+  const std::string out = dir / "out";
+  auto first = test::runProcess({test::bin("orchestrator"), "sweep", file, "--out", out, "--quiet"}, 120s);
+  ASSERT_EQ(first.exitCode, 0) << first.output;
+  const std::string dem = out + "/cases/pp0.5_pm1/final/dem.h5";
+  ASSERT_TRUE(fs::exists(dem)) << first.output;
+  EXPECT_FALSE(nlohmann::json::parse(test::slurp(out + "/cases/pp0.5_pm1/summary.json")).contains("porosity_eq17"));
+  const auto before = fs::last_write_time(dem);
+  const std::string bytes = sha256File(dem);
+  auto again = test::runProcess({test::bin("orchestrator"), "sweep", file, "--out", out}, 120s);
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  EXPECT_TRUE(test::contains(again.output, "2 of 2 cases already complete, skipped")) << again.output;
+  EXPECT_EQ(fs::last_write_time(dem), before) << "a complete case was run again";
+  EXPECT_EQ(sha256File(dem), bytes);
+  auto st = test::runProcess({test::bin("orchestrator"), "sweep", "status", out}, 30s);
+  EXPECT_EQ(st.exitCode, 0) << st.output;
+  EXPECT_TRUE(test::contains(st.output, "2 done, 0 running, 0 pending, 0 failed, 0 other")) << st.output;
+}
+
 TEST(Backbone, ParallelSchemeOverTcpResumesBitIdentically) {
   const Overrides o{{"coupling.scheme", "parallel"}, {"services.fluid.endpoint", "tcp"}, {"services.dem.endpoint", "tcp"}};
   const RunOutcome& ref = referenceRun("parallel-tcp", o);
