@@ -1,7 +1,14 @@
 #include "RunConfig.hpp"
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <netinet/in.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "ConfigNode.hpp"
 #include "DemSetupFactory.hpp"
@@ -30,6 +37,86 @@ bool isLoopbackTcp(const std::string& endpoint) {
   if (colon != std::string::npos) host = host.substr(0, colon);
   if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
   return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+/// This host's network interfaces with their IPv4 addresses (getifaddrs).
+struct HostInterfaces {
+  struct Interface {
+    bool loopback = false;
+    std::vector<std::string> v4;
+  };
+  std::map<std::string, Interface> byName;
+  HostInterfaces() {
+    ifaddrs* list = nullptr;
+    if (::getifaddrs(&list) != 0) return;
+    for (const ifaddrs* i = list; i; i = i->ifa_next) {
+      if (!i->ifa_name) continue;
+      Interface& f = byName[i->ifa_name];
+      f.loopback = f.loopback || (i->ifa_flags & IFF_LOOPBACK);
+      if (i->ifa_addr && i->ifa_addr->sa_family == AF_INET) {
+        char text[INET_ADDRSTRLEN] = {};
+        ::inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr, text, sizeof text);
+        f.v4.push_back(text);
+      }
+    }
+    ::freeifaddrs(list);
+  }
+  std::string interfaceOf(const std::string& address) const {
+    for (const auto& [name, f] : byName)
+      if (std::find(f.v4.begin(), f.v4.end(), address) != f.v4.end()) return name;
+    return {};
+  }
+  std::string describeAddresses() const {
+    std::vector<std::string> out;
+    for (const auto& [name, f] : byName)
+      for (const auto& a : f.v4) out.push_back(a + " (" + name + ")");
+    return out.empty() ? std::string("none") : join(out, ", ");
+  }
+  std::string describeNames() const {
+    std::vector<std::string> out;
+    for (const auto& [name, f] : byName) out.push_back(name);
+    return out.empty() ? std::string("none") : join(out, ", ");
+  }
+};
+
+/// services.NAME.bind with endpoint tcp: an IPv4 address or an interface name of the host
+/// the orchestrator runs on (it listens there; README, "Services on other hosts").
+void checkBind(ConfigNode& s, const std::string& b, HostChecks host) {
+  auto hostProblem = [&](const std::string& what) {
+    if (host == HostChecks::Here) s.problem("bind", what);
+    else s.warning("bind", what + " (checked again on the host where the run starts)");
+  };
+  auto beyondLoopback = [&] {
+    s.warning("bind", "'" + b + "' listens beyond loopback: hosts that reach it can connect to the port (CURVE "
+                      "keeps them from talking to the service)");
+  };
+  const HostInterfaces here;
+  if (b.find_first_not_of("0123456789.") == std::string::npos) {
+    in_addr a{};
+    if (::inet_pton(AF_INET, b.c_str(), &a) != 1) {
+      s.problem("bind", "'" + b + "' is not an IPv4 address (four numbers 0-255 joined by dots, e.g. 10.1.2.3) nor an "
+                        "interface name");
+      return;
+    }
+    const bool loopback = (ntohl(a.s_addr) >> 24) == 127;  // the whole of 127.0.0.0/8 is this host's
+    if (!loopback && here.interfaceOf(b).empty())
+      hostProblem("'" + b + "' is not an address of this host, so the orchestrator cannot listen on it; this host's "
+                  "IPv4 addresses: " + here.describeAddresses());
+    else if (!loopback)
+      beyondLoopback();
+    return;
+  }
+  if (b.size() > 15) {
+    s.problem("bind", "'" + b + "' is not an interface name (at most 15 characters) nor an IPv4 address");
+    return;
+  }
+  const auto it = here.byName.find(b);
+  if (it == here.byName.end())
+    hostProblem("'" + b + "' is not a network interface of this host; its interfaces: " + here.describeNames());
+  else if (it->second.v4.empty())
+    hostProblem("interface '" + b + "' has no IPv4 address to listen on");
+  else if (!it->second.loopback)
+    beyondLoopback();
 }
 
 struct Geometry {
@@ -127,7 +214,7 @@ std::string hashInputs(const RunConfig& rc, bool withThreads) {
 
 }  // namespace
 
-RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
+RunConfig parseRunConfig(const std::string& yamlText, const std::string& file, HostChecks host) {
   const YAML::Node rootYaml = loadYamlText(yamlText, file);
   auto ctx = std::make_shared<ConfigContext>();
   ctx->file = file;
@@ -208,9 +295,8 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
           else if (b == "0.0.0.0")
             s.problem("bind", "'0.0.0.0' listens everywhere and gives the service no address to connect to; name the "
                               "interface or address that the service's host reaches");
-          else if (!isLoopbackTcp("tcp://" + b + ":0"))
-            s.warning("bind", "'" + b + "' listens beyond loopback: hosts that reach it can connect to the port (CURVE "
-                              "keeps them from talking to the service)");
+          else
+            checkBind(s, b, host);
         }
       }
     }
@@ -326,6 +412,8 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file) {
   return rc;
 }
 
-RunConfig loadRunConfig(const std::string& file) { return parseRunConfig(readConfigFile(file), file); }
+RunConfig loadRunConfig(const std::string& file, HostChecks host) {
+  return parseRunConfig(readConfigFile(file), file, host);
+}
 
 }  // namespace cfddem::orch

@@ -83,9 +83,15 @@ struct RunConfig {
   double timeOf(uint64_t window) const { return static_cast<double>(window) * dtFluid; }
 };
 
+/// Whether the configuration runs on this host, so that what only this host can say (the
+/// interface or address of services.NAME.bind) is checked here: a problem when it runs
+/// here (check, run, a local sweep), a warning when it runs elsewhere (a Slurm submission
+/// from a login node, a report, sweep status).
+enum class HostChecks { Here, Elsewhere };
+
 /// Loads and validates the whole file; throws ConfigError listing every problem found.
-RunConfig loadRunConfig(const std::string& file);
+RunConfig loadRunConfig(const std::string& file, HostChecks host = HostChecks::Here);
 /// Same, from YAML text (file is used in messages only).
-RunConfig parseRunConfig(const std::string& yamlText, const std::string& file);
+RunConfig parseRunConfig(const std::string& yamlText, const std::string& file, HostChecks host = HostChecks::Here);
 
 }  // namespace cfddem::orch

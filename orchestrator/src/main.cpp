@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     const std::string dir = args[1];
     try {
       const orch::RunLock lock(dir, "report");  // the report writes summary.json and plots/
-      const orch::RunConfig cfg = orch::loadRunConfig(dir + "/config.yaml");
+      const orch::RunConfig cfg = orch::loadRunConfig(dir + "/config.yaml", orch::HostChecks::Elsewhere);
       const auto r = orch::writeReport(dir, cfg);
       std::printf("%s: %s deposited, %s penetrated, %s suspended of %s generated; plots in %s/plots\n", dir.c_str(),
                   r["particles_deposited"].dump().c_str(), r["particles_penetrated"].dump().c_str(),
@@ -137,7 +137,9 @@ int main(int argc, char** argv) {
       else return usage("unknown or incomplete option '" + args[i] + "'");
     }
     try {
-      const orch::SweepConfig sc = orch::loadSweepConfig(args[1]);
+      // A Slurm sweep runs on the compute nodes, which check their own interfaces.
+      const orch::SweepConfig sc =
+          orch::loadSweepConfig(args[1], engine == "slurm" ? orch::HostChecks::Elsewhere : orch::HostChecks::Here);
       if (so.outDir.empty()) so.outDir = "runs/" + sc.name;
       if (engine == "slurm") {
         if (jobsGiven)

@@ -193,7 +193,7 @@ SweepConfig loadRecord(const std::string& dir) {
     throw ConfigError({f + ": missing; '" + dir +
                        "' is not a sweep directory (orchestrator sweep FILE --out DIR "
                        "writes it)"});
-  return loadSweepConfig(f);
+  return loadSweepConfig(f, HostChecks::Elsewhere);  // status and collect run on a login node
 }
 
 std::string summaryStatus(const std::string& caseDir) {

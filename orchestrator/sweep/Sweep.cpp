@@ -155,7 +155,8 @@ bool sweepCaseComplete(const SweepConfig& c, const SweepCase& k, const std::stri
   const std::string sp = layout::path(dir, layout::kSummary);
   if (!fs::exists(sp)) return false;
   try {
-    const RunConfig rc = parseRunConfig(caseYaml(c, k.pp, k.pm), outDir + "/cases/" + k.name + ".yaml");
+    const RunConfig rc =
+        parseRunConfig(caseYaml(c, k.pp, k.pm), outDir + "/cases/" + k.name + ".yaml", HostChecks::Elsewhere);
     const auto j = nlohmann::json::parse(readFile(sp));
     // Complete is what the run says, not what its deposit analysis holds: a DEM without a
     // contact network (mock_dem) completes without porosity_eq17.
@@ -189,7 +190,7 @@ std::string describeGridRuns(std::vector<double> grid, const std::vector<double>
 
 std::string sweepCaseName(double pp, double pm) { return "pp" + shortNumber(pp) + "_pm" + shortNumber(pm); }
 
-SweepConfig loadSweepConfig(const std::string& file) {
+SweepConfig loadSweepConfig(const std::string& file, HostChecks host) {
   SweepConfig c;
   c.file = file;
   c.yamlText = readConfigFile(file);
@@ -258,7 +259,7 @@ SweepConfig loadSweepConfig(const std::string& file) {
     for (double pp : c.muPP)
       for (double pm : c.muPM) {
         try {
-          parseRunConfig(caseYaml(c, pp, pm), c.baseFile + " [" + sweepCaseName(pp, pm) + "]");
+          parseRunConfig(caseYaml(c, pp, pm), c.baseFile + " [" + sweepCaseName(pp, pm) + "]", host);
         } catch (const ConfigError& e) {
           problems.push_back(e.what());
         } catch (const std::exception& e) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "RunConfig.hpp"
+
 namespace cfddem::orch {
 
 /// The sweep file's `engine:` block: how `--engine slurm` asks Slurm for each case's task
@@ -34,8 +36,8 @@ struct SweepConfig {
 };
 
 /// Loads and validates a sweep file; throws ConfigError listing every problem (the base
-/// config and every generated case config are validated too).
-SweepConfig loadSweepConfig(const std::string& file);
+/// config and every generated case config are validated too, for running `host`).
+SweepConfig loadSweepConfig(const std::string& file, HostChecks host = HostChecks::Here);
 
 struct SweepOptions {
   std::string outDir;

@@ -658,6 +658,23 @@ TEST(Backbone, CheckOfAnUnboundedInputAnswersAtOnce) {
   }
 }
 
+// A bind address that is not this host's is refused by `check`, and `run` starts nothing:
+// it used to pass check with a warning, fail at run with exit 1 and leave a directory that
+// a fresh run then refused.
+TEST(Backbone, BindThatCannotWorkIsRefusedByCheckAndRunStartsNothing) {
+  test::TempDir dir("bad-bind");
+  const std::string file =
+      test::writeMockCase(dir, {{"services.fluid.endpoint", "tcp"}, {"services.fluid.bind", "1.2.3.4"}});
+  auto check = test::runProcess({test::bin("orchestrator"), "check", file}, 30s);
+  EXPECT_EQ(check.exitCode, 2) << check.output;
+  EXPECT_TRUE(test::contains(check.output, "services.fluid.bind: '1.2.3.4' is not an address of this host"))
+      << check.output;
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  EXPECT_EQ(r.result.exitCode, 2) << r.result.output;
+  EXPECT_TRUE(test::contains(r.result.output, "nothing was started")) << r.result.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 TEST(Backbone, FreshRunRefusesToOverwriteAnExistingRun) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);

@@ -2,6 +2,8 @@
 // that names the file, the key path, the value and what was expected (issue 2, item 3).
 #include <gtest/gtest.h>
 
+#include <ifaddrs.h>
+#include <net/if.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -535,13 +537,75 @@ TEST(Config, LauncherAndBindAreRead) {
   test::writeCase(baseCase(), {{"services.fluid.endpoint", "tcp"}, {"services.fluid.bind", "ib0"},
                                {"services.fluid.launcher", "[srun, --nodes=1, --ntasks=1, --exclusive]"}},
                   dir / "l.yaml");
-  const RunConfig rc = loadRunConfig(dir / "l.yaml");
+  // Read as on a login node: ib0 is an interface of the compute nodes, not necessarily here.
+  const RunConfig rc = loadRunConfig(dir / "l.yaml", HostChecks::Elsewhere);
   EXPECT_EQ(rc.fluid.launcher, (std::vector<std::string>{"srun", "--nodes=1", "--ntasks=1", "--exclusive"}));
   EXPECT_EQ(rc.fluid.bind, "ib0");
   EXPECT_TRUE(rc.dem.launcher.empty());
   ASSERT_EQ(rc.warnings.size(), 1u);
-  EXPECT_NE(rc.warnings[0].find("services.fluid.bind: 'ib0' listens beyond loopback"), std::string::npos)
+  const bool hasIb0 = if_nametoindex("ib0") != 0;
+  EXPECT_NE(rc.warnings[0].find(hasIb0 ? "services.fluid.bind: 'ib0' listens beyond loopback"
+                                       : "services.fluid.bind: 'ib0' is not a network interface of this host"),
+            std::string::npos)
       << rc.warnings[0];
   // Where the service runs is not physics: the config hash stays that of the local run.
   EXPECT_EQ(rc.configHash, loadRunConfig(baseCase()).configHash);
+}
+
+// services.NAME.bind is where the orchestrator listens: an IPv4 address or an interface of
+// the host it runs on. Values that cannot work (999.1.1.1, 12, nosuchif0, 1.2.3.4) used to
+// pass `check` with a "beyond loopback" warning and fail at run; 'lo' got that warning too.
+// Syntax is refused everywhere; what only this host can say is a problem here and a
+// warning for a configuration that runs elsewhere (a Slurm submission).
+TEST(Config, BindIsCheckedAgainstThisHostsInterfaces) {
+  test::TempDir dir("config-bind");
+  auto load = [&](const std::string& bind, HostChecks host) {
+    test::writeCase(baseCase(), {{"services.fluid.endpoint", "tcp"}, {"services.fluid.bind", bind}}, dir / "b.yaml");
+    return loadRunConfig(dir / "b.yaml", host);
+  };
+  auto problem = [&](const std::string& bind, HostChecks host = HostChecks::Here) {
+    return configErrorOf([&] { load(bind, host); });
+  };
+  for (const char* bad : {"999.1.1.1", "12", "1.2.3", "256.0.0.1"})
+    EXPECT_NE(problem(bad).find(std::string("services.fluid.bind: '") + bad + "' is not an IPv4 address"),
+              std::string::npos)
+        << bad << ": " << problem(bad);
+  EXPECT_NE(problem("999.1.1.1", HostChecks::Elsewhere).find("is not an IPv4 address"), std::string::npos);
+  EXPECT_NE(problem("nosuchif0").find("services.fluid.bind: 'nosuchif0' is not a network interface of this host; "
+                                      "its interfaces: "),
+            std::string::npos)
+      << problem("nosuchif0");
+  const std::string notHere = problem("1.2.3.4");
+  EXPECT_NE(notHere.find("'1.2.3.4' is not an address of this host, so the orchestrator cannot listen on it; this "
+                         "host's IPv4 addresses: "),
+            std::string::npos)
+      << notHere;
+  EXPECT_NE(notHere.find("127.0.0.1 (lo)"), std::string::npos) << notHere;
+  EXPECT_NE(problem("averylonginterfacename").find("is not an interface name (at most 15 characters)"),
+            std::string::npos);
+  for (const char* local : {"lo", "127.0.0.1", "127.0.0.2"}) {
+    SCOPED_TRACE(local);
+    const RunConfig rc = load(local, HostChecks::Here);
+    EXPECT_TRUE(rc.warnings.empty()) << rc.warnings.front();
+  }
+  // Elsewhere, what only that host can say is a warning.
+  for (const char* remote : {"nosuchif0", "1.2.3.4"}) {
+    const RunConfig rc = load(remote, HostChecks::Elsewhere);
+    ASSERT_EQ(rc.warnings.size(), 1u) << remote;
+    EXPECT_NE(rc.warnings[0].find("(checked again on the host where the run starts)"), std::string::npos)
+        << rc.warnings[0];
+  }
+  // An interface of this host beyond loopback, when it has one: accepted with the warning.
+  ifaddrs* list = nullptr;
+  std::string outside;
+  if (::getifaddrs(&list) == 0) {
+    for (const ifaddrs* i = list; i; i = i->ifa_next)
+      if (i->ifa_addr && i->ifa_addr->sa_family == AF_INET && !(i->ifa_flags & IFF_LOOPBACK)) outside = i->ifa_name;
+    ::freeifaddrs(list);
+  }
+  if (!outside.empty()) {
+    const RunConfig rc = load(outside, HostChecks::Here);
+    ASSERT_EQ(rc.warnings.size(), 1u);
+    EXPECT_NE(rc.warnings[0].find("'" + outside + "' listens beyond loopback"), std::string::npos) << rc.warnings[0];
+  }
 }
