@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "CheckpointManifest.hpp"
+#include "CheckpointStore.hpp"
 #include "ConfigNode.hpp"
 #include "Orchestrator.hpp"
 #include "DepositAnalysis.hpp"
@@ -44,6 +46,24 @@ std::string exeDir() {
   std::error_code ec;
   auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::string() : p.parent_path().string();
+}
+
+/// What makes `path` unusable for --restart with `cfg` (empty when it is a complete
+/// checkpoint this run may continue from): checked before anything is created, so that a
+/// mistyped path leaves no run skeleton behind (which a fresh run would then refuse).
+std::string restartProblem(const std::string& path, const cfddem::orch::RunConfig& cfg, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return "'" + path + "' does not exist; expected a checkpoint directory (DIR/checkpoints/WINDOW)";
+  if (!fs::is_directory(path, ec))
+    return "'" + path + "' is not a directory; expected a checkpoint directory (DIR/checkpoints/WINDOW)";
+  try {
+    const auto info = cfddem::orch::CheckpointStore::verify(path);
+    cfddem::orch::checkManifest(info, cfg, force, true);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
 }
 
 int usage(const std::string& msg) {
@@ -198,6 +218,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (!haveOut) opts.outDir = "runs/" + cfg.name;
+  if (opts.start == orch::RunOptions::Start::Restart) {
+    if (const std::string problem = restartProblem(opts.restartPath, cfg, opts.force); !problem.empty()) {
+      std::fprintf(stderr, "orchestrator: --restart: %s (nothing was started)\n", problem.c_str());
+      return 2;
+    }
+  }
   if (const std::string problem = orch::outputDirectoryProblem(opts.outDir); !problem.empty()) {
     std::fprintf(stderr, "orchestrator: %s (nothing was started)\n", problem.c_str());
     return 2;

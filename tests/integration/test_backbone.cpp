@@ -675,6 +675,35 @@ TEST(Backbone, BindThatCannotWorkIsRefusedByCheckAndRunStartsNothing) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// --restart from something that is no usable checkpoint is a usage error found before
+// anything is created: it used to exit 1 after making a run skeleton in --out, which a
+// fresh run then refused ("ended before its first complete checkpoint").
+TEST(Backbone, RestartFromNoCheckpointStartsNothing) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  test::TempDir dir("bad-restart");
+  const std::string file = test::writeMockCase(dir, {});
+  const std::string plain = dir / "plain-file";
+  writeFile(plain, "not a checkpoint\n");
+  const std::string other = test::writeMockCase(dir, {{"fluid.viscosity", "1.467"}}, "other.yaml");
+  const std::vector<std::pair<std::string, std::vector<std::string>>> tries{
+      {file, {"/nonexistent/checkpoint", "does not exist; expected a checkpoint directory"}},
+      {file, {plain, "is not a directory; expected a checkpoint directory"}},
+      {file, {dir.path(), "no manifest.json"}},
+      {other, {ref.out + "/checkpoints/200", "different configuration"}}};
+  for (const auto& [config, t] : tries) {
+    SCOPED_TRACE(t[0]);
+    RunOutcome r = runOrchestrator(config, dir / "out", {"--restart", t[0]});
+    EXPECT_EQ(r.result.exitCode, 2) << r.result.output;
+    EXPECT_TRUE(test::contains(r.result.output, t[1])) << r.result.output;
+    EXPECT_TRUE(test::contains(r.result.output, "(nothing was started)")) << r.result.output;
+    EXPECT_FALSE(fs::exists(dir / "out")) << "a run skeleton was left";
+  }
+  // The same --out then takes a fresh run.
+  RunOutcome fresh = runOrchestrator(file, dir / "out");
+  EXPECT_EQ(fresh.result.exitCode, 0) << fresh.result.output;
+}
+
 TEST(Backbone, FreshRunRefusesToOverwriteAnExistingRun) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);
