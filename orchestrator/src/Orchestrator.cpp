@@ -117,9 +117,21 @@ std::optional<CheckpointInfo> Orchestrator::startingCheckpoint() {
               "' (the run ended before its first one); starting again from window 0");
     return std::nullopt;
   }
-  throw RunError("--resume: no usable checkpoint in '" + store_->root() +
-                 "' (the warnings above say why); pass --force to accept one written with another configuration, "
-                 "or remove that directory to start again from window 0");
+  // Every checkpoint whole but of another configuration: the command, not the data, is
+  // wrong (another config, or --force); a damaged one makes it a failure of the run.
+  bool allWhole = true;
+  for (uint64_t w : store_->windows()) {
+    try {
+      CheckpointStore::verify(store_->pathFor(w));
+    } catch (const CheckpointError&) {
+      allWhole = false;
+    }
+  }
+  const std::string msg = "--resume: no usable checkpoint in '" + store_->root() +
+                          "' (the warnings above say why); pass --force to accept one written with another "
+                          "configuration, or remove that directory to start again from window 0";
+  if (allWhole) throw UsageError(msg);
+  throw RunError(msg);
 }
 
 std::optional<CheckpointInfo> Orchestrator::olderCheckpoint(uint64_t below, std::vector<std::string>& warnings) const {

@@ -85,14 +85,14 @@ void prepareRunDirectory(const std::string& out, StartMode start, const std::str
   const bool started = complete || fs::exists(path(out, kCheckpoints)) || fs::exists(path(out, kDiagnostics)) ||
                        fs::exists(path(out, kSummary));
   if (start == StartMode::Fresh && complete)
-    throw RunError("output directory '" + out +
+    throw UsageError("output directory '" + out +
                    "' already holds a run; continue it with --resume, or choose another --out (nothing was changed)");
   if (start == StartMode::Fresh && started)
-    throw RunError("output directory '" + out +
+    throw UsageError("output directory '" + out +
                    "' holds a run that ended before its first complete checkpoint; continue it with --resume (it "
                    "starts again from window 0), or choose another --out (nothing was changed)");
   if (start == StartMode::Resume && !started && !fs::exists(path(out, kConfig)))
-    throw RunError("--resume: '" + out + "' holds no run to resume (no config.yaml, no checkpoints/); start one "
+    throw UsageError("--resume: '" + out + "' holds no run to resume (no config.yaml, no checkpoints/); start one "
                    "without --resume");
   fs::create_directories(path(out, kLogs));
   fs::create_directories(path(out, kSnapshots));

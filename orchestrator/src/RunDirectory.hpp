@@ -23,7 +23,7 @@ bool hasCompleteCheckpoint(const std::string& outDir);
 std::string linkedEntryProblem(const std::string& outDir);
 
 /// Prepares `outDir` (the caller holds its RunLock): refuses a directory with a linked entry
-/// (linkedEntryProblem), then a fresh start over an existing
+/// (linkedEntryProblem), then (UsageError each) a fresh start over an existing
 /// run, naming --resume (RunError, nothing changed), and a resume of a directory that holds
 /// no run; creates logs/ and snapshots/, sends the log to
 /// orchestrator.log, and keeps the configuration: config.yaml on a fresh start,

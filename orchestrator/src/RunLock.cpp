@@ -49,7 +49,7 @@ RunLock::RunLock(const std::string& runDir, const std::string& purpose)
     ::close(fd_);
     fd_ = -1;
     if (err == EWOULDBLOCK)
-      throw RunError(strformat("run directory '%s' is in use by another orchestrator (pid %s holds %s); wait for it "
+      throw UsageError(strformat("run directory '%s' is in use by another orchestrator (pid %s holds %s); wait for it "
                                "to end or stop it, then %s again (nothing was changed)",
                                runDir.c_str(), holder.c_str(), path_.c_str(), purpose.c_str()));
     throw RunError(strformat("cannot lock '%s': %s", path_.c_str(), std::strerror(err)));

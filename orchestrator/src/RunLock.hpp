@@ -10,7 +10,8 @@ namespace cfddem::orch {
 
 class RunLock {
  public:
-  /// Locks `runDir` (which must exist) or throws RunError naming the holder's PID.
+  /// Locks `runDir` (which must exist) or throws UsageError naming the holder's PID (or a
+  /// lock file that is a link or not a regular file; RunError when it cannot be opened).
   /// `purpose` ("run", "report") goes into the refusal message.
   explicit RunLock(const std::string& runDir, const std::string& purpose = "run");
   ~RunLock();

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -66,6 +68,13 @@ std::string restartProblem(const std::string& path, const cfddem::orch::RunConfi
   return {};
 }
 
+/// A decimal integer >= 0 written with digits only (no sign, space, suffix or exponent:
+/// std::stoi would take '2abc' as 2); nullopt otherwise.
+std::optional<long long> wholeNumber(const std::string& s) {
+  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  return std::stoll(s);
+}
+
 int usage(const std::string& msg) {
   if (!msg.empty()) std::fprintf(stderr, "orchestrator: %s\n", msg.c_str());
   std::fprintf(stderr, "%s", kUsage);
@@ -116,15 +125,10 @@ int main(int argc, char** argv) {
     try {
       if (sub == "status") return orch::sweepStatus(args[2]);
       if (sub == "collect") return orch::sweepCollect(args[2]);
-      int index = -1;
-      try {
-        size_t used = 0;
-        index = std::stoi(args[3], &used);
-        if (used != args[3].size()) index = -1;
-      } catch (...) {
-      }
-      if (index < 0) return usage("sweep task: case index expects an integer >= 0, got '" + args[3] + "'");
-      return orch::runSweepTask(args[2], index, exeDir());
+      const auto index = wholeNumber(args[3]);
+      if (!index || *index > 1000000)
+        return usage("sweep task: case index expects an integer >= 0, got '" + args[3] + "'");
+      return orch::runSweepTask(args[2], static_cast<int>(*index), exeDir());
     } catch (const orch::ConfigError& e) {
       std::fprintf(stderr, "%s", e.what());
       return 2;
@@ -139,22 +143,23 @@ int main(int argc, char** argv) {
     so.exeDir = exeDir();
     std::string engine = "local";
     bool jobsGiven = false;
+    std::set<std::string> given;
     for (size_t i = 2; i < args.size(); ++i) {
-      if (args[i] == "--out" && i + 1 < args.size()) so.outDir = args[++i];
-      else if (args[i] == "--jobs" && i + 1 < args.size()) {
-        try {
-          so.jobs = std::stoi(args[++i]);
-        } catch (...) {
-          so.jobs = 0;
-        }
-        if (so.jobs < 1 || so.jobs > 64) return usage("--jobs expects an integer 1..64, got '" + args[i] + "'");
+      const std::string& a = args[i];
+      if ((a == "--out" || a == "--jobs" || a == "--engine") && !given.insert(a).second)
+        return usage(a + " is given twice; give it once");
+      if (a == "--out" && i + 1 < args.size()) so.outDir = args[++i];
+      else if (a == "--jobs" && i + 1 < args.size()) {
+        const auto jobs = wholeNumber(args[++i]);
+        if (!jobs || *jobs < 1 || *jobs > 64) return usage("--jobs expects an integer 1..64, got '" + args[i] + "'");
+        so.jobs = static_cast<int>(*jobs);
         jobsGiven = true;
-      } else if (args[i] == "--engine" && i + 1 < args.size()) {
+      } else if (a == "--engine" && i + 1 < args.size()) {
         engine = args[++i];
         if (engine != "local" && engine != "slurm")
           return usage("--engine expects local or slurm, got '" + engine + "'");
-      } else if (args[i] == "--quiet") so.quiet = true;
-      else return usage("unknown or incomplete option '" + args[i] + "'");
+      } else if (a == "--quiet") so.quiet = true;
+      else return usage("unknown or incomplete option '" + a + "'");
     }
     try {
       // A Slurm sweep runs on the compute nodes, which check their own interfaces.
@@ -178,12 +183,16 @@ int main(int argc, char** argv) {
     }
   }
   if (args.size() < 2) return usage("missing CONFIG");
+  if (cmd == "check" && args.size() != 2) return usage("check takes one configuration file");
   const std::string configPath = args[1];
   orch::RunOptions opts;
   opts.exeDir = exeDir();
   bool haveOut = false;
+  std::set<std::string> given;
   for (size_t i = 2; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if ((a == "--out" || a == "--resume" || a == "--restart") && !given.insert(a).second)
+      return usage(a + " is given twice; give it once");
     if (a == "--out" && i + 1 < args.size()) {
       opts.outDir = args[++i];
       haveOut = true;

@@ -304,11 +304,12 @@ int submitSlurmSweep(const SweepConfig& c, const SweepOptions& o) {
     std::string err;
     const auto queued = queuedTasks(prev, &ok, &err);
     if (!ok) return refuse("cannot ask squeue about the previous job " + prev + " of " + dir + ": " + err);
-    if (!queued.empty())
-      return refuse(
-          strformat("job %s of %s still has %zu task(s) in the queue; wait for it (orchestrator sweep "
-                    "status %s) or scancel %s first",
-                    prev.c_str(), dir.c_str(), queued.size(), dir.c_str(), prev.c_str()));
+    if (!queued.empty()) {
+      refuse(strformat("job %s of %s still has %zu task(s) in the queue; wait for it (orchestrator sweep "
+                       "status %s) or scancel %s first",
+                       prev.c_str(), dir.c_str(), queued.size(), dir.c_str(), prev.c_str()));
+      return 2;  // the directory is in use, as a run directory held by another session
+    }
   }
   const auto cases = sweepCases(c);
   std::vector<int> todo;

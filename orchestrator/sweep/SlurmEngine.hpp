@@ -31,7 +31,8 @@ struct SlurmScriptInputs {
 std::string slurmBatchScript(const SweepConfig& cfg, const SlurmScriptInputs& in);
 
 /// Writes the configs and the script, submits, records the job id; the exit code (0
-/// submitted or nothing left to do, 1 submission refused or impossible).
+/// submitted or nothing left to do, 1 submission refused or impossible, 2 a job of the
+/// directory still queued).
 int submitSlurmSweep(const SweepConfig& cfg, const SweepOptions& opts);
 
 /// `orchestrator sweep task DIR INDEX`: one case, idempotently (see above).

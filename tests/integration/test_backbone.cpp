@@ -704,12 +704,40 @@ TEST(Backbone, RestartFromNoCheckpointStartsNothing) {
   EXPECT_EQ(fresh.result.exitCode, 0) << fresh.result.output;
 }
 
+// The command line takes a number only when all of it is one, and each option once:
+// '--jobs 2abc' used to run with 2 jobs and a second --out silently won.
+TEST(Backbone, CommandLineRefusesPartNumbersAndRepeatedOptions) {
+  test::TempDir dir("cli");
+  const std::string missing = dir / "no-such.yaml";  // nothing may run, whatever is wrong
+  const std::vector<std::pair<std::vector<std::string>, std::string>> tries{
+      {{"sweep", missing, "--jobs", "2abc"}, "--jobs expects an integer 1..64, got '2abc'"},
+      {{"sweep", missing, "--jobs", "2.5"}, "--jobs expects an integer 1..64, got '2.5'"},
+      {{"sweep", missing, "--jobs", " 2"}, "--jobs expects an integer 1..64, got ' 2'"},
+      {{"sweep", missing, "--jobs", "+2"}, "--jobs expects an integer 1..64, got '+2'"},
+      {{"sweep", missing, "--out", dir / "a", "--out", dir / "b"}, "--out is given twice"},
+      {{"sweep", missing, "--engine", "local", "--engine", "slurm"}, "--engine is given twice"},
+      {{"run", missing, "--out", dir / "a", "--out", dir / "b"}, "--out is given twice"},
+      {{"run", missing, "--resume", "--resume"}, "--resume is given twice"},
+      {{"check", missing, "--out", dir / "a"}, "check takes one configuration file"},
+      {{"sweep", "task", dir.path(), "1x"}, "case index expects an integer >= 0, got '1x'"}};
+  for (const auto& [args, message] : tries) {
+    std::vector<std::string> argv{test::bin("orchestrator")};
+    argv.insert(argv.end(), args.begin(), args.end());
+    SCOPED_TRACE(join(argv, " "));
+    auto r = test::runProcess(argv, 30s);
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(test::contains(r.output, message)) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "a"));
+  EXPECT_FALSE(fs::exists(dir / "b"));
+}
+
 TEST(Backbone, FreshRunRefusesToOverwriteAnExistingRun) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);
   const std::string before = sha256File(ref.out + "/final/dem.h5");
   RunOutcome r = runOrchestrator(ref.out + "/config.yaml", ref.out);
-  EXPECT_EQ(r.result.exitCode, 1);
+  EXPECT_EQ(r.result.exitCode, 2) << "a usage refusal (README: exit status)";
   EXPECT_TRUE(test::contains(r.result.output, "already holds a run")) << r.result.output;
   EXPECT_EQ(sha256File(ref.out + "/final/dem.h5"), before);
 }
@@ -721,7 +749,7 @@ TEST(Backbone, ResumeWithDifferentPhysicsIsRefusedUnlessForced) {
   ASSERT_EQ(first.result.exitCode, 0) << first.result.output;
   const std::string longer = test::writeMockCase(dir, {{"fluid.viscosity", "1.467"}}, "other.yaml");
   RunOutcome refused = runOrchestrator(longer, dir / "out", {"--resume"});
-  EXPECT_EQ(refused.result.exitCode, 1);
+  EXPECT_EQ(refused.result.exitCode, 2) << "a usage refusal: the checkpoints are whole, the config is another";
   EXPECT_TRUE(test::contains(refused.result.output, "different configuration")) << refused.result.output;
   RunOutcome forced = runOrchestrator(longer, dir / "out", {"--resume", "--force"});
   EXPECT_EQ(forced.result.exitCode, 0) << forced.result.output;

@@ -152,7 +152,7 @@ TEST(RunDirectory, KilledBeforeTheFirstCheckpointResumesFromWindowZero) {
   }
   ASSERT_FALSE(fs::exists(out + "/checkpoints/200"));
   const auto fresh = runOrchestrator(file, out);
-  EXPECT_EQ(fresh.exitCode, 1);
+  EXPECT_EQ(fresh.exitCode, 2) << "a usage refusal (README: exit status)";
   EXPECT_TRUE(test::contains(fresh.output, "ended before its first complete checkpoint; continue it with --resume"))
       << fresh.output;
   const auto resumed = runOrchestrator(file, out, {"--resume"});
@@ -175,7 +175,7 @@ TEST(RunDirectory, MissingServiceCommandLeavesADirectoryThatResumes) {
   EXPECT_EQ(summaryOf(out)["status"], "failed");
   EXPECT_EQ(summaryOf(out)["windows"], 0);
   const auto fresh = runOrchestrator(file, out);
-  EXPECT_EQ(fresh.exitCode, 1);
+  EXPECT_EQ(fresh.exitCode, 2) << "a usage refusal (README: exit status)";
   EXPECT_TRUE(test::contains(fresh.output, "continue it with --resume (it starts again from window 0)"))
       << fresh.output;
   const auto resumed = runOrchestrator(file, out, {"--resume"});
@@ -205,10 +205,10 @@ TEST(RunDirectory, SecondRunOnALockedDirectoryIsRefusedAndAKilledHolderDoesNotBl
   EXPECT_EQ(test::slurp(out + "/run.lock"), pid + "\n");
   const std::string diagBefore = sha256File(out + "/checkpoints/200/diagnostics.h5");
   const auto second = runOrchestrator(file, out, {"--resume"});
-  EXPECT_EQ(second.exitCode, 1) << second.output;
+  EXPECT_EQ(second.exitCode, 2) << second.output;
   EXPECT_TRUE(test::contains(second.output, "is in use by another orchestrator (pid " + pid)) << second.output;
   const auto report = test::runProcess({test::bin("orchestrator"), "report", out}, 30s);
-  EXPECT_EQ(report.exitCode, 1) << report.output;
+  EXPECT_EQ(report.exitCode, 2) << report.output;
   EXPECT_TRUE(test::contains(report.output, "(pid " + pid)) << report.output;
   EXPECT_EQ(sha256File(out + "/checkpoints/200/diagnostics.h5"), diagBefore);
   holder.signal(SIGKILL);

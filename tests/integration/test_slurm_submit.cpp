@@ -98,7 +98,7 @@ TEST(SlurmSubmit, AcceptedSubmissionIsRecordedOnceWhileQueued) {
   fakeTool(bin, "squeue", "echo '4242_0 R'\necho '4242_1 PD'\n");
   fakeTool(bin, "sbatch", "echo 9999\n");
   r = sweep(bin, {writeSweep(dir), "--out", out, "--engine", "slurm"});
-  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_EQ(r.exitCode, 2) << r.output;  // in use, as a locked run directory
   EXPECT_TRUE(test::contains(r.output, "job 4242 of " + out + " still has 2 task(s) in the queue")) << r.output;
   EXPECT_EQ(test::slurp(out + "/slurm/job_id"), "4242\n");
   // Status from the queue and the run directories.
