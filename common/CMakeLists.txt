@@ -2,6 +2,7 @@ add_library(cfddem_common
   src/Log.cpp
   src/Sha256.cpp
   src/Hdf5File.cpp
+  src/PartialFile.cpp
   src/Strings.cpp
   src/Allocator.cpp)
 target_include_directories(cfddem_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

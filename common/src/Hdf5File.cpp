@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <mutex>
 
@@ -87,6 +88,7 @@ Hdf5File::Hdf5File(const std::string& path, Mode mode) : path_(path) {
     Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
     H5Pset_obj_track_times(fcpl.get(), 0);
     file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT);
+    created_ = file_ >= 0;
   } else {
     file_ = H5Fopen(path.c_str(), mode == Mode::ReadOnly ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
   }
@@ -94,8 +96,21 @@ Hdf5File::Hdf5File(const std::string& path, Mode mode) : path_(path) {
     throw Hdf5Error(strformat("HDF5: cannot %s '%s'", mode == Mode::Create ? "create" : "open", path.c_str()));
 }
 
+void disableHdf5ExitCleanup() { H5dont_atexit(); }
+
 Hdf5File::~Hdf5File() {
-  if (file_ >= 0) H5Fclose(file_);
+  if (file_ >= 0 && H5Fclose(file_) < 0 && created_) ::unlink(path_.c_str());
+}
+
+void Hdf5File::close() {
+  if (file_ < 0) return;
+  const herr_t r = H5Fclose(file_);
+  file_ = -1;
+  if (r < 0) {
+    if (created_) ::unlink(path_.c_str());
+    throw Hdf5Error(strformat("HDF5: cannot close '%s': its data could not all be written (a full disk?)%s",
+                              path_.c_str(), created_ ? "; the incomplete file was removed" : ""));
+  }
 }
 
 void Hdf5File::flush() { H5Fflush(file_, H5F_SCOPE_LOCAL); }

@@ -12,6 +12,7 @@
 #include "DemSystem.hpp"
 #include "InputScript.hpp"
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/PartialFile.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Completeness.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
@@ -583,8 +584,9 @@ std::vector<std::string> LiggghtsService::writeState(const std::string& dir, uin
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
   if (bytes.empty()) throw ServiceError(pb::ERROR_CODE_STATE_IO, "liggghts: write_restart wrote nothing to " + tmp);
+  PartialFile partial(dir + "/dem.h5");  // removed unless written whole
   try {
-    Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     protocol::writeStateHeader(f, implementation(), nextWindow, cfg_);
     f.setAttribute("/", "contact_law", "pair_style gran " + mapContactModel(cfg_.dem()).pairModel);
     f.writeBytes("/liggghts/restart", bytes);
@@ -593,9 +595,11 @@ std::vector<std::string> LiggghtsService::writeState(const std::string& dir, uin
     f.write<uint64_t>("/counters",
                       {step_, insertion_.generated(), penetrated_, insertion_.deferred(), nextId_, neighborBuilds_});
     f.write<uint64_t>("/id_of_tag", idOfTag_);
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   return {"dem.h5"};
 }
 
@@ -710,8 +714,9 @@ void LiggghtsService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& d
   ext.particles = n;
   ext.contacts = ci.size();
   ext.statics = gr.size();
+  PartialFile partial(req.directory() + "/" + file);  // removed unless written whole
   try {
-    Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     f.setAttribute("/", "time", req.time());
     f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
     writeDataset(f, P::kPosition, x, ext, done, file);
@@ -733,9 +738,11 @@ void LiggghtsService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& d
                  std::vector<double>{static_cast<double>(insertion_.generated()), static_cast<double>(penetrated_),
                                      static_cast<double>(n), static_cast<double>(depCount)},
                  ext, done, file);
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   done.add_files(file);
   done.set_topology(P::kTopology);
 }

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/PartialFile.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Completeness.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
@@ -110,14 +111,17 @@ void DemService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
 }
 
 std::vector<std::string> DemService::writeState(const std::string& dir, uint64_t nextWindow) {
+  PartialFile partial(dir + "/dem.h5");  // removed unless written whole
   try {
-    Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     protocol::writeStateHeader(f, implementation(), nextWindow, system_->configure());
     f.setAttribute("/", "contact_law", system_->law().describe());
     system_->writeState(f);
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   return {"dem.h5"};
 }
 
@@ -194,8 +198,9 @@ void DemService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done) 
   ext.particles = n;
   ext.contacts = ci.size();
   ext.statics = gr.size();
+  PartialFile partial(req.directory() + "/" + file);  // removed unless written whole
   try {
-    Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     f.setAttribute("/", "time", req.time());
     f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
     writeDataset(f, P::kPosition, x, ext, done, file);
@@ -218,9 +223,11 @@ void DemService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done) 
                  std::vector<double>{static_cast<double>(d.generated), static_cast<double>(d.penetrated),
                                      static_cast<double>(d.inDomain), static_cast<double>(d.deposited)},
                  ext, done, file);
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   done.add_files(file);
   done.set_topology(P::kTopology);
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/PartialFile.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Completeness.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
@@ -297,14 +298,17 @@ void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
 
 std::vector<std::string> FluidService::writeState(const std::string& dir, uint64_t nextWindow) {
   if (!solver_) throw ServiceError(pb::ERROR_CODE_UNEXPECTED, "checkpoint before configure");
+  PartialFile partial(dir + "/fluid.h5");  // removed unless written whole
   try {
-    Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     protocol::writeStateHeader(f, implementation(), nextWindow, cfg_);
     solver_->writeState(f);
     f.write<double>("/momentum_exchanged", {impulse_[0], impulse_[1], impulse_[2]});
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   return {"fluid.h5"};
 }
 
@@ -348,8 +352,9 @@ void FluidService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done
   ext.cells[0] = nx;
   ext.cells[1] = ny;
   ext.cells[2] = nz;
+  PartialFile partial(req.directory() + "/" + file);  // removed unless written whole
   try {
-    Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     f.setAttribute("/", "time", req.time());
     f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
     writeDataset(f, F::kXNodes, g.ax[0].node, ext, done, file);
@@ -360,9 +365,11 @@ void FluidService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done
     writeDataset(f, F::kVelocity, s.cellVelocities(), ext, done, file);
     writeDataset(f, F::kPressureGradient, s.cellPressureGradients(), ext, done, file);
     writeDataset(f, F::kSolid, solid, ext, done, file);
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   done.add_files(file);
   done.set_topology(F::kTopology);
 }

@@ -64,14 +64,30 @@ void SnapshotSchedule::take(uint64_t window, const std::string& runDir, ServiceC
     s->set_time(cfg_.timeOf(window));
     s->set_directory(fs::absolute(dir).string());
     s->set_stem(strformat("%s_%012llu", stem.c_str(), static_cast<unsigned long long>(window)));
-    auto rep = svc->call(std::move(env), "snapshot at window " + std::to_string(window));
-    if (!rep.has_snapshot_done()) continue;
+    const std::string stemName = s->stem();
     auto& records = isDem ? dem_ : fluid_;
-    records.erase(std::remove_if(records.begin(), records.end(), [&](const SnapshotRecord& r) { return r.window >= window; }),
-                  records.end());
-    records.push_back({window, cfg_.timeOf(window), rep.snapshot_done()});
-    writeXdmfSeries(dir + "/" + stem + ".xdmf", stem, records);
-    saveSnapshotIndex(layout::snapshotIndex(runDir, svc->name()), records);
+    bool indexed = false;
+    try {
+      auto rep = svc->call(std::move(env), "snapshot at window " + std::to_string(window));
+      if (!rep.has_snapshot_done()) continue;
+      records.erase(std::remove_if(records.begin(), records.end(),
+                                   [&](const SnapshotRecord& r) { return r.window >= window; }),
+                    records.end());
+      records.push_back({window, cfg_.timeOf(window), rep.snapshot_done()});
+      saveSnapshotIndex(layout::snapshotIndex(runDir, svc->name()), records);
+      indexed = true;
+      writeXdmfSeries(dir + "/" + stem + ".xdmf", stem, records);
+    } catch (...) {
+      // A snapshot the index does not list (the service failed to write it, or the index
+      // could not be written: a full disk) is not left behind to be taken for one. The
+      // services remove their own partial files already; this covers one that does not.
+      if (indexed) throw;
+      if (!records.empty() && records.back().window == window) records.pop_back();
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (e.path().filename().string().rfind(stemName, 0) == 0 && !e.is_symlink(ec)) fs::remove(e.path(), ec);
+      throw;
+    }
   }
 }
 

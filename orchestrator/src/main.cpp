@@ -1,5 +1,4 @@
 // orchestrator: the one command a user runs (docs/architecture.md, "Processes").
-#include <hdf5.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -21,6 +20,7 @@
 #include "Sweep.hpp"
 #include "SlurmEngine.hpp"
 #include "cfddem/common/Allocator.hpp"
+#include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -86,10 +86,9 @@ int usage(const std::string& msg) {
 int main(int argc, char** argv) {
   using namespace cfddem;
   log::setComponent("orchestrator");
-  // Every HDF5 file is closed before main returns. A close that cannot flush (a full disk)
-  // leaves the file in HDF5's table, and the library's own exit-time sweep then crashes on
-  // it (SIGSEGV in H5F__close_cb): no sweep at exit, the kernel closes what is left.
-  H5dont_atexit();
+  // Every HDF5 file is closed before main returns; one that could not be (a full disk)
+  // must not crash the exit (Hdf5File.hpp).
+  disableHdf5ExitCleanup();
   tuneAllocatorForMessages();
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "-h" || args[0] == "--help") return usage(args.empty() ? "missing command" : "");

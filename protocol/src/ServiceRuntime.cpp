@@ -9,6 +9,7 @@
 #include <exception>
 
 #include "cfddem/common/Allocator.hpp"
+#include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Codec.hpp"
@@ -270,6 +271,7 @@ double parsePositive(const std::string& flag, const std::string& v) {
 
 int runService(ServiceHandler& handler, const ServiceOptions& options, FaultInjector* faults) {
   tuneAllocatorForMessages();
+  disableHdf5ExitCleanup();  // a file that could not be closed (a full disk) must not crash the exit
   // The orchestrator handles Ctrl-C and tells us to checkpoint and stop.
   std::signal(SIGINT, SIG_IGN);
   // A TERM sent to the whole job (Slurm's scancel, a process manager) reaches us together

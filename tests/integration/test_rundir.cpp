@@ -12,6 +12,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 
 #include "TestSupport.hpp"
 #include "cfddem/common/Hdf5File.hpp"
@@ -131,6 +132,44 @@ TEST(RunDirectory, FullDiskIsNamedNotRelaunchedAndTheRunResumesOnceSpaceIsFree) 
     EXPECT_EQ(summaryOf(out)["windows"], 600);
     expectWholeDiagnosticsSeries(out);
   }
+}
+
+// A full disk at any point of the run (free space from 60 to 300 KiB, the disk filling in
+// a snapshot, a checkpoint or the diagnostics): no service crashes on its way out (mock_dem
+// used to die of SIGSEGV in HDF5's exit handler, H5F__close_cb, after a snapshot or state
+// file that could not be closed; the real services too), and no partial snapshot stays in
+// snapshots/ (every HDF5 file there is one the snapshot index lists).
+TEST(RunDirectory, FullDiskNeverCrashesAServiceAndLeavesNoPartialSnapshot) {
+  test::TempDir dir("diskfull-services");
+  const std::string file = test::writeMockCase(dir, {{"output.snapshot_every_windows", "100"}});
+  const std::string mnt = dir / "M";
+  TmpfsMount m(mnt, "size=3m");
+  if (!m.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (" << m.error() << "); the full-disk test needs root";
+  int full = 0;
+  for (uintmax_t leave = 60; leave <= 300; leave += 20) {
+    SCOPED_TRACE("free space left: " + std::to_string(leave) + " KiB");
+    const std::string out = mnt + "/run" + std::to_string(leave);
+    fillLeaving(mnt + "/filler", leave * 1024);
+    const auto r = runOrchestrator(file, out);
+    fs::remove(mnt + "/filler");
+    const std::string log = logOf(out);
+    EXPECT_TRUE(r.exitCode == 3 || r.exitCode == 0) << r.output;
+    full += r.exitCode == 3;
+    EXPECT_FALSE(test::contains(log, "killed by signal")) << log;
+    std::set<std::string> indexed;
+    for (const char* svc : {"dem", "fluid"}) {
+      const std::string index = out + "/snapshots/" + svc + "_index.json";
+      if (!fs::exists(index)) continue;
+      for (const auto& rec : nlohmann::json::parse(test::slurp(index)))
+        for (const auto& f : rec["files"]) indexed.insert(f.get<std::string>());
+    }
+    if (fs::exists(out + "/snapshots"))
+      for (const auto& e : fs::directory_iterator(out + "/snapshots"))
+        if (e.path().extension() == ".h5")
+          EXPECT_TRUE(indexed.count(e.path().filename().string())) << "partial snapshot left: " << e.path();
+    fs::remove_all(out);
+  }
+  EXPECT_GT(full, 5) << "the disk should have filled in most of these runs";
 }
 
 TEST(RunDirectory, KilledBeforeTheFirstCheckpointResumesFromWindowZero) {

@@ -11,6 +11,7 @@
 #include "MockFaults.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
+#include "cfddem/common/PartialFile.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Messages.hpp"
 #include "cfddem/protocol/SchemaFile.hpp"
@@ -110,15 +111,24 @@ class MockDem final : public protocol::ServiceHandler {
   }
 
   std::vector<std::string> writeState(const std::string& dir, uint64_t window) override {
-    Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::Create);
-    protocol::writeStateHeader(f, implementation(), window, cfg_);
-    f.write<uint64_t>("/particles/id", ids_);
-    f.write<double>("/particles/position", x_, {ids_.size(), 3});
-    f.write<double>("/particles/velocity", v_, {ids_.size(), 3});
-    f.write<uint64_t>("/counters", {generated_, penetrated_});
-    std::ostringstream rng;
-    rng << rng_;
-    f.writeBytes("/rng", rng.str());
+    // As the real services do: a file not written whole is removed, an HDF5 error is a
+    // typed protocol error (state-io), and success is reported only after the file closed.
+    PartialFile partial(dir + "/dem.h5");
+    try {
+      Hdf5File f(partial.path(), Hdf5File::Mode::Create);
+      protocol::writeStateHeader(f, implementation(), window, cfg_);
+      f.write<uint64_t>("/particles/id", ids_);
+      f.write<double>("/particles/position", x_, {ids_.size(), 3});
+      f.write<double>("/particles/velocity", v_, {ids_.size(), 3});
+      f.write<uint64_t>("/counters", {generated_, penetrated_});
+      std::ostringstream rng;
+      rng << rng_;
+      f.writeBytes("/rng", rng.str());
+      f.close();
+    } catch (const Hdf5Error& e) {
+      throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
+    }
+    partial.keep();
     return {"dem.h5"};
   }
 
@@ -148,11 +158,18 @@ class MockDem final : public protocol::ServiceHandler {
     const std::string file = s.stem() + ".h5";
     protocol::schema::Extents e;
     e.particles = ids_.size();
-    Hdf5File f(s.directory() + "/" + file, Hdf5File::Mode::Create);
-    protocol::schema::writeDataset(f, P::kPosition, x_, e, done, file);
-    protocol::schema::writeDataset(f, P::kVelocity, v_, e, done, file);
-    protocol::schema::writeDataset(f, P::kId, ids_, e, done, file);
-    protocol::schema::writeDataset(f, P::kRadius, std::vector<double>(ids_.size(), radius_), e, done, file);
+    PartialFile partial(s.directory() + "/" + file);  // removed unless written whole
+    try {
+      Hdf5File f(partial.path(), Hdf5File::Mode::Create);
+      protocol::schema::writeDataset(f, P::kPosition, x_, e, done, file);
+      protocol::schema::writeDataset(f, P::kVelocity, v_, e, done, file);
+      protocol::schema::writeDataset(f, P::kId, ids_, e, done, file);
+      protocol::schema::writeDataset(f, P::kRadius, std::vector<double>(ids_.size(), radius_), e, done, file);
+      f.close();
+    } catch (const Hdf5Error& err) {
+      throw ServiceError(pb::ERROR_CODE_STATE_IO, err.what());
+    }
+    partial.keep();
     done.add_files(file);
     done.set_topology(P::kTopology);
   }

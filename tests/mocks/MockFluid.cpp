@@ -8,6 +8,7 @@
 #include "MockFaults.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
+#include "cfddem/common/PartialFile.hpp"
 #include "cfddem/protocol/Messages.hpp"
 #include "cfddem/protocol/StateFile.hpp"
 #include "cfddem/protocol/ServiceRuntime.hpp"
@@ -66,10 +67,18 @@ class MockFluid final : public protocol::ServiceHandler {
   }
 
   std::vector<std::string> writeState(const std::string& dir, uint64_t window) override {
-    Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::Create);
-    protocol::writeStateHeader(f, implementation(), window, cfg_);
-    f.write<double>("/momentum_received", {momentum_[0], momentum_[1], momentum_[2]});
-    f.write<uint64_t>("/particle_windows", {particleWindows_});
+    // As the real services do (see mock_dem).
+    PartialFile partial(dir + "/fluid.h5");
+    try {
+      Hdf5File f(partial.path(), Hdf5File::Mode::Create);
+      protocol::writeStateHeader(f, implementation(), window, cfg_);
+      f.write<double>("/momentum_received", {momentum_[0], momentum_[1], momentum_[2]});
+      f.write<uint64_t>("/particle_windows", {particleWindows_});
+      f.close();
+    } catch (const Hdf5Error& e) {
+      throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
+    }
+    partial.keep();
     return {"fluid.h5"};
   }
 

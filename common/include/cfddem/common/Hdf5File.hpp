@@ -13,12 +13,25 @@ class Hdf5Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Asks HDF5 not to close at process exit what is still open. A file whose close could not
+/// flush (a full disk) stays in HDF5's table, and the library's exit-time sweep then
+/// crashes on it (SIGSEGV in H5F__close_cb): every program that writes HDF5 files calls
+/// this at start (the orchestrator, every service through protocol::runService); the
+/// kernel closes what is left.
+void disableHdf5ExitCleanup();
+
+/// An HDF5 file. A file created here whose close fails (its last data could not be written:
+/// a full disk) is removed, so that no truncated file is left under its name; close()
+/// reports that failure, the destructor does it silently.
 class Hdf5File {
  public:
   enum class Mode { Create, ReadOnly, ReadWrite };
 
   Hdf5File(const std::string& path, Mode mode);
   ~Hdf5File();
+  /// Closes the file now; throws Hdf5Error when it cannot be closed whole (the file is then
+  /// removed if this object created it). A writer calls it before it reports success.
+  void close();
   Hdf5File(const Hdf5File&) = delete;
   Hdf5File& operator=(const Hdf5File&) = delete;
 
@@ -60,6 +73,7 @@ class Hdf5File {
  private:
   std::string path_;
   long long file_ = -1;
+  bool created_ = false;
 };
 
 }  // namespace cfddem

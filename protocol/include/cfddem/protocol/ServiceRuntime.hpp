@@ -57,7 +57,8 @@ struct ServiceOptions {
 /// service shares: SIGINT is ignored (the orchestrator handles Ctrl-C and asks for a
 /// checkpoint); after a SIGTERM the service goes on answering the orchestrator until its
 /// Shutdown, for at most 30 s, then exits with status 143 (a TERM to the whole job reaches
-/// the orchestrator too, which finishes its window and checkpoints first).
+/// the orchestrator too, which finishes its window and checkpoints first). HDF5's exit-time
+/// cleanup is switched off (disableHdf5ExitCleanup): after a full disk it crashed.
 int runService(ServiceHandler& handler, const ServiceOptions& options, FaultInjector* faults = nullptr);
 
 /// Parses the common service flags (--endpoint ADDR, --handshake-timeout S, --idle-timeout S,
