@@ -107,6 +107,11 @@ long long parseSlurmTimeLimit(const std::string& t) {
     if (!allDigits(x)) return -1;
   std::vector<long long> v;
   for (const auto& x : f) v.push_back(std::stoll(x));
+  // Only the leading field may be as large as it likes (90:00, 48:00:00): a minute or second
+  // after another field is below 60, an hour after the days below 24 ("25:99:99" is no time).
+  for (size_t i = 1; i < v.size(); ++i)
+    if (v[i] >= 60) return -1;
+  if (hasDays && v[0] >= 24) return -1;
   long long secs = 0;
   if (hasDays) {  // D-HH, D-HH:MM, D-HH:MM:SS
     secs = v[0] * 3600 + (v.size() > 1 ? v[1] * 60 : 0) + (v.size() > 2 ? v[2] : 0);

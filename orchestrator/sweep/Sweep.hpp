@@ -60,8 +60,9 @@ std::vector<SweepCase> sweepCases(const SweepConfig& cfg);
 std::string sweepCaseYaml(const SweepConfig& cfg, const SweepCase& k);
 /// True when the case's summary says complete for its current configuration.
 bool sweepCaseComplete(const SweepConfig& cfg, const SweepCase& k, const std::string& outDir);
-/// Parses a Slurm time limit ("MM", "MM:SS", "HH:MM:SS", "D-HH", "D-HH:MM", "D-HH:MM:SS");
-/// -1 when it is none of these.
+/// Parses a Slurm time limit ("MM", "MM:SS", "HH:MM:SS", "D-HH", "D-HH:MM", "D-HH:MM:SS";
+/// minutes and seconds after another field below 60, hours after the days below 24); -1
+/// when it is none of these.
 long long parseSlurmTimeLimit(const std::string& text);
 
 /// Writes the tables, plots and calibration report from the case summaries in outDir.

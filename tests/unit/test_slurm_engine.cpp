@@ -44,6 +44,20 @@ TEST(SlurmEngine, TimeLimitsInEverySlurmFormat) {
     EXPECT_EQ(orch::parseSlurmTimeLimit(bad), -1) << bad;
 }
 
+// A field after the leading one stays within its clock range: "25:99:99" used to be taken
+// as 25 h 100 min 39 s. The leading field is free (90 minutes, 48 hours).
+TEST(SlurmEngine, TimeLimitFieldsAfterTheFirstAreInRange) {
+  for (const char* bad : {"25:99:99", "02:60:00", "02:00:60", "30:60", "1-24", "1-23:60", "1-00:00:60"})
+    EXPECT_EQ(orch::parseSlurmTimeLimit(bad), -1) << bad;
+  EXPECT_EQ(orch::parseSlurmTimeLimit("90:00"), 90 * 60);
+  EXPECT_EQ(orch::parseSlurmTimeLimit("48:00:00"), 48 * 3600);
+  EXPECT_EQ(orch::parseSlurmTimeLimit("1-23:59:59"), 86400 + 23 * 3600 + 59 * 60 + 59);
+  EXPECT_EQ(orch::parseSlurmTimeLimit("600"), 600 * 60);
+  test::TempDir dir("slurm-time");
+  const std::string msg = loadError(sweepFile(dir, "  time_limit: \"25:99:99\"\n"));
+  EXPECT_TRUE(test::contains(msg, "engine.time_limit: '25:99:99' is not a Slurm time limit")) << msg;
+}
+
 TEST(SlurmEngine, ArraySpecCompressesRunsAndAddsTheThrottle) {
   EXPECT_EQ(orch::slurmArraySpec({0, 1, 2, 3, 5, 7, 8}, 2), "0-3,5,7-8%2");
   EXPECT_EQ(orch::slurmArraySpec({4}, 0), "4");
