@@ -197,7 +197,7 @@ void LiggghtsService::configure(const pb::Configure& request, pb::ConfigureDone&
     throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, std::string("dem setup: ") + e.what());
   }
   for (const auto& w : warnings) done.add_warnings(w);
-  done.add_warnings("dem_liggghts: pair_style gran " + mapContactModel(request.dem()).pairModel);
+  done.add_notes("dem_liggghts: pair_style gran " + mapContactModel(request.dem()).pairModel);
 }
 
 // ------------------------------------------------------------------ particles

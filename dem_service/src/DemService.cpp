@@ -32,7 +32,7 @@ void DemService::configure(const pb::Configure& request, pb::ConfigureDone& done
                        strformat("dt_fluid %s is not substeps %u x dt_dem %s", formatDouble(request.dt_fluid()).c_str(),
                                  request.substeps(), formatDouble(request.dt_dem()).c_str()));
   for (const auto& w : system_->setupWarnings()) done.add_warnings(w);
-  done.add_warnings("dem_service: contact law " + system_->law().describe());
+  done.add_notes("dem_service: contact law " + system_->law().describe());
 }
 
 void DemService::advance(const pb::Advance& a, pb::AdvanceDone& done) {

@@ -177,7 +177,7 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
   particleVolume_ = 0;
   size_t solid = 0;
   for (auto s : solver_->solidCells()) solid += s;
-  done.add_warnings(strformat("fluid_service: %dx%dx%d cells (%zu inside grains), drag law %s, kernel sigma %s m",
+  done.add_notes(strformat("fluid_service: %dx%dx%d cells (%zu inside grains), drag law %s, kernel sigma %s m",
                               grid.nx(), grid.ny(), grid.nz(), solid, prm.dragLaw.c_str(),
                               formatDouble(prm.kernelSigma).c_str()));
   // The clean-bed flow spun up here (pseudo-time, not simulated time), when asked for: one-way
@@ -192,7 +192,8 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
       throw ServiceError(pb::ERROR_CODE_PHYSICS, strformat("fluid.spinup: the clean-bed spin-up diverged after %d "
                                                            "steps of %s s (fluid.spinup.dt)", spin_.steps,
                                                            formatDouble(f.spinup_dt()).c_str()));
-    done.add_warnings(strformat(
+    // A converged spin-up is information; one that hit the step limit is a warning.
+    const std::string spinLine = strformat(
         "fluid_service: %s: clean-bed spin-up %s after %d steps of %s s (pseudo-time %s s, not simulated "
         "time): max|du|/max|u| = %s %s tolerance %s; pressure drop %s Pa; %.2f s wall. %s",
         frozen_ ? "one_way_frozen" : "two_way", spin_.converged ? "steady" : "NOT steady (step limit fluid.spinup.max_steps reached)", spin_.steps,
@@ -200,7 +201,9 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
         formatDouble(spin_.change).c_str(), spin_.converged ? "<" : ">=", formatDouble(f.spinup_tolerance()).c_str(),
         formatDouble(solver_->pressureDrop()).c_str(), spin_.seconds,
         frozen_ ? "The windows sample this frozen field: no particle feedback, no fluid step"
-                : "The coupled run starts at t = 0 from this developed flow"));
+                : "The coupled run starts at t = 0 from this developed flow");
+    if (spin_.converged) done.add_notes(spinLine);
+    else done.add_warnings(spinLine);
     auto* d = done.mutable_diagnostics();
     protocol::addScalar(*d, "spinup_steps", spin_.steps);
     protocol::addScalar(*d, "spinup_change", spin_.change);

@@ -171,6 +171,7 @@ void Orchestrator::launchAndConfigure(int attempt) {
     if (!rep.has_configure_done())
       throw ServiceFailure(svc->name(), ServiceFailure::Kind::Protocol,
                            svc->name() + " service answered configure with " + protocol::bodyName(rep), true);
+    for (const auto& n : rep.configure_done().notes()) log::info(svc->name() + " service: " + n);
     for (const auto& w : rep.configure_done().warnings()) log::warn(svc->name() + " service: " + w);
     if (svc == fluid_.get()) {
       // The fluid's clean-bed spin-up at configure (fluid.spinup), for summary.json.

@@ -91,6 +91,9 @@ TEST(Backbone, MockRunCompletesWithCheckpointsAndOutputs) {
   EXPECT_EQ(s["status"], "complete");
   EXPECT_EQ(s["windows"], 600);
   EXPECT_EQ(s["final_diagnostics"]["dem/generated"].get<double>(), 200.0);
+  // A service's start-up lines are information, not warnings (the capability warning stays).
+  EXPECT_TRUE(test::contains(r.log(), "info: dem service: mock_dem: no contacts are computed")) << r.log();
+  EXPECT_FALSE(test::contains(r.log(), "warning: dem service: mock_dem:")) << r.log();
   // Particle snapshots with an XDMF descriptor that refers to existing datasets.
   int items = 0;
   auto problems = test::checkXdmf(r.out + "/snapshots/particles.xdmf", &items);

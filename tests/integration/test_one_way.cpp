@@ -65,7 +65,9 @@ TEST(OneWayFrozen, FieldIsTheSpunUpCleanBedAndDoesNotChangeBetweenWindows) {
   EXPECT_LT(spin.change, 1e-5);
   EXPECT_GT(spin.steps, 10);
   bool logged = false;
-  for (const auto& w : done.warnings()) logged = logged || w.find("clean-bed spin-up steady after") != std::string::npos;
+  // A converged spin-up is a note (information), not a warning.
+  for (const auto& w : done.notes()) logged = logged || w.find("clean-bed spin-up steady after") != std::string::npos;
+  for (const auto& w : done.warnings()) EXPECT_EQ(w.find("clean-bed spin-up"), std::string::npos) << w;
   EXPECT_TRUE(logged) << "the spin-up is written to the log";
   const Field frozen = fieldOf(*svc.solver());
 
@@ -215,7 +217,7 @@ TEST(TwoWaySpinUp, TheCoupledRunStartsFromTheDevelopedCleanBedFlow) {
     svc.configure(rc.fluidConfigure, done);
     EXPECT_FALSE(svc.frozen());
     bool logged = false;
-    for (const auto& w : done.warnings())
+    for (const auto& w : done.notes())
       logged = logged || w.find("two_way: clean-bed spin-up steady after") != std::string::npos;
     EXPECT_EQ(logged, spin) << "the spin-up is written to the log when it runs";
     fluid::FluidSolver& s = *svc.solver();

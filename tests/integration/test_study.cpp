@@ -37,6 +37,12 @@ TEST(Study, DepositFormsOnTheGrainWithConsistentBookkeeping) {
   const std::string a = dir / "run";
   const auto s = runCase(tinyCase(), a);
   ASSERT_EQ(s["status"], "complete");
+  // The services' start-up lines (grid, contact law) are information in the log, not
+  // warnings; a normal run of the study case logs no warning at all.
+  const std::string log = test::slurp(a + "/orchestrator.log");
+  EXPECT_TRUE(test::contains(log, "info: fluid service: fluid_service: 10x10x30 cells")) << log;
+  EXPECT_TRUE(test::contains(log, "info: dem service: dem_service: contact law normal=jkr")) << log;
+  EXPECT_FALSE(test::contains(log, "warning:")) << log;
   const double gen = s["particles_generated"], dep = s["particles_deposited"], pen = s["particles_penetrated"],
                sus = s["particles_suspended"];
   EXPECT_EQ(gen, 120.0);

@@ -41,7 +41,7 @@ class MockDem final : public protocol::ServiceHandler {
     x_.clear();
     v_.clear();
     generated_ = penetrated_ = 0;
-    done.add_warnings("mock_dem: no contacts are computed");
+    done.add_notes("mock_dem: no contacts are computed");
   }
 
   void advance(const pb::Advance& a, pb::AdvanceDone& done) override {

@@ -46,8 +46,10 @@ TEST(DemServiceHandler, CompleteSetupIsAccepted) {
   cfddem::v1::ConfigureDone done;
   ASSERT_NO_THROW(svc.configure(baseConfigure(), done));
   bool named = false;
-  for (const auto& w : done.warnings()) named = named || w.find("normal=jkr") != std::string::npos;
+  for (const auto& w : done.notes()) named = named || w.find("normal=jkr") != std::string::npos;
   EXPECT_TRUE(named) << "the service reports the contact law it built";
+  // ... as information: its start-up lines are no warnings in orchestrator.log.
+  for (const auto& w : done.warnings()) EXPECT_EQ(w.find("dem_service: contact law"), std::string::npos) << w;
 }
 
 TEST(DemServiceHandler, CompleteSetupWithAnImpossibleValueIsRefusedNamingTheField) {
