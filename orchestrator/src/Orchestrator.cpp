@@ -272,14 +272,21 @@ void Orchestrator::afterWindow(uint64_t window, const WindowResult& result, cons
 
 void Orchestrator::progress(uint64_t window, const WindowResult& result, bool force) {
   const double now = nowSeconds();
+  // The rate of this process: windows advanced since the end of its first window (re-done
+  // ones after a relaunch included) over the wall time since then. The launch, the
+  // configure (a fluid spin-up can take minutes) and the first window's set-up are a
+  // start-up transient, not the rate: extrapolated from, they made the first ETA read 55 h
+  // for a run of minutes. Until a window has passed since that mark, no ETA ('?').
+  if (rateMarkTime_ < 0) {
+    rateMarkTime_ = now;
+    rateMarkWindows_ = windowsThisSession_;
+  }
   if (!force && now - lastProgress_ < cfg_.progressInterval) return;
   lastProgress_ = now;
   const double wall = now - wallStart_;
-  // The rate of this process: windows advanced since it started (re-done ones after a
-  // relaunch included) over its wall time; not the windows since the last restore.
-  const double done = static_cast<double>(windowsThisSession_);
+  const double done = static_cast<double>(windowsThisSession_ - rateMarkWindows_);
   const double left = static_cast<double>(cfg_.windows - window);
-  const double eta = done > 0 ? wall / done * left : NAN;
+  const double eta = done > 0 && now > rateMarkTime_ ? (now - rateMarkTime_) / done * left : NAN;
   const std::string line = strformat(
       "window %llu/%llu  t=%.4e s  %.1f%%  wall %s  ETA %s | dem: %s | fluid: %s",
       static_cast<unsigned long long>(window), static_cast<unsigned long long>(cfg_.windows), cfg_.timeOf(window),

@@ -85,6 +85,8 @@ class Orchestrator {
   double wallStart_ = 0;
   double wallBase_ = 0;  // wall seconds of earlier sessions of this run
   double lastProgress_ = -1e30;
+  double rateMarkTime_ = -1;       // end of this process's first window (progress(): the ETA's rate)
+  uint64_t rateMarkWindows_ = 0;   // windowsThisSession_ then
   double demWait_ = 0, fluidWait_ = 0;
   double demCompute_ = 0, fluidCompute_ = 0;
   int recoveries_ = 0;

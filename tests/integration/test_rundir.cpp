@@ -381,6 +381,28 @@ TEST(RunDirectory, SymbolicLinksInTheRunDirectoryAreNeverFollowed) {
   EXPECT_EQ(runOrchestrator(file, out).exitCode, 0);
 }
 
+// The first progress line does not extrapolate from the start-up (here a DEM whose
+// launcher takes 2 s to start it; for the real fluid, its spin-up at configure): every ETA
+// of a run of seconds says seconds or '?'. The first one used to be the start-up time times
+// the windows left (about 20 min here; 55-67 h for the study's spin-up).
+TEST(RunDirectory, FirstEtaDoesNotExtrapolateFromTheStartUp) {
+  test::TempDir dir("eta-start");
+  const std::string file = test::writeMockCase(
+      dir, {{"services.dem.launcher", "[/bin/sh, -c, 'sleep 2; exec \"$@\"', launcher]"},
+            {"output.progress_interval", "0.001"}});
+  const auto r = runOrchestrator(file, dir / "out", {}, false);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::regex eta("window (\\d+)/600 .* ETA ([^|]*)\\|");
+  size_t lines = 0;
+  for (auto it = std::sregex_iterator(r.output.begin(), r.output.end(), eta); it != std::sregex_iterator(); ++it) {
+    ++lines;
+    const std::string e = (*it)[2];
+    EXPECT_FALSE(test::contains(e, " h ") || test::contains(e, "min")) << "window " << (*it)[1] << ": ETA " << e;
+    if (lines == 1) EXPECT_EQ(e, "? ") << "the first line (window " << (*it)[1] << ") has no rate to go by yet";
+  }
+  EXPECT_GT(lines, 2u) << r.output;
+}
+
 TEST(RunDirectory, OutOnAFileOrAReadOnlyFilesystemIsAUsageError) {
   test::TempDir dir("bad-out");
   const std::string file = test::writeMockCase(dir, {});
