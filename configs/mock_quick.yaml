@@ -50,7 +50,7 @@ dem:
   particle_particle: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.2, surface_energy: 0.6}
   particle_grain: {restitution: 0.1, sliding_friction: 2.0, rolling_friction: 1.0, surface_energy: 1.0}
   insertion:
-    plane_z: 1.0e-6
+    plane_z: 4.0e-6          # beyond the fluid kernel's reach from the inlet (3 sigma + r), as in the study
     rate: 5.0e7             # particles per second (the study: 5e5; higher here to see some)
     total: 1000
     end_time: 2.0e-5

@@ -119,6 +119,28 @@ void checkBind(ConfigNode& s, const std::string& b, HostChecks host) {
     beyondLoopback();
 }
 
+/// A two-way run whose particles appear within the fluid kernel's reach of the inlet
+/// (cutoff x sigma + r, docs/physics.md §4: the kernel is cut at an open face, not folded
+/// back) has the inlet cut the volume and force of every particle as it is inserted: the
+/// pressure drop jumps with each insertion (364-700 Pa a window, sigma 2 um inserted at
+/// 4 um). Accepted, with a warning naming the numbers.
+void checkKernelClearsTheInlet(const YAML::Node& root, ConfigContext& ctx, const pb::DemSetup& dem,
+                               const pb::FluidSetup& fl, double inletZ) {
+  if (fl.coupling_mode() == "one_way_frozen" || !dem.has_insertion() || dem.insertion().total() == 0) return;
+  const double sigma = fl.kernel().bandwidth(), cutoff = fl.kernel().cutoff_sigmas(), r = 0.5 * dem.particle_diameter();
+  const double reach = cutoff * sigma + r, gap = dem.insertion().plane_z() - inletZ;
+  if (!(gap < reach)) return;
+  const YAML::Node n = root["dem"]["insertion"]["plane_z"];
+  const auto m = n.Mark();
+  const std::string where = m.is_null() ? ctx.file + ": " : strformat("%s:%d:%d: ", ctx.file.c_str(), m.line + 1, m.column + 1);
+  ctx.warnings.push_back(
+      where + strformat("dem.insertion.plane_z: particles are inserted %.4g m from the inlet, within the fluid kernel's "
+                        "reach (fluid.kernel.cutoff x bandwidth + radius = %.4g x %.4g + %.4g = %.4g m): the inlet cuts "
+                        "the kernel of each particle inserted, which disturbs the pressure drop (docs/physics.md §4); "
+                        "insert at least %.4g m downstream of the inlet, or narrow the kernel",
+                        gap, cutoff, sigma, r, reach, reach));
+}
+
 struct Geometry {
   std::array<double, 3> lo{}, hi{};
   std::string fluidSides, particleSides;
@@ -384,6 +406,7 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file, H
       ConfigNode f = root.child("fluid");
       readFluidSetup(f, dem.particle_diameter(), rc.dtFluid, fl);
     }
+    checkKernelClearsTheInlet(rootYaml, *ctx, dem, fl, geo.lo[2]);
 
     // ---- fill the shared parts
     fillDomain(*dem.mutable_domain(), geo);

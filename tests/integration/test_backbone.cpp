@@ -735,6 +735,18 @@ TEST(Backbone, CommandLineRefusesPartNumbersAndRepeatedOptions) {
   EXPECT_FALSE(fs::exists(dir / "b"));
 }
 
+// `orchestrator check` warns when the fluid kernel of an inserted particle reaches past
+// the inlet (the config stays valid: exit 0).
+TEST(Backbone, CheckWarnsWhenTheKernelStraddlesTheInlet) {
+  test::TempDir dir("kernel-inlet");
+  const std::string file =
+      test::writeMockCase(dir, {{"fluid.kernel", "{bandwidth: 2.0e-6}"}, {"dem.insertion.plane_z", "4.0e-6"}});
+  auto r = test::runProcess({test::bin("orchestrator"), "check", file}, 30s);
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_TRUE(test::contains(r.output, "warning: " + file + ":")) << r.output;
+  EXPECT_TRUE(test::contains(r.output, "the inlet cuts the kernel of each particle inserted")) << r.output;
+}
+
 TEST(Backbone, FreshRunRefusesToOverwriteAnExistingRun) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);

@@ -609,3 +609,31 @@ TEST(Config, BindIsCheckedAgainstThisHostsInterfaces) {
     EXPECT_NE(rc.warnings[0].find("'" + outside + "' listens beyond loopback"), std::string::npos) << rc.warnings[0];
   }
 }
+
+// Particles inserted within the fluid kernel's reach of the inlet (cutoff x sigma + r) have
+// the inlet cut their kernel as they appear, which disturbs the pressure drop (364-700 Pa a
+// window with sigma 2 um at 4 um): accepted with a warning naming the numbers, except in a
+// one-way frozen run (no particle feedback). The study's 4 um clears the default kernel.
+TEST(Config, KernelReachingTheInletFromTheInsertionPlaneWarns) {
+  test::TempDir dir("config-kernel");
+  auto warnings = [&](const std::vector<std::pair<std::string, std::string>>& o) {
+    test::writeCase(baseCase(), o, dir / "k.yaml");
+    return loadRunConfig(dir / "k.yaml").warnings;
+  };
+  const auto w = warnings({{"fluid.kernel", "{bandwidth: 2.0e-6}"}, {"dem.insertion.plane_z", "4.0e-6"}});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("k.yaml:"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("dem.insertion.plane_z: particles are inserted 4e-06 m from the inlet, within the fluid "
+                      "kernel's reach (fluid.kernel.cutoff x bandwidth + radius = 3 x 2e-06 + 5e-07 = 6.5e-06 m)"),
+            std::string::npos)
+      << w[0];
+  EXPECT_EQ(warnings({{"fluid.kernel", "{bandwidth: 2.0e-6}"}, {"dem.insertion.plane_z", "7.0e-6"}}).size(), 0u);
+  EXPECT_EQ(warnings({{"fluid.kernel", "{bandwidth: 1.0e-6, cutoff: 2.0}"}, {"dem.insertion.plane_z", "2.0e-6"}}).size(),
+            1u);
+  EXPECT_EQ(warnings({{"fluid.kernel", "{bandwidth: 2.0e-6}"},
+                      {"dem.insertion.plane_z", "4.0e-6"},
+                      {"fluid.coupling_mode", "one_way_frozen"}})
+                .size(),
+            0u);
+  EXPECT_TRUE(warnings({}).empty()) << "the base case inserts beyond the default kernel's reach";
+}
