@@ -488,12 +488,10 @@ void DemSystem::computeChunk(size_t c) {
       fi += out.force;
       ti += out.torqueI;
       ri += out.rollI;
-      if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = ParticleFirst;
       if (slot == kNoSlot) {
         parts_.f[j] -= out.force;
         parts_.t[j] += out.torqueJ;
         parts_.roll[j] += out.rollJ;
-        if (parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
       } else {
         Reaction& q = cross_[slot];
         q.force = -out.force;
@@ -523,7 +521,6 @@ void DemSystem::computeChunk(size_t c) {
       fi += out.force;
       ti += out.torqueI;
       ri += out.rollI;
-      if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = sp.plane ? WallFirst : GrainFirst;
     }
     parts_.f[i] = fi;
     parts_.t[i] = ti;
@@ -536,19 +533,16 @@ void DemSystem::gatherChunk(size_t c) {
     const uint32_t j = receivers_[q0];
     Vec3 f = parts_.f[j], t = parts_.t[j];
     double r = parts_.roll[j];
-    bool touched = false;
     for (uint32_t q = inStart_[j]; q < inStart_[j + 1]; ++q) {
       const Reaction& in = cross_[inSlot_[q]];
       if (!in.on) continue;
       f += in.force;
       t += in.torque;
       r += in.roll;
-      touched = true;
     }
     parts_.f[j] = f;
     parts_.t[j] = t;
     parts_.roll[j] = r;
-    if (touched && parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
   }
 }
 

@@ -116,9 +116,14 @@ class DemSystem {
   /// The same with the deposit flags of the current state (depositedFlags()) given, so that a
   /// window analyses the deposit once (issue 11).
   DemDiagnostics diagnostics(const std::vector<char>& deposited) const;
-  /// Counts the particles found deposited for the first time by the kind of their first
-  /// contact (issue 15: captured by the grain or by the deposit); the service calls it at the
-  /// end of every coupling window, so the counts depend on the windows, not on output.
+  /// Counts the particles found deposited for the first time by the contact that deposited
+  /// them: the one through which each joined the grain-connected network (protocol/SCHEMA.md,
+  /// captured_by_*). That is a grain when the particle touches one at the end of the window
+  /// in which it is first found deposited (captured by the collector), else another
+  /// particle (captured by the deposit). Contacts made in flight do not count: a particle
+  /// that touched another on its way and then landed on the grain is captured by the grain.
+  /// The service calls it at the end of every coupling window, so the counts depend on the
+  /// windows, not on output.
   void countCaptures();
   void countCaptures(const std::vector<char>& deposited);
   uint64_t capturedByGrain() const { return capturedByGrain_; }
@@ -145,12 +150,9 @@ class DemSystem {
   void boundaries();
   void ensureNeighbors();
  public:
-  /// Kind of a particle's first contact (ParticleStore::firstContact), marked where the force
-  /// loop first finds a contact. A particle whose first particle and first grain contacts begin
-  /// in the same step (1e-10 s) takes the one the loop meets first: the pairs of its chunk in
-  /// index order, its own grain pairs, then reactions from other chunks; the same for any
-  /// thread count.
-  enum FirstContact : uint64_t { NoContact = 0, GrainFirst = 1, ParticleFirst = 2, WallFirst = 3 };
+  /// The contact that deposited a particle (ParticleStore::captureContact), set by
+  /// countCaptures.
+  enum CaptureContact : uint64_t { NotCaptured = 0, ByGrain = 1, ByParticle = 2 };
  private:
 
   pb::Configure cfg_;

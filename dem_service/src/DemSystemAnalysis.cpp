@@ -93,11 +93,17 @@ DemDiagnostics DemSystem::diagnostics(const std::vector<char>& deposited) const 
 void DemSystem::countCaptures() { countCaptures(depositedFlags()); }
 
 void DemSystem::countCaptures(const std::vector<char>& dep) {
+  const bool contactsKnown = nl_.particles() == dep.size();
   for (size_t i = 0; i < dep.size(); ++i) {
-    if (!dep[i] || parts_.captureCounted[i]) continue;
+    if (!dep[i] || parts_.captureCounted[i] || !contactsKnown) continue;
     parts_.captureCounted[i] = 1;
-    if (parts_.firstContact[i] == GrainFirst) ++capturedByGrain_;
-    else if (parts_.firstContact[i] == ParticleFirst) ++capturedByParticle_;
+    // Deposited means on a grain or linked to one through particle contacts
+    // (depositedFlags): a live grain contact now makes the grain the depositing contact.
+    bool onGrain = false;
+    for (uint32_t k = nl_.staticBegin(i); k < nl_.staticEnd(i) && !onGrain; ++k)
+      onGrain = nl_.staticHistory(k).alive != 0.0 && !statics_[nl_.staticPartner(k)].plane;
+    parts_.captureContact[i] = onGrain ? ByGrain : ByParticle;
+    ++(onGrain ? capturedByGrain_ : capturedByParticle_);
   }
 }
 

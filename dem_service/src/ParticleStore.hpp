@@ -17,9 +17,11 @@ struct ParticleStore {
   std::vector<double> beta;         // drag coefficient for the window
   std::vector<Vec3> uf, fp;         // fluid velocity, pressure-gradient force
   std::vector<Vec3> dragImpulse;    // integral of the drag over the window
-  // Issue 15: the kind of the particle's first contact (DemSystem::FirstContact) and whether
-  // its deposition has been counted (0/1).
-  std::vector<uint64_t> firstContact, captureCounted;
+  // The kind of the contact through which the particle joined the deposit
+  // (DemSystem::CaptureContact, set when it is first found deposited) and whether that has
+  // been counted (0/1). The state keeps the dataset name "first_contact" from when the
+  // first contact of any kind was recorded, so that older checkpoints restore.
+  std::vector<uint64_t> captureContact, captureCounted;
 
   /// Calls `visit(array, stateName)` for every array; `stateName` is the dataset under
   /// /particles/ of the state file, or nullptr for the window's fluid data and
@@ -33,7 +35,7 @@ struct ParticleStore {
     visit(f, "force");
     visit(t, "torque");
     visit(roll, "rolling_resistance");
-    visit(firstContact, "first_contact");
+    visit(captureContact, "first_contact");
     visit(captureCounted, "capture_counted");
     visit(beta, nullptr);
     visit(uf, nullptr);

@@ -105,7 +105,7 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
   r[summary::kPenetrated] = penetrated;
   r["particles_suspended"] = inDomain - deposited;
   r[summary::kCaptureEfficiency] = generated > 0 ? num(deposited / generated) : nlohmann::json(nullptr);
-  // Issue 15: who captured the deposited particles, by the kind of their first contact.
+  // Who captured the deposited particles: the contact that deposited each (protocol/SCHEMA.md).
   {
     const double g = byGrain.empty() ? std::nan("") : byGrain.back();
     const double p = byParticle.empty() ? std::nan("") : byParticle.back();
@@ -114,8 +114,10 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
         {"particle", num(p)},
         {"grain_share", std::isfinite(g) && std::isfinite(p) && g + p > 0 ? num(g / (g + p)) : nlohmann::json(nullptr)},
         {"definition", "cumulative particles counted when first found deposited (at the end of a coupling window), "
-                       "by the kind of their first contact: a grain (captured by the collector) or another particle "
-                       "(captured by the deposit); diagnostics dem/captured_by_grain, dem/captured_by_particle"}};
+                       "by the contact that deposited them, the one through which each joined the grain-connected "
+                       "network: a grain when it touches one at that window's end (captured by the collector), else "
+                       "another particle (captured by the deposit); a contact made in flight does not count; "
+                       "diagnostics dem/captured_by_grain, dem/captured_by_particle"}};
   }
   r[summary::kContactDefinition] = {{"choice", contactDefinitionName(opt.contacts)},
                                     {"definition", contactDefinitionText(opt.contacts)},

@@ -637,6 +637,33 @@ std::pair<double, double> passGrain(const char* variant, double gapOverDeltaC, d
 }
 }  // namespace
 
+// A pair that touched in flight and then landed, the leading particle on the grain: the
+// leader is captured by the grain, the one behind it by the deposit. Counted by the first
+// contact ever, both used to count as captured by a particle (and a run showed 11 "by grain"
+// while 25 deposited particles touched the grain).
+TEST(DemPhysics, AContactMadeInFlightDoesNotDecideWhoCaptured) {
+  const pb::Configure c = partnerSetup(Partner::Grain, "net", "repulsive", 2.0, 1.0);
+  DemSystem s(c);
+  const PairParams& p = s.pairStatic(0);
+  const double r = s.radius(), v = 0.05;
+  // Below the grain, moving up at it: the leader 3 |delta_c| from its surface (beyond the
+  // reach of its attraction), the follower touching the leader from below (overlap 1 nm).
+  const double gap = 3 * std::fabs(kernels::jkrEdemCriticalOverlap(p.Es, p.Rs, p.gamma));
+  const Vec3 leader = kPartnerCentre + Vec3{0, 0, -(p.Ri + p.Rj + gap)};
+  s.addParticle(leader, {0, 0, v});
+  s.addParticle(leader + Vec3{0, 0, -(2 * r - 1e-9)}, {0, 0, v});
+  s.run(1);
+  ASSERT_EQ(s.diagnostics().contactsPP, 1u) << "the pair touches in flight";
+  ASSERT_EQ(s.diagnostics().deposited, 0u);
+  s.run(static_cast<uint64_t>(gap / v / s.dt()) + 5000);
+  s.countCaptures();
+  const auto d = s.diagnostics();
+  ASSERT_EQ(d.deposited, 2u) << "both held: the leader on the grain, the follower on the leader";
+  EXPECT_EQ(d.contactsPG, 1u);
+  EXPECT_EQ(s.capturedByGrain(), 1u);
+  EXPECT_EQ(s.capturedByParticle(), 1u);
+}
+
 TEST(DemPhysics, EdemJkrCapturesAParticlePassingWithinDeltaC) {
   // EDEM's JKR attracts from the gap |delta_c| (docs/physics.md §1): a slow particle whose
   // path passes the grain at half that gap is pulled in and held (it ends in contact, within
@@ -659,11 +686,11 @@ TEST(DemPhysics, EdemJkrCapturesAParticlePassingWithinDeltaC) {
   EXPECT_NEAR(hysteretic.second, v, 1e-12 * v);
 }
 
-// Issue 15, item 4: the deposited particles are split by the kind of their first contact:
-// one set down on the grain (first contact the grain), one set down on that one (first
-// contact a particle), one free (not counted); counted once, and the counts and the
-// per-particle first contacts survive a state round trip.
-TEST(DemPhysics, CapturesAreSplitByTheKindOfTheFirstContact) {
+// The deposited particles are split by the contact that deposited them: one set down on
+// the grain (by the grain), one set down on that one (by a particle), one free (not
+// counted); counted once, and the counts and the per-particle capture contacts survive a
+// state round trip.
+TEST(DemPhysics, CapturesAreSplitByTheContactThatDepositedThem) {
   const pb::Configure c = partnerSetup(Partner::Grain, "net", "repulsive", 2.0, 1.0);
   DemSystem s(c);
   const double r = s.radius(), Rg = 4e-6;
