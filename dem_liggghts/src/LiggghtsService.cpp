@@ -12,6 +12,7 @@
 #include "cfddem/models/ContactKernels.hpp"
 #include "cfddem/models/SetupError.hpp"
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/PartialFile.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Completeness.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
@@ -165,7 +166,7 @@ void LiggghtsService::configure(const pb::Configure& request, pb::ConfigureDone&
     throw ServiceError(pb::ERROR_CODE_INVALID_ARGUMENT, std::string("dem setup: ") + e.what());
   }
   for (const auto& w : warnings) done.add_warnings(w);
-  done.add_warnings("dem_liggghts: pair_style gran " + mapContactModel(request.dem()).pairModel);
+  done.add_notes("dem_liggghts: pair_style gran " + mapContactModel(request.dem()).pairModel);
 }
 
 // ------------------------------------------------------------------ particles
@@ -483,8 +484,9 @@ std::vector<std::string> LiggghtsService::writeState(const std::string& dir, uin
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
   if (bytes.empty()) throw ServiceError(pb::ERROR_CODE_STATE_IO, "liggghts: write_restart wrote nothing to " + tmp);
+  PartialFile partial(dir + "/dem.h5");  // removed unless written whole
   try {
-    Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     protocol::writeStateHeader(f, implementation(), nextWindow, cfg_);
     f.setAttribute("/", "contact_law", "pair_style gran " + mapContactModel(cfg_.dem()).pairModel);
     f.writeBytes("/liggghts/restart", bytes);
@@ -493,9 +495,11 @@ std::vector<std::string> LiggghtsService::writeState(const std::string& dir, uin
     f.write<uint64_t>("/counters",
                       {step_, insertion_.generated(), penetrated_, insertion_.deferred(), nextId_, neighborBuilds_});
     f.write<uint64_t>("/id_of_tag", idOfTag_);
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   return {"dem.h5"};
 }
 

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/PartialFile.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Completeness.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
@@ -27,7 +28,7 @@ void DemService::configure(const pb::Configure& request, pb::ConfigureDone& done
   }
   protocol::requireSubsteps(request);
   for (const auto& w : system_->setupWarnings()) done.add_warnings(w);
-  done.add_warnings("dem_service: contact law " + system_->law().describe());
+  done.add_notes("dem_service: contact law " + system_->law().describe());
 }
 
 void DemService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
@@ -61,14 +62,17 @@ void DemService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
 }
 
 std::vector<std::string> DemService::writeState(const std::string& dir, uint64_t nextWindow) {
+  PartialFile partial(dir + "/dem.h5");  // removed unless written whole
   try {
-    Hdf5File f(dir + "/dem.h5", Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     protocol::writeStateHeader(f, implementation(), nextWindow, system_->configure());
     f.setAttribute("/", "contact_law", system_->law().describe());
     system_->writeState(f);
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   return {"dem.h5"};
 }
 

@@ -331,12 +331,10 @@ void DemSystem::computeChunk(size_t c) {
         fi += out.force;
         ti += out.torqueI;
         ri += out.rollI;
-        if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = ParticleFirst;
         if (slot == ChunkSchedule::kNoSlot) {
           parts_.f[j] -= out.force;
           parts_.t[j] += out.torqueJ;
           parts_.roll[j] += out.rollJ;
-          if (parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
         } else {
           ChunkSchedule::Reaction& q = sched_.reaction(slot);
           q.force = -out.force;
@@ -373,7 +371,6 @@ void DemSystem::computeChunk(size_t c) {
         fi += out.force;
         ti += out.torqueI;
         ri += out.rollI;
-        if (parts_.firstContact[i] == NoContact) parts_.firstContact[i] = sp.plane ? WallFirst : GrainFirst;
       }
       if (r2 < p.lubReach * p.lubReach) {
         const double beta = contact::lubricationCoefficient(p, dist - p.Ri - p.Rj);
@@ -390,19 +387,16 @@ void DemSystem::gatherChunk(size_t c) {
   sched_.forEachReceiver(c, [&](uint32_t j, uint32_t first, uint32_t last) {
     Vec3 f = parts_.f[j], t = parts_.t[j];
     double r = parts_.roll[j];
-    bool touched = false;
     for (uint32_t q = first; q < last; ++q) {
       const ChunkSchedule::Reaction& in = sched_.inReaction(q);
       if (!in.on) continue;
       f += in.force;
       t += in.torque;
       r += in.roll;
-      touched = true;
     }
     parts_.f[j] = f;
     parts_.t[j] = t;
     parts_.roll[j] = r;
-    if (touched && parts_.firstContact[j] == NoContact) parts_.firstContact[j] = ParticleFirst;
   });
 }
 

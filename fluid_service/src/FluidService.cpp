@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/PartialFile.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Choices.hpp"
 #include "cfddem/protocol/Completeness.hpp"
@@ -169,7 +170,7 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
   particleVolume_ = 0;
   size_t solid = 0;
   for (auto s : solver_->solidCells()) solid += s;
-  done.add_warnings(strformat("fluid_service: %dx%dx%d cells (%zu inside grains), drag law %s, kernel sigma %s m",
+  done.add_notes(strformat("fluid_service: %dx%dx%d cells (%zu inside grains), drag law %s, kernel sigma %s m",
                               grid.nx(), grid.ny(), grid.nz(), solid, prm.dragLaw.c_str(),
                               formatDouble(prm.kernelSigma).c_str()));
   // The clean-bed flow spun up here (pseudo-time, not simulated time), when asked for: one-way
@@ -184,7 +185,8 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
       throw ServiceError(pb::ERROR_CODE_PHYSICS, strformat("fluid.spinup: the clean-bed spin-up diverged after %d "
                                                            "steps of %s s (fluid.spinup.dt)", spin_.steps,
                                                            formatDouble(f.spinup_dt()).c_str()));
-    done.add_warnings(strformat(
+    // A converged spin-up is information; one that hit the step limit is a warning.
+    const std::string spinLine = strformat(
         "fluid_service: %s: clean-bed spin-up %s after %d steps of %s s (pseudo-time %s s, not simulated "
         "time): max|du|/max|u| = %s %s tolerance %s; pressure drop %s Pa; %.2f s wall. %s",
         frozen_ ? "one_way_frozen" : "two_way", spin_.converged ? "steady" : "NOT steady (step limit fluid.spinup.max_steps reached)", spin_.steps,
@@ -192,7 +194,9 @@ void FluidService::setUp(const pb::Configure& request, pb::ConfigureDone& done, 
         formatDouble(spin_.change).c_str(), spin_.converged ? "<" : ">=", formatDouble(f.spinup_tolerance()).c_str(),
         formatDouble(solver_->pressureDrop()).c_str(), spin_.seconds,
         frozen_ ? "The windows sample this frozen field: no particle feedback, no fluid step"
-                : "The coupled run starts at t = 0 from this developed flow"));
+                : "The coupled run starts at t = 0 from this developed flow");
+    if (spin_.converged) done.add_notes(spinLine);
+    else done.add_warnings(spinLine);
     auto* d = done.mutable_diagnostics();
     namespace K = schema::spinup_keys;
     protocol::addScalar(*d, K::kSteps.wire, spin_.steps);
@@ -280,14 +284,17 @@ void FluidService::advance(const pb::Advance& a, pb::AdvanceDone& done) {
 
 std::vector<std::string> FluidService::writeState(const std::string& dir, uint64_t nextWindow) {
   if (!solver_) throw ServiceError(pb::ERROR_CODE_UNEXPECTED, "checkpoint before configure");
+  PartialFile partial(dir + "/fluid.h5");  // removed unless written whole
   try {
-    Hdf5File f(dir + "/fluid.h5", Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     protocol::writeStateHeader(f, implementation(), nextWindow, cfg_);
     solver_->writeState(f);
     f.write<double>("/momentum_exchanged", {impulse_[0], impulse_[1], impulse_[2]});
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   return {"fluid.h5"};
 }
 
@@ -328,8 +335,9 @@ void FluidService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done
   ext.cells[0] = nx;
   ext.cells[1] = ny;
   ext.cells[2] = nz;
+  PartialFile partial(req.directory() + "/" + file);  // removed unless written whole
   try {
-    Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     f.setAttribute("/", "time", req.time());
     f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
     writeDataset(f, F::kXNodes, g.ax[0].node, ext, done, file);
@@ -340,9 +348,11 @@ void FluidService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done
     writeDataset(f, F::kVelocity, s.cellVelocities(), ext, done, file);
     writeDataset(f, F::kPressureGradient, s.cellPressureGradients(), ext, done, file);
     writeDataset(f, F::kSolid, solid, ext, done, file);
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   done.add_files(file);
   done.set_topology(F::kTopology);
 }

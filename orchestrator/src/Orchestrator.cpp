@@ -75,7 +75,8 @@ void Orchestrator::openDiagnostics(const std::optional<CheckpointInfo>& from) {
   writing_ = path;
   if (from && from->manifest.at("files").contains(kDiagnosticsCopy)) {
     const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-    fs::copy_file(from->path + "/" + kDiagnosticsCopy, tmp, fs::copy_options::overwrite_existing);
+    fs::remove(tmp);  // then created exclusively by the copy, never through a link
+    fs::copy_file(from->path + "/" + kDiagnosticsCopy, tmp);
     fs::rename(tmp, path);
     log::info(strformat("%s rebuilt from the checkpoint at window %llu", path.c_str(),
                         static_cast<unsigned long long>(from->window)));
@@ -116,9 +117,21 @@ std::optional<CheckpointInfo> Orchestrator::startingCheckpoint() {
               "' (the run ended before its first one); starting again from window 0");
     return std::nullopt;
   }
-  throw RunError("--resume: no usable checkpoint in '" + store_->root() +
-                 "' (the warnings above say why); pass --force to accept one written with another configuration, "
-                 "or remove that directory to start again from window 0");
+  // Every checkpoint whole but of another configuration: the command, not the data, is
+  // wrong (another config, or --force); a damaged one makes it a failure of the run.
+  bool allWhole = true;
+  for (uint64_t w : store_->windows()) {
+    try {
+      CheckpointStore::verify(store_->pathFor(w));
+    } catch (const CheckpointError&) {
+      allWhole = false;
+    }
+  }
+  const std::string msg = "--resume: no usable checkpoint in '" + store_->root() +
+                          "' (the warnings above say why); pass --force to accept one written with another "
+                          "configuration, or remove that directory to start again from window 0";
+  if (allWhole) throw UsageError(msg);
+  throw RunError(msg);
 }
 
 std::optional<CheckpointInfo> Orchestrator::olderCheckpoint(uint64_t below, std::vector<std::string>& warnings) const {
@@ -158,6 +171,7 @@ void Orchestrator::launchAndConfigure(int attempt) {
     if (!rep.has_configure_done())
       throw ServiceFailure(svc->name(), ServiceFailure::Kind::Protocol,
                            svc->name() + " service answered configure with " + protocol::bodyName(rep), true);
+    for (const auto& n : rep.configure_done().notes()) log::info(svc->name() + " service: " + n);
     for (const auto& w : rep.configure_done().warnings()) log::warn(svc->name() + " service: " + w);
     if (svc == fluid_.get()) {
       // The fluid's clean-bed spin-up at configure (fluid.spinup), for summary.json.
@@ -259,14 +273,21 @@ void Orchestrator::afterWindow(uint64_t window, const WindowResult& result, cons
 
 void Orchestrator::progress(uint64_t window, const WindowResult& result, bool force) {
   const double now = nowSeconds();
+  // The rate of this process: windows advanced since the end of its first window (re-done
+  // ones after a relaunch included) over the wall time since then. The launch, the
+  // configure (a fluid spin-up can take minutes) and the first window's set-up are a
+  // start-up transient, not the rate: extrapolated from, they made the first ETA read 55 h
+  // for a run of minutes. Until a window has passed since that mark, no ETA ('?').
+  if (rateMarkTime_ < 0) {
+    rateMarkTime_ = now;
+    rateMarkWindows_ = windowsThisSession_;
+  }
   if (!force && now - lastProgress_ < cfg_.progressInterval) return;
   lastProgress_ = now;
   const double wall = now - wallStart_;
-  // The rate of this process: windows advanced since it started (re-done ones after a
-  // relaunch included) over its wall time; not the windows since the last restore.
-  const double done = static_cast<double>(windowsThisSession_);
+  const double done = static_cast<double>(windowsThisSession_ - rateMarkWindows_);
   const double left = static_cast<double>(cfg_.windows - window);
-  const double eta = done > 0 ? wall / done * left : NAN;
+  const double eta = done > 0 && now > rateMarkTime_ ? (now - rateMarkTime_) / done * left : NAN;
   const std::string line = strformat(
       "window %llu/%llu  t=%.4e s  %.1f%%  wall %s  ETA %s | dem: %s | fluid: %s",
       static_cast<unsigned long long>(window), static_cast<unsigned long long>(cfg_.windows), cfg_.timeOf(window),

@@ -22,9 +22,7 @@ ServiceClient::ServiceClient(std::string name, pb::ServiceKind kind, ServiceLaun
     : name_(std::move(name)), kind_(kind), launch_(std::move(launch)), settings_(s), logDir_(std::move(logDir)),
       socketDir_(std::move(socketDir)), exeDir_(std::move(exeDir)) {}
 
-ServiceClient::~ServiceClient() {
-  if (child_) kill();
-}
+ServiceClient::~ServiceClient() { kill(); }
 
 void ServiceClient::fail(ServiceFailure::Kind kind, const std::string& what, bool retryable) {
   throw ServiceFailure(name_, kind, name_ + " service: " + what, retryable);
@@ -48,12 +46,13 @@ std::string ServiceClient::endpointFor(int attempt) const {
 void ServiceClient::start(int attempt) {
   if (child_) kill();
   nextSequence_ = 1;
+  greeted_ = false;
   const std::string bindAt = endpointFor(attempt);
   // Over tcp, any local process can reach the port: CURVE with keys made for this launch
   // lets only the launched service in (the keys go to it in a 0600 file in the private
   // socket directory). ipc sockets sit in that 0700 directory already.
   std::optional<protocol::CurveKeys> curve;
-  std::string keyFile;
+  removeKeyFile();
   if (bindAt.rfind("tcp://", 0) == 0) {
     if (protocol::CurveKeys::available()) {
       try {
@@ -61,9 +60,9 @@ void ServiceClient::start(int attempt) {
         // A launcher may run the service on another host: its key file goes beside the
         // run's logs (the run directory is shared with the compute nodes on a cluster) and
         // is removed once the service has said hello.
-        keyFile = (launch_.launcher.empty() ? socketDir_ : logDir_) + "/" + name_ + "-" + std::to_string(attempt) +
+        keyFile_ = (launch_.launcher.empty() ? socketDir_ : logDir_) + "/" + name_ + "-" + std::to_string(attempt) +
                   ".keys";
-        curve->writeServiceFile(keyFile);
+        curve->writeServiceFile(keyFile_);
       } catch (const ProtocolError& e) {
         fail(ServiceFailure::Kind::Launch, e.what(), false);
       }
@@ -93,18 +92,19 @@ void ServiceClient::start(int attempt) {
   argv.push_back(connectTo);
   stderrPath_ = logDir_ + "/" + name_ + ".stderr.log";
   const std::string outPath = logDir_ + "/" + name_ + ".stdout.log";
-  {
+  try {
     // Mark where this launch starts in the shared stderr log.
-    FILE* f = std::fopen(stderrPath_.c_str(), "a");
-    if (f) {
-      std::fprintf(f, "----- launch %d: %s\n", attempt, join(argv, " ").c_str());
-      std::fclose(f);
-    }
+    const int fd = openForWriting(stderrPath_, true);
+    const std::string mark = strformat("----- launch %d: %s\n", attempt, join(argv, " ").c_str());
+    (void)!::write(fd, mark.data(), mark.size());
+    ::close(fd);
+  } catch (const std::exception&) {
+    // The launch below names the problem with the log file.
   }
   child_ = std::make_unique<ChildProcess>();
   try {
     std::vector<std::string> env{"CFDDEM_LAUNCH=" + std::to_string(attempt), "CFDDEM_SERVICE=" + name_};
-    if (curve) env.push_back("CFDDEM_CURVE_KEYS=" + keyFile);
+    if (curve) env.push_back("CFDDEM_CURVE_KEYS=" + keyFile_);
     child_->start(argv, env, outPath, stderrPath_);
   } catch (const std::exception& e) {
     child_.reset();
@@ -155,7 +155,8 @@ void ServiceClient::start(int attempt) {
     ack.mutable_hello_ack()->set_orchestrator(strformat("cfddem orchestrator (protocol %u.%u)", protocol::kMajor,
                                                         protocol::kMinor));
     channel_->send(ack);
-    if (!keyFile.empty() && !launch_.launcher.empty()) ::unlink(keyFile.c_str());  // read by the service at start-up
+    greeted_ = true;
+    removeKeyFile();  // read by the service at start-up
     log::info(strformat("%s service is '%s' [%s]", name_.c_str(), implementation_.c_str(),
                         join(capabilities_, ", ").c_str()));
     return;
@@ -230,10 +231,18 @@ protocol::pb::Envelope ServiceClient::await(uint64_t sequence, const std::string
   }
 }
 
+void ServiceClient::removeKeyFile() {
+  if (!keyFile_.empty()) ::unlink(keyFile_.c_str());
+  keyFile_.clear();
+}
+
 void ServiceClient::stop(const std::string& reason, double graceSeconds) {
+  removeKeyFile();
   if (!child_) return;
   const double grace = graceSeconds > 0 ? graceSeconds : settings_.shutdownGrace;
-  if (child_->running() && channel_) {
+  // A service that never said hello has no peer to take a shutdown message (the send
+  // would wait out the reply timeout): its process group is ended at once.
+  if (greeted_ && child_->running() && channel_) {
     try {
       auto env = protocol::makeEnvelope(0);
       env.mutable_shutdown()->set_reason(reason);
@@ -242,14 +251,21 @@ void ServiceClient::stop(const std::string& reason, double graceSeconds) {
       log::warn(strformat("%s service did not acknowledge shutdown: %s", name_.c_str(), e.what()));
     }
   }
-  if (!child_->waitExit(grace)) child_->stop(grace);
+  if (greeted_) child_->waitExit(grace);
+  // Whatever is left of its process group (the service, a launcher's children).
+  const std::string ended = child_->stop(grace);
   if (auto st = child_->exitDescription()) log::info(strformat("%s service ended (%s)", name_.c_str(), st->c_str()));
+  if (!ended.empty()) log::info(strformat("%s service: ended its process group: %s", name_.c_str(), ended.c_str()));
   child_.reset();
   channel_.reset();
 }
 
 void ServiceClient::kill() {
-  if (child_) child_->kill();
+  removeKeyFile();
+  if (child_) {
+    const std::string ended = child_->kill();
+    if (!ended.empty()) log::info(strformat("%s service: ended its process group: %s", name_.c_str(), ended.c_str()));
+  }
   child_.reset();
   channel_.reset();
 }

@@ -1,12 +1,15 @@
 // orchestrator: the one command a user runs (docs/architecture.md, "Processes").
-#include <hdf5.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "CheckpointManifest.hpp"
+#include "CheckpointStore.hpp"
 #include "ConfigNode.hpp"
 #include "Orchestrator.hpp"
 #include "DepositAnalysis.hpp"
@@ -17,6 +20,7 @@
 #include "Sweep.hpp"
 #include "SlurmEngine.hpp"
 #include "cfddem/common/Allocator.hpp"
+#include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -46,6 +50,31 @@ std::string exeDir() {
   return ec ? std::string() : p.parent_path().string();
 }
 
+/// What makes `path` unusable for --restart with `cfg` (empty when it is a complete
+/// checkpoint this run may continue from): checked before anything is created, so that a
+/// mistyped path leaves no run skeleton behind (which a fresh run would then refuse).
+std::string restartProblem(const std::string& path, const cfddem::orch::RunConfig& cfg, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return "'" + path + "' does not exist; expected a checkpoint directory (DIR/checkpoints/WINDOW)";
+  if (!fs::is_directory(path, ec))
+    return "'" + path + "' is not a directory; expected a checkpoint directory (DIR/checkpoints/WINDOW)";
+  try {
+    const auto info = cfddem::orch::CheckpointStore::verify(path);
+    cfddem::orch::checkManifest(info, cfg, force, true);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+/// A decimal integer >= 0 written with digits only (no sign, space, suffix or exponent:
+/// std::stoi would take '2abc' as 2); nullopt otherwise.
+std::optional<long long> wholeNumber(const std::string& s) {
+  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  return std::stoll(s);
+}
+
 int usage(const std::string& msg) {
   if (!msg.empty()) std::fprintf(stderr, "orchestrator: %s\n", msg.c_str());
   std::fprintf(stderr, "%s", kUsage);
@@ -57,10 +86,9 @@ int usage(const std::string& msg) {
 int main(int argc, char** argv) {
   using namespace cfddem;
   log::setComponent("orchestrator");
-  // Every HDF5 file is closed before main returns. A close that cannot flush (a full disk)
-  // leaves the file in HDF5's table, and the library's own exit-time sweep then crashes on
-  // it (SIGSEGV in H5F__close_cb): no sweep at exit, the kernel closes what is left.
-  H5dont_atexit();
+  // Every HDF5 file is closed before main returns; one that could not be (a full disk)
+  // must not crash the exit (Hdf5File.hpp).
+  disableHdf5ExitCleanup();
   tuneAllocatorForMessages();
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "-h" || args[0] == "--help") return usage(args.empty() ? "missing command" : "");
@@ -72,7 +100,7 @@ int main(int argc, char** argv) {
     const std::string dir = args[1];
     try {
       const orch::RunLock lock(dir, "report");  // the report writes summary.json and plots/
-      const orch::RunConfig cfg = orch::loadRunConfig(dir + "/config.yaml");
+      const orch::RunConfig cfg = orch::loadRunConfig(dir + "/config.yaml", orch::HostChecks::Elsewhere);
       const auto r = orch::writeReport(dir, cfg);
       std::printf("%s: %s deposited, %s penetrated, %s suspended of %s generated; plots in %s/plots\n", dir.c_str(),
                   r["particles_deposited"].dump().c_str(), r["particles_penetrated"].dump().c_str(),
@@ -80,6 +108,9 @@ int main(int argc, char** argv) {
       return 0;
     } catch (const orch::ConfigError& e) {
       std::fprintf(stderr, "%s", e.what());
+      return 2;
+    } catch (const orch::UsageError& e) {
+      std::fprintf(stderr, "orchestrator report: %s\n", e.what());
       return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "orchestrator report: %s\n", e.what());
@@ -93,15 +124,10 @@ int main(int argc, char** argv) {
     try {
       if (sub == "status") return orch::sweepStatus(args[2]);
       if (sub == "collect") return orch::sweepCollect(args[2]);
-      int index = -1;
-      try {
-        size_t used = 0;
-        index = std::stoi(args[3], &used);
-        if (used != args[3].size()) index = -1;
-      } catch (...) {
-      }
-      if (index < 0) return usage("sweep task: case index expects an integer >= 0, got '" + args[3] + "'");
-      return orch::runSweepTask(args[2], index, exeDir());
+      const auto index = wholeNumber(args[3]);
+      if (!index || *index > 1000000)
+        return usage("sweep task: case index expects an integer >= 0, got '" + args[3] + "'");
+      return orch::runSweepTask(args[2], static_cast<int>(*index), exeDir());
     } catch (const orch::ConfigError& e) {
       std::fprintf(stderr, "%s", e.what());
       return 2;
@@ -116,25 +142,28 @@ int main(int argc, char** argv) {
     so.exeDir = exeDir();
     std::string engine = "local";
     bool jobsGiven = false;
+    std::set<std::string> given;
     for (size_t i = 2; i < args.size(); ++i) {
-      if (args[i] == "--out" && i + 1 < args.size()) so.outDir = args[++i];
-      else if (args[i] == "--jobs" && i + 1 < args.size()) {
-        try {
-          so.jobs = std::stoi(args[++i]);
-        } catch (...) {
-          so.jobs = 0;
-        }
-        if (so.jobs < 1 || so.jobs > 64) return usage("--jobs expects an integer 1..64, got '" + args[i] + "'");
+      const std::string& a = args[i];
+      if ((a == "--out" || a == "--jobs" || a == "--engine") && !given.insert(a).second)
+        return usage(a + " is given twice; give it once");
+      if (a == "--out" && i + 1 < args.size()) so.outDir = args[++i];
+      else if (a == "--jobs" && i + 1 < args.size()) {
+        const auto jobs = wholeNumber(args[++i]);
+        if (!jobs || *jobs < 1 || *jobs > 64) return usage("--jobs expects an integer 1..64, got '" + args[i] + "'");
+        so.jobs = static_cast<int>(*jobs);
         jobsGiven = true;
-      } else if (args[i] == "--engine" && i + 1 < args.size()) {
+      } else if (a == "--engine" && i + 1 < args.size()) {
         engine = args[++i];
         if (engine != "local" && engine != "slurm")
           return usage("--engine expects local or slurm, got '" + engine + "'");
-      } else if (args[i] == "--quiet") so.quiet = true;
-      else return usage("unknown or incomplete option '" + args[i] + "'");
+      } else if (a == "--quiet") so.quiet = true;
+      else return usage("unknown or incomplete option '" + a + "'");
     }
     try {
-      const orch::SweepConfig sc = orch::loadSweepConfig(args[1]);
+      // A Slurm sweep runs on the compute nodes, which check their own interfaces.
+      const orch::SweepConfig sc =
+          orch::loadSweepConfig(args[1], engine == "slurm" ? orch::HostChecks::Elsewhere : orch::HostChecks::Here);
       if (so.outDir.empty()) so.outDir = "runs/" + sc.name;
       if (engine == "slurm") {
         if (jobsGiven)
@@ -153,12 +182,16 @@ int main(int argc, char** argv) {
     }
   }
   if (args.size() < 2) return usage("missing CONFIG");
+  if (cmd == "check" && args.size() != 2) return usage("check takes one configuration file");
   const std::string configPath = args[1];
   orch::RunOptions opts;
   opts.exeDir = exeDir();
   bool haveOut = false;
+  std::set<std::string> given;
   for (size_t i = 2; i < args.size(); ++i) {
     const std::string& a = args[i];
+    if ((a == "--out" || a == "--resume" || a == "--restart") && !given.insert(a).second)
+      return usage(a + " is given twice; give it once");
     if (a == "--out" && i + 1 < args.size()) {
       opts.outDir = args[++i];
       haveOut = true;
@@ -193,6 +226,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (!haveOut) opts.outDir = "runs/" + cfg.name;
+  if (opts.start == orch::RunOptions::Start::Restart) {
+    if (const std::string problem = restartProblem(opts.restartPath, cfg, opts.force); !problem.empty()) {
+      std::fprintf(stderr, "orchestrator: --restart: %s (nothing was started)\n", problem.c_str());
+      return 2;
+    }
+  }
   if (const std::string problem = orch::outputDirectoryProblem(opts.outDir); !problem.empty()) {
     std::fprintf(stderr, "orchestrator: %s (nothing was started)\n", problem.c_str());
     return 2;
@@ -216,6 +255,9 @@ int main(int argc, char** argv) {
   try {
     orch::Orchestrator o(std::move(cfg), opts);
     return o.run();
+  } catch (const orch::UsageError& e) {
+    log::error(e.what());
+    return 2;
   } catch (const orch::RunError& e) {
     log::error(e.what());
     return 1;

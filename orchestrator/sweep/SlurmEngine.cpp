@@ -193,7 +193,7 @@ SweepConfig loadRecord(const std::string& dir) {
     throw ConfigError({f + ": missing; '" + dir +
                        "' is not a sweep directory (orchestrator sweep FILE --out DIR "
                        "writes it)"});
-  return loadSweepConfig(f);
+  return loadSweepConfig(f, HostChecks::Elsewhere);  // status and collect run on a login node
 }
 
 std::string summaryStatus(const std::string& caseDir) {
@@ -204,6 +204,18 @@ std::string summaryStatus(const std::string& caseDir) {
   } catch (...) {
     return {};
   }
+}
+
+/// This task's own id for scontrol: JOB_TASK for an array task. Its SLURM_JOB_ID alone
+/// will not do: one task of every array carries the array's id there, and `scontrol
+/// requeue` of that id requeues the whole array, cancelling the other tasks in mid-run.
+/// Empty outside Slurm.
+std::string slurmTaskId() {
+  const char* arrayJob = std::getenv("SLURM_ARRAY_JOB_ID");
+  const char* arrayTask = std::getenv("SLURM_ARRAY_TASK_ID");
+  if (arrayJob && *arrayJob && arrayTask && *arrayTask) return std::string(arrayJob) + "_" + arrayTask;
+  const char* job = std::getenv("SLURM_JOB_ID");
+  return job && *job ? std::string(job) : std::string();
 }
 
 volatile sig_atomic_t gTaskStop = 0;
@@ -292,11 +304,12 @@ int submitSlurmSweep(const SweepConfig& c, const SweepOptions& o) {
     std::string err;
     const auto queued = queuedTasks(prev, &ok, &err);
     if (!ok) return refuse("cannot ask squeue about the previous job " + prev + " of " + dir + ": " + err);
-    if (!queued.empty())
-      return refuse(
-          strformat("job %s of %s still has %zu task(s) in the queue; wait for it (orchestrator sweep "
-                    "status %s) or scancel %s first",
-                    prev.c_str(), dir.c_str(), queued.size(), dir.c_str(), prev.c_str()));
+    if (!queued.empty()) {
+      refuse(strformat("job %s of %s still has %zu task(s) in the queue; wait for it (orchestrator sweep "
+                       "status %s) or scancel %s first",
+                       prev.c_str(), dir.c_str(), queued.size(), dir.c_str(), prev.c_str()));
+      return 2;  // the directory is in use, as a run directory held by another session
+    }
   }
   const auto cases = sweepCases(c);
   std::vector<int> todo;
@@ -416,14 +429,23 @@ int runSweepTask(const std::string& dirIn, int index, const std::string& exeDir)
     return 0;
   }
   if (exited0 && gTaskStop) {
-    const char* job = std::getenv("SLURM_JOB_ID");
-    if (job && *job) {
+    const std::string job = slurmTaskId();
+    // A plain scancel TERMs every process of the job (the run has checkpointed all the
+    // same) and leaves it COMPLETING: cancelled by its owner, not to be brought back. The
+    // TERM before the time limit and scancel --signal=TERM --batch leave it RUNNING.
+    const Captured state = job.empty() ? Captured{} : capture({"squeue", "-h", "-j", job, "-o", "%T"});
+    const std::string jobState = state.status == 0 ? trim(state.out) : std::string();
+    if (!job.empty() && !jobState.empty() && jobState != "RUNNING") {
+      std::printf("case %s: stopped with a checkpoint; %s is %s (cancelled), so it is not requeued: submit the sweep "
+                  "again to resume it\n",
+                  k.name.c_str(), job.c_str(), jobState.c_str());
+    } else if (!job.empty()) {
       const Captured rq = capture({"scontrol", "requeue", job});
       if (rq.status == 0)
-        std::printf("case %s: stopped with a checkpoint; task requeued (job %s)\n", k.name.c_str(), job);
+        std::printf("case %s: stopped with a checkpoint; task requeued (%s)\n", k.name.c_str(), job.c_str());
       else
-        std::printf("case %s: stopped with a checkpoint; requeue of job %s failed: %s (resubmit the sweep to resume)\n",
-                    k.name.c_str(), job, trim(rq.err).c_str());
+        std::printf("case %s: stopped with a checkpoint; requeue of %s failed: %s (resubmit the sweep to resume)\n",
+                    k.name.c_str(), job.c_str(), trim(rq.err).c_str());
     } else {
       std::printf("case %s: stopped with a checkpoint; run the task again to resume\n", k.name.c_str());
     }

@@ -107,6 +107,11 @@ long long parseSlurmTimeLimit(const std::string& t) {
     if (!allDigits(x)) return -1;
   std::vector<long long> v;
   for (const auto& x : f) v.push_back(std::stoll(x));
+  // Only the leading field may be as large as it likes (90:00, 48:00:00): a minute or second
+  // after another field is below 60, an hour after the days below 24 ("25:99:99" is no time).
+  for (size_t i = 1; i < v.size(); ++i)
+    if (v[i] >= 60) return -1;
+  if (hasDays && v[0] >= 24) return -1;
   long long secs = 0;
   if (hasDays) {  // D-HH, D-HH:MM, D-HH:MM:SS
     secs = v[0] * 3600 + (v.size() > 1 ? v[1] * 60 : 0) + (v.size() > 2 ? v[2] : 0);
@@ -155,10 +160,12 @@ bool sweepCaseComplete(const SweepConfig& c, const SweepCase& k, const std::stri
   const std::string sp = layout::path(dir, layout::kSummary);
   if (!fs::exists(sp)) return false;
   try {
-    const RunConfig rc = parseRunConfig(caseYaml(c, k.pp, k.pm), outDir + "/cases/" + k.name + ".yaml");
+    const RunConfig rc =
+        parseRunConfig(caseYaml(c, k.pp, k.pm), outDir + "/cases/" + k.name + ".yaml", HostChecks::Elsewhere);
     const auto j = nlohmann::json::parse(readFile(sp));
-    return j.value(summary::kStatus, "") == "complete" && rc.matchesHash(j.value(summary::kConfigHash, "")) &&
-           j.contains(summary::kPorosityEq17);
+    // Complete is what the run says, not what its deposit analysis holds: a DEM without a
+    // contact network (mock_dem) completes without porosity_eq17.
+    return j.value(summary::kStatus, "") == "complete" && rc.matchesHash(j.value(summary::kConfigHash, ""));
   } catch (...) {
     return false;
   }
@@ -188,16 +195,13 @@ std::string describeGridRuns(std::vector<double> grid, const std::vector<double>
 
 std::string sweepCaseName(double pp, double pm) { return "pp" + shortNumber(pp) + "_pm" + shortNumber(pm); }
 
-SweepConfig loadSweepConfig(const std::string& file) {
-  YAML::Node rootYaml = loadYamlFile(file);
-  auto ctx = std::make_shared<ConfigContext>();
-  ctx->file = file;
+SweepConfig loadSweepConfig(const std::string& file, HostChecks host) {
   SweepConfig c;
   c.file = file;
-  try {
-    c.yamlText = readFile(file);
-  } catch (...) {
-  }
+  c.yamlText = readConfigFile(file);
+  YAML::Node rootYaml = loadYamlText(c.yamlText, file);
+  auto ctx = std::make_shared<ConfigContext>();
+  ctx->file = file;
   {
     ConfigNode root(rootYaml, "", ctx);
     if (root.has("engine")) readEngine(root.child("engine"), c.slurm);
@@ -211,6 +215,23 @@ SweepConfig loadSweepConfig(const std::string& file) {
     c.muPM = s.numbers("mu_r_pm", Range::nonNegative());
     if (c.muPP.empty()) s.problem("mu_r_pp", "expected at least one value");
     if (c.muPM.empty()) s.problem("mu_r_pm", "expected at least one value");
+    // Each grid value is one case directory, named by the value at 6 significant digits:
+    // two values with one name would share it (one refused by its lock, both listed).
+    for (const auto& [key, values] : {std::pair<const char*, const std::vector<double>&>{"mu_r_pp", c.muPP},
+                                      std::pair<const char*, const std::vector<double>&>{"mu_r_pm", c.muPM}})
+      for (size_t i = 0; i < values.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+          if (shortNumber(values[i]) == shortNumber(values[j])) {
+            s.problem(key, strformat("[%zu] %s repeats [%zu] %s%s; each value of the grid must be distinct (one "
+                                     "case directory each)",
+                                     i, formatDouble(values[i]).c_str(), j, formatDouble(values[j]).c_str(),
+                                     values[i] == values[j]
+                                         ? ""
+                                         : strformat(" at the 6 significant digits that name the case ('%s')",
+                                                     shortNumber(values[i]).c_str())
+                                               .c_str()));
+            break;
+          }
     if (s.has("overrides")) {
       YAML::Node ov = rootYaml["sweep"]["overrides"];
       if (!ov.IsMap()) s.problem("overrides", "expected a mapping of dotted keys to values");
@@ -243,7 +264,7 @@ SweepConfig loadSweepConfig(const std::string& file) {
     for (double pp : c.muPP)
       for (double pm : c.muPM) {
         try {
-          parseRunConfig(caseYaml(c, pp, pm), c.baseFile + " [" + sweepCaseName(pp, pm) + "]");
+          parseRunConfig(caseYaml(c, pp, pm), c.baseFile + " [" + sweepCaseName(pp, pm) + "]", host);
         } catch (const ConfigError& e) {
           problems.push_back(e.what());
         } catch (const std::exception& e) {
@@ -278,18 +299,8 @@ int runSweep(const SweepConfig& c, const SweepOptions& o) {
     }
   // Resumability: a case whose summary says complete for the same configuration is done.
   for (auto& k : cases) {
-    const RunConfig rc = parseRunConfig(k.yaml, k.configFile);
-    const std::string sp = layout::path(k.dir, layout::kSummary);
-    if (fs::exists(sp)) {
-      try {
-        const auto j = nlohmann::json::parse(readFile(sp));
-        if (j.value(summary::kStatus, "") == "complete" && rc.matchesHash(j.value(summary::kConfigHash, "")) &&
-            j.contains(summary::kPorosityEq17))
-          k.state = Case::Done;
-      } catch (...) {
-      }
-    }
-    if (k.state != Case::Done) writeFile(k.configFile, k.yaml);
+    if (sweepCaseComplete(c, {k.name, k.pp, k.pm}, o.outDir)) k.state = Case::Done;
+    else writeFile(k.configFile, k.yaml);
   }
   std::signal(SIGINT, onSweepSignal);
   std::signal(SIGTERM, onSweepSignal);

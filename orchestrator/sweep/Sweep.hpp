@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "RunConfig.hpp"
+
 namespace cfddem::orch {
 
 /// The sweep file's `engine:` block: how `--engine slurm` asks Slurm for each case's task
@@ -34,8 +36,8 @@ struct SweepConfig {
 };
 
 /// Loads and validates a sweep file; throws ConfigError listing every problem (the base
-/// config and every generated case config are validated too).
-SweepConfig loadSweepConfig(const std::string& file);
+/// config and every generated case config are validated too, for running `host`).
+SweepConfig loadSweepConfig(const std::string& file, HostChecks host = HostChecks::Here);
 
 struct SweepOptions {
   std::string outDir;
@@ -58,8 +60,9 @@ std::vector<SweepCase> sweepCases(const SweepConfig& cfg);
 std::string sweepCaseYaml(const SweepConfig& cfg, const SweepCase& k);
 /// True when the case's summary says complete for its current configuration.
 bool sweepCaseComplete(const SweepConfig& cfg, const SweepCase& k, const std::string& outDir);
-/// Parses a Slurm time limit ("MM", "MM:SS", "HH:MM:SS", "D-HH", "D-HH:MM", "D-HH:MM:SS");
-/// -1 when it is none of these.
+/// Parses a Slurm time limit ("MM", "MM:SS", "HH:MM:SS", "D-HH", "D-HH:MM", "D-HH:MM:SS";
+/// minutes and seconds after another field below 60, hours after the days below 24); -1
+/// when it is none of these.
 long long parseSlurmTimeLimit(const std::string& text);
 
 /// Writes the tables, plots and calibration report from the case summaries in outDir.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cfddem/common/Hdf5File.hpp"
+#include "cfddem/common/PartialFile.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/models/SetupError.hpp"
 #include "cfddem/protocol/Choices.hpp"
@@ -252,8 +253,9 @@ void writeParticleSnapshot(const std::vector<uint64_t>& ids, const std::vector<V
   ext.particles = n;
   ext.contacts = ci.size();
   ext.statics = gr.size();
+  PartialFile partial(req.directory() + "/" + file);  // removed unless written whole
   try {
-    Hdf5File f(req.directory() + "/" + file, Hdf5File::Mode::Create);
+    Hdf5File f(partial.path(), Hdf5File::Mode::Create);
     f.setAttribute("/", "time", req.time());
     f.setAttribute("/", "window", static_cast<int64_t>(req.window()));
     writeDataset(f, P::kPosition, x, ext, done, file);
@@ -275,9 +277,11 @@ void writeParticleSnapshot(const std::vector<uint64_t>& ids, const std::vector<V
                  std::vector<double>{static_cast<double>(generated), static_cast<double>(penetrated),
                                      static_cast<double>(n), static_cast<double>(summary.depositedCount)},
                  ext, done, file);
+    f.close();
   } catch (const Hdf5Error& e) {
     throw ServiceError(pb::ERROR_CODE_STATE_IO, e.what());
   }
+  partial.keep();
   done.add_files(file);
   done.set_topology(P::kTopology);
 }

@@ -9,11 +9,13 @@
 #include <unistd.h>
 
 #include <csignal>
+#include <ctime>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "TestSupport.hpp"
 #include "cfddem/common/Strings.hpp"
@@ -193,6 +195,17 @@ class SlurmCluster : public ::testing::Test {
     auto r = run({"squeue", "-h", "-j", job, "-o", "%i"});
     return r.exitCode == 0 && trimmed(r.output).empty();
   }
+  /// Slurm holds a requeued batch job about two minutes before it is eligible again; the
+  /// tests make it eligible at once instead. Not within the second of the requeue, though:
+  /// slurmd refuses a job credential created in or before the second its previous one was
+  /// revoked (slurm_cred.c: ctime <= revoked), and the job then ends "non-startable"
+  /// instead of running again. `requeuedBy` is a time at or after the requeue.
+  void makeEligibleNow(const std::string& task, std::time_t requeuedBy) {
+    ASSERT_TRUE(test::waitFor([&] { return squeueState(task) == "PD"; }, 30s)) << squeueState(task);
+    ASSERT_TRUE(test::waitFor([&] { return std::time(nullptr) > requeuedBy; }, 5s));
+    auto r = run({"scontrol", "update", "JobId=" + task, "StartTime=now"});
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+  }
 
   std::unique_ptr<test::TempDir> dir_;
   std::unique_ptr<test::BackgroundProcess> munged_, ctld_, slurmd_;
@@ -260,15 +273,13 @@ TEST_F(SlurmCluster, TermedTaskCheckpointsIsRequeuedAndResumesIdentical) {
   ASSERT_EQ(sc.exitCode, 0) << sc.output;
   ASSERT_TRUE(test::waitFor([&] { return test::contains(test::slurp(taskLog), "task requeued"); }, 60s))
       << test::slurp(taskLog) << test::slurp(out + "/cases/pp0.6_pm1.log");
+  const std::time_t requeued = std::time(nullptr);
   EXPECT_TRUE(test::contains(test::slurp(out + "/cases/pp0.6_pm1.log"), "interrupted; checkpoint written at window"));
   const auto stopped = nlohmann::json::parse(test::slurp(caseDir + "/summary.json"));
   EXPECT_EQ(stopped["status"], "stopped");
   auto st = run({test::bin("orchestrator"), "sweep", "status", out});
   EXPECT_TRUE(test::contains(st.output, "pending") || test::contains(st.output, "running")) << st.output;
-  // Slurm holds a requeued batch job for about two minutes before it is eligible again;
-  // the test makes it eligible now instead of waiting.
-  test::waitFor([&] { return squeueState(task) == "PD"; }, 30s);
-  run({"scontrol", "update", "JobId=" + task, "StartTime=now"});
+  ASSERT_NO_FATAL_FAILURE(makeEligibleNow(task, requeued));
   // Meanwhile the uninterrupted reference.
   auto loc = run({test::bin("orchestrator"), "sweep", file, "--out", local, "--quiet"}, 300s);
   ASSERT_EQ(loc.exitCode, 0) << loc.output;
@@ -278,6 +289,114 @@ TEST_F(SlurmCluster, TermedTaskCheckpointsIsRequeuedAndResumesIdentical) {
   EXPECT_TRUE(test::contains(log, "case pp0.6_pm1: complete")) << log;
   const auto done = nlohmann::json::parse(test::slurp(caseDir + "/summary.json"));
   EXPECT_EQ(done["status"], "complete");
+  std::string why;
+  EXPECT_TRUE(finalStatesEqual(caseDir, local + "/cases/pp0.6_pm1", &why)) << why;
+}
+
+// A TERMed array task requeues itself and only itself. The task whose SLURM_JOB_ID is the
+// array's own id is the one that used to requeue the whole array (scontrol requeue of that
+// id), cancelling the other task "DUE TO JOB REQUEUE" in mid-run: it is the one TERMed here,
+// while the other runs on.
+TEST_F(SlurmCluster, TermedArrayTaskRequeuesOnlyItselfAndTheOtherRunsOn) {
+  test::TempDir dir("slurm-array-term");
+  const std::string file = writeSweep(dir, "two", "[0.1, 3.0]", "4.0e-5");
+  const std::string out = dir / "slurm";
+  auto sub = run({test::bin("orchestrator"), "sweep", file, "--out", out, "--engine", "slurm"});
+  ASSERT_EQ(sub.exitCode, 0) << sub.output;
+  const std::string job = trimmed(test::slurp(out + "/slurm/job_id"));
+  const std::vector<std::string> names{"pp0.1_pm1", "pp3_pm1"};
+  auto caseDir = [&](int i) { return out + "/cases/" + names[static_cast<size_t>(i)]; };
+  auto taskLog = [&](int i) { return out + strformat("/slurm/logs/task-%d.out", i); };
+  // Both tasks past their first periodic checkpoint, both still running.
+  ASSERT_TRUE(test::waitFor(
+      [&] {
+        return fs::exists(caseDir(0) + "/checkpoints/500/manifest.json") &&
+               fs::exists(caseDir(1) + "/checkpoints/500/manifest.json");
+      },
+      180s))
+      << run({"squeue", "-j", job}).output << test::slurp(taskLog(0)) << test::slurp(taskLog(1));
+  ASSERT_FALSE(fs::exists(caseDir(0) + "/summary.json") || fs::exists(caseDir(1) + "/summary.json"))
+      << "a case ended before the TERM";
+  // squeue: "JOBID JOB_TASK" per task; the target is the task that carries the array's id.
+  int target = -1;
+  const std::string listing = run({"squeue", "-h", "-r", "-j", job, "-o", "%A %i"}).output;
+  for (int i : {0, 1})
+    if (test::contains(listing, job + " " + job + "_" + std::to_string(i))) target = i;
+  ASSERT_GE(target, 0) << "no task with the array's own job id:\n" << listing;
+  const int other = 1 - target;
+  const std::string targetTask = job + "_" + std::to_string(target);
+  auto sc = run({"scancel", "--signal=TERM", "--batch", targetTask});
+  ASSERT_EQ(sc.exitCode, 0) << sc.output;
+  ASSERT_TRUE(test::waitFor([&] { return test::contains(test::slurp(taskLog(target)), "task requeued"); }, 60s))
+      << test::slurp(taskLog(target));
+  const std::time_t requeued = std::time(nullptr);
+  EXPECT_TRUE(test::contains(test::slurp(taskLog(target)), "task requeued (" + targetTask + ")"))
+      << test::slurp(taskLog(target));
+  // The other task was not touched: it runs to its end in its first allocation.
+  ASSERT_TRUE(test::waitFor([&] { return fs::exists(caseDir(other) + "/summary.json"); }, 240s))
+      << test::slurp(taskLog(other));
+  const std::string otherLog = test::slurp(taskLog(other));
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(caseDir(other) + "/summary.json"))["status"], "complete") << otherLog;
+  EXPECT_FALSE(test::contains(otherLog, "DUE TO JOB REQUEUE")) << otherLog;
+  EXPECT_FALSE(test::contains(otherLog, "TERM received")) << otherLog;
+  EXPECT_FALSE(test::contains(otherLog, "resuming")) << otherLog;
+  // The TERMed one resumes from its checkpoint and completes.
+  ASSERT_NO_FATAL_FAILURE(makeEligibleNow(targetTask, requeued));
+  ASSERT_TRUE(test::waitFor([&] { return queueEmpty(job); }, 240s)) << test::slurp(taskLog(target));
+  const std::string targetLog = test::slurp(taskLog(target));
+  EXPECT_TRUE(test::contains(targetLog, "resuming from its newest checkpoint")) << targetLog;
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(caseDir(target) + "/summary.json"))["status"], "complete") << targetLog;
+  auto st = run({test::bin("orchestrator"), "sweep", "status", out});
+  EXPECT_TRUE(test::contains(st.output, "2 done, 0 running, 0 pending, 0 failed")) << st.output;
+}
+
+// A plain scancel TERMs every process of the task at once: the orchestrator (twice: the
+// task runner forwards its own TERM), both services and the runner. The run still finishes
+// its window and checkpoints (Signals.hpp, ServiceRuntime.hpp); the task is not requeued
+// (its owner cancelled it), and submitting the sweep again resumes it to the same end as an
+// uninterrupted run. It used to abort on the second TERM ("second interrupt"), losing the
+// work since the last periodic checkpoint.
+TEST_F(SlurmCluster, PlainScancelCheckpointsAndResubmittingResumesIdentical) {
+  test::TempDir dir("slurm-scancel");
+  const std::string file = writeSweep(dir, "one", "[0.6]", "4.0e-5");
+  const std::string out = dir / "slurm", local = dir / "local";
+  const std::string caseDir = out + "/cases/pp0.6_pm1", taskLog = out + "/slurm/logs/task-0.out";
+  const std::string caseLog = out + "/cases/pp0.6_pm1.log";
+  auto sub = run({test::bin("orchestrator"), "sweep", file, "--out", out, "--engine", "slurm"});
+  ASSERT_EQ(sub.exitCode, 0) << sub.output;
+  const std::string job = trimmed(test::slurp(out + "/slurm/job_id"));
+  ASSERT_TRUE(test::waitFor(
+      [&] { return fs::exists(caseDir + "/checkpoints/500/manifest.json") || fs::exists(caseDir + "/summary.json"); },
+      120s))
+      << test::slurp(taskLog);
+  ASSERT_FALSE(fs::exists(caseDir + "/summary.json")) << "the run ended before the scancel";
+  auto sc = run({"scancel", job + "_0"});
+  ASSERT_EQ(sc.exitCode, 0) << sc.output;
+  ASSERT_TRUE(test::waitFor([&] { return queueEmpty(job); }, 120s)) << test::slurp(taskLog);
+  const std::string tlog = test::slurp(taskLog), clog = test::slurp(caseLog);
+  EXPECT_TRUE(test::contains(tlog, "stopped with a checkpoint; " + job + "_0 is")) << tlog;
+  EXPECT_TRUE(test::contains(tlog, "so it is not requeued")) << tlog;
+  EXPECT_FALSE(test::contains(clog, "aborting without a checkpoint")) << clog;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(clog, m, std::regex("interrupted; checkpoint written at window ([0-9]+)"))) << clog;
+  const int stoppedAt = std::stoi(m[1]);
+  EXPECT_GT(stoppedAt, 500) << "the work since the periodic checkpoint was kept";
+  EXPECT_TRUE(fs::exists(caseDir + strformat("/checkpoints/%d/manifest.json", stoppedAt)));
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(caseDir + "/summary.json"))["status"], "stopped");
+  auto st = run({test::bin("orchestrator"), "sweep", "status", out});
+  EXPECT_TRUE(test::contains(st.output, "submit the sweep again to resume it")) << st.output;
+  // Submitting again runs the case on from that checkpoint.
+  auto again = run({test::bin("orchestrator"), "sweep", file, "--out", out, "--engine", "slurm"});
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  const std::string job2 = trimmed(test::slurp(out + "/slurm/job_id"));
+  ASSERT_NE(job2, job);
+  auto loc = run({test::bin("orchestrator"), "sweep", file, "--out", local, "--quiet"}, 300s);
+  ASSERT_EQ(loc.exitCode, 0) << loc.output;
+  ASSERT_TRUE(test::waitFor([&] { return queueEmpty(job2); }, 240s)) << test::slurp(taskLog);
+  const std::string tlog2 = test::slurp(taskLog);
+  EXPECT_TRUE(test::contains(tlog2, "case pp0.6_pm1 (task 0): resuming from its newest checkpoint")) << tlog2;
+  EXPECT_TRUE(test::contains(test::slurp(caseLog), strformat("checkpoints/%d (window %d", stoppedAt, stoppedAt)));
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(caseDir + "/summary.json"))["status"], "complete");
   std::string why;
   EXPECT_TRUE(finalStatesEqual(caseDir, local + "/cases/pp0.6_pm1", &why)) << why;
 }

@@ -15,6 +15,7 @@
 #include <random>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include "TestSupport.hpp"
 #include "DiagnosticsSeries.hpp"
@@ -90,6 +91,9 @@ TEST(Backbone, MockRunCompletesWithCheckpointsAndOutputs) {
   EXPECT_EQ(s["status"], "complete");
   EXPECT_EQ(s["windows"], 600);
   EXPECT_EQ(s["final_diagnostics"]["dem/generated"].get<double>(), 200.0);
+  // A service's start-up lines are information, not warnings (the capability warning stays).
+  EXPECT_TRUE(test::contains(r.log(), "info: dem service: mock_dem: no contacts are computed")) << r.log();
+  EXPECT_FALSE(test::contains(r.log(), "warning: dem service: mock_dem:")) << r.log();
   // Particle snapshots with an XDMF descriptor that refers to existing datasets.
   int items = 0;
   auto problems = test::checkXdmf(r.out + "/snapshots/particles.xdmf", &items);
@@ -125,6 +129,123 @@ TEST(Backbone, InterruptedAndResumedRunIsBitIdentical) {
   // The diagnostics series has no gap or duplicate after the resume.
   const auto s = summaryOf(out);
   EXPECT_EQ(s["status"], "complete");
+}
+
+namespace {
+
+/// PID of a service as the orchestrator's log names it ("started dem service (pid N)").
+int servicePid(const std::string& log, const std::string& name) {
+  std::smatch m;
+  const std::regex re("started " + name + " service \\(pid ([0-9]+)\\)");
+  return std::regex_search(log, m, re) ? std::stoi(m[1]) : -1;
+}
+
+/// Sends `sig` to `pid` and waits until it has been delivered (no longer pending in
+/// /proc/PID/status): two signals sent back to back would otherwise merge into one.
+bool signalDelivered(int pid, int sig) {
+  if (::kill(pid, sig) != 0) return false;
+  const unsigned long long bit = 1ull << (sig - 1);
+  return test::waitFor(
+      [&] {
+        const std::string st = test::slurp("/proc/" + std::to_string(pid) + "/status");
+        if (st.empty() || test::contains(st, "\nState:\tZ")) return true;  // it has ended
+        for (const char* field : {"\nShdPnd:\t", "\nSigPnd:\t"}) {
+          const size_t at = st.find(field);
+          if (at != std::string::npos && (std::stoull(st.substr(at + 9, 16), nullptr, 16) & bit)) return false;
+        }
+        return true;
+      },
+      10s);
+}
+
+/// A mock run whose DEM answers window 300 late (0.3 s), started in the background; the
+/// stop signals of these tests are sent while the orchestrator waits for that reply, so the
+/// orderly stop ends at window 301.
+struct SlowWindowRun {
+  explicit SlowWindowRun(const std::string& tag)
+      : dir(tag), out(dir / "out"),
+        file(test::writeMockCase(dir, {{"services.dem.command", "[mock_dem, --slow-at-window, 300]"}})),
+        proc({test::bin("orchestrator"), "run", file, "--out", out, "--quiet"}, dir / "stdout.txt") {}
+  /// Waits until the DEM is in its late reply of window 300.
+  bool inTheSlowWindow() {
+    return test::waitFor(
+        [&] { return test::contains(test::slurp(out + "/logs/dem.stderr.log"), "replying 0.3 s late") || !proc.running(); },
+        60s) &&
+           proc.running();
+  }
+  test::TempDir dir;
+  std::string out, file;
+  test::BackgroundProcess proc;
+};
+
+}  // namespace
+
+// A repeated SIGTERM never aborts the orderly stop (Signals.hpp): Slurm's scancel TERMs the
+// orchestrator and the task runner forwards its own TERM, two in a row. The run finishes
+// its window, checkpoints and exits 0; it used to take the second as "second interrupt"
+// and abort without a checkpoint (exit 130).
+TEST(Backbone, RepeatedTermStillEndsWithACheckpoint) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  SlowWindowRun run("term-twice");
+  ASSERT_TRUE(run.inTheSlowWindow()) << test::slurp(run.dir / "stdout.txt");
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(signalDelivered(run.proc.pid(), SIGTERM));
+  auto res = run.proc.wait(60s);
+  ASSERT_FALSE(res.timedOut);
+  ASSERT_EQ(res.exitCode, 0) << res.output;
+  EXPECT_TRUE(test::contains(res.output, "SIGTERM again: still finishing the window")) << res.output;
+  EXPECT_TRUE(test::contains(res.output, "stopped at window 301")) << res.output;
+  EXPECT_TRUE(fs::exists(run.out + "/checkpoints/301/manifest.json"));
+  EXPECT_EQ(summaryOf(run.out)["status"], "stopped");
+  RunOutcome resumed = runOrchestrator(run.file, run.out, {"--resume"});
+  ASSERT_EQ(resumed.result.exitCode, 0) << resumed.result.output;
+  EXPECT_TRUE(test::contains(resumed.log(), "checkpoints/301 (window 301")) << resumed.log();
+  expectSameFinalState(ref.out, run.out);
+}
+
+// A TERM to every process of the run at once (what scancel does to a Slurm job): the
+// services keep answering until the orchestrator has finished its window and checkpointed
+// (ServiceRuntime.hpp); they used to die of the TERM, and the work since the last periodic
+// checkpoint was lost.
+TEST(Backbone, TermToTheWholeJobEndsWithACheckpoint) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  SlowWindowRun run("term-job");
+  ASSERT_TRUE(run.inTheSlowWindow()) << test::slurp(run.dir / "stdout.txt");
+  const std::string log = test::slurp(run.out + "/orchestrator.log");
+  const int fluid = servicePid(log, "fluid"), dem = servicePid(log, "dem");
+  ASSERT_GT(fluid, 0) << log;
+  ASSERT_GT(dem, 0) << log;
+  ::kill(fluid, SIGTERM);
+  ::kill(dem, SIGTERM);
+  run.proc.signal(SIGTERM);
+  auto res = run.proc.wait(60s);
+  ASSERT_FALSE(res.timedOut);
+  ASSERT_EQ(res.exitCode, 0) << res.output;
+  EXPECT_TRUE(test::contains(res.output, "stopped at window 301")) << res.output;
+  EXPECT_TRUE(fs::exists(run.out + "/checkpoints/301/manifest.json")) << res.output;
+  EXPECT_FALSE(test::contains(res.output, "relaunching")) << res.output;
+  for (const char* svc : {"fluid", "dem"}) {
+    const std::string err = test::slurp(run.out + "/logs/" + svc + ".stderr.log");
+    EXPECT_TRUE(test::contains(err, "SIGTERM: serving the orchestrator until it shuts this service down")) << err;
+    EXPECT_TRUE(test::contains(res.output, std::string(svc) + " service ended (exit status 0)")) << res.output;
+  }
+  RunOutcome resumed = runOrchestrator(run.file, run.out, {"--resume"});
+  ASSERT_EQ(resumed.result.exitCode, 0) << resumed.result.output;
+  expectSameFinalState(ref.out, run.out);
+}
+
+// A second Ctrl-C still gives up on the orderly stop at once (Signals.hpp).
+TEST(Backbone, SecondInterruptAbortsWithoutACheckpoint) {
+  SlowWindowRun run("int-twice");
+  ASSERT_TRUE(run.inTheSlowWindow()) << test::slurp(run.dir / "stdout.txt");
+  ASSERT_TRUE(signalDelivered(run.proc.pid(), SIGINT));
+  ::kill(run.proc.pid(), SIGINT);
+  auto res = run.proc.wait(60s);
+  ASSERT_FALSE(res.timedOut);
+  EXPECT_EQ(res.exitCode, 130) << res.output;
+  EXPECT_TRUE(test::contains(res.output, "second interrupt, aborting without a checkpoint")) << res.output;
+  EXPECT_FALSE(fs::exists(run.out + "/checkpoints/301"));
 }
 
 TEST(Backbone, RestartFromAGivenCheckpointIsBitIdentical) {
@@ -240,6 +361,102 @@ TEST(Backbone, ServiceDyingDuringASendIsNamedAtOnceAndTheRunRecovers) {
   // the relaunch and 100 windows again, a few seconds at most.
   EXPECT_LT(r.result.seconds, ref.result.seconds + 8.0) << "reference " << ref.result.seconds << " s";
   expectSameFinalState(ref.out, r.out);
+}
+
+namespace {
+
+/// A process that is gone, or a zombie nobody reaps (what init leaves here): not running.
+bool processAlive(int pid) {
+  const std::string stat = test::slurp("/proc/" + std::to_string(pid) + "/stat");
+  const size_t close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
+}
+
+}  // namespace
+
+// A launcher that never starts the service and keeps a child (here a shell waiting on a
+// `sleep`): the start-up timeout ends the try, and the teardown ends the launcher's whole
+// process group (the child too, named in the log) at once, with no reply timeout spent on
+// a shutdown message that nobody can take. It used to signal the launcher alone, leave each
+// try's `sleep` running under init and take the reply timeout more per try (10 s here).
+TEST(Backbone, HangingLauncherIsEndedWithItsChildrenAndTeardownIsBounded) {
+  test::TempDir dir("hanging-launcher");
+  const std::string children = dir / "children";
+  const std::string file = test::writeMockCase(
+      dir, {{"services.fluid.launcher", "[/bin/sh, -c, 'sleep 1000 & echo $! >> " + children + "; wait', launcher]"},
+            {"supervision.startup_timeout", "2"},
+            {"supervision.max_consecutive_failures", "3"}});
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  std::vector<int> pids;
+  {
+    std::istringstream in(test::slurp(children));
+    for (int p; in >> p;) pids.push_back(p);
+  }
+  std::vector<int> survivors;
+  for (int p : pids)
+    if (processAlive(p)) survivors.push_back(p);
+  for (int p : survivors) ::kill(p, SIGKILL);  // (only when the test fails)
+  EXPECT_FALSE(r.result.timedOut);
+  EXPECT_EQ(r.result.exitCode, 1) << r.result.output;
+  EXPECT_TRUE(test::contains(r.result.output, "stopping after 3 consecutive failures")) << r.result.output;
+  ASSERT_EQ(pids.size(), 3u) << test::slurp(children);
+  EXPECT_TRUE(survivors.empty()) << survivors.size() << " of the launchers' children outlived the run";
+  for (int p : pids) {
+    EXPECT_TRUE(test::contains(r.log(), "pid " + std::to_string(p) + " (sleep)")) << r.log();
+  }
+  EXPECT_TRUE(test::contains(r.log(), "fluid service: ended its process group: ")) << r.log();
+  EXPECT_TRUE(test::contains(r.log(), "ended by SIGTERM")) << r.log();
+  // Three tries of the 2 s start-up timeout, and a teardown of well under a second each
+  // (the reply timeout is 10 s: one of those per try used to be spent on the teardown).
+  EXPECT_LT(r.result.seconds, 3 * 2.0 + 5.0) << r.result.output;
+}
+
+namespace {
+
+std::vector<std::string> keyFilesIn(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".keys") out.push_back(e.path().filename().string());
+  return out;
+}
+
+}  // namespace
+
+// The key file of a launched tcp service (its CURVE secret, beside the logs) goes away on
+// every path, not only after the service's hello: a launcher that exits at once, one that
+// hangs, and a session killed while it waited for a hello (the next session removes it).
+TEST(Backbone, KeyFilesOfServicesThatNeverSaidHelloAreRemoved) {
+  test::TempDir dir("keys");
+  const Overrides tcp{{"services.fluid.endpoint", "tcp"}, {"supervision.startup_timeout", "2"},
+                      {"supervision.max_consecutive_failures", "2"}};
+  for (const std::string launcher : {"[/bin/sh, -c, 'exit 3', launcher]", "[/bin/sh, -c, 'sleep 1000', launcher]"}) {
+    SCOPED_TRACE(launcher);
+    Overrides o = tcp;
+    o.push_back({"services.fluid.launcher", launcher});
+    const std::string out = dir / ("out" + std::to_string(launcher.size()));
+    RunOutcome r = runOrchestrator(test::writeMockCase(dir, o), out);
+    EXPECT_EQ(r.result.exitCode, 1) << r.result.output;
+    EXPECT_TRUE(test::contains(r.log(), "started fluid service")) << r.log();
+    EXPECT_EQ(keyFilesIn(out + "/logs"), std::vector<std::string>{}) << r.log();
+  }
+  // kill -9 of the orchestrator while its launched service has not said hello.
+  Overrides o = tcp;
+  o.push_back({"services.fluid.launcher", "[/bin/sh, -c, 'sleep 1000', launcher]"});
+  o.push_back({"supervision.startup_timeout", "60"});
+  const std::string out = dir / "killed";
+  {
+    test::BackgroundProcess p({test::bin("orchestrator"), "run", test::writeMockCase(dir, o), "--out", out, "--quiet"},
+                              dir / "killed.txt");
+    ASSERT_TRUE(test::waitFor([&] { return !keyFilesIn(out + "/logs").empty() || !p.running(); }, 30s));
+    p.signal(SIGKILL);
+    p.wait(30s);
+  }
+  ASSERT_EQ(keyFilesIn(out + "/logs").size(), 1u) << "the killed session left its key file";
+  RunOutcome resumed = runOrchestrator(test::writeMockCase(dir, {}, "plain.yaml"), out, {"--resume"});
+  EXPECT_EQ(resumed.result.exitCode, 0) << resumed.result.output;
+  EXPECT_EQ(keyFilesIn(out + "/logs"), std::vector<std::string>{});
+  EXPECT_TRUE(test::contains(resumed.log(), "a key file left by an earlier session")) << resumed.log();
 }
 
 namespace {
@@ -433,12 +650,109 @@ TEST(Backbone, BadConfigStartsNothing) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+// `orchestrator check /dev/zero` used to read for ever (4.2 GB after 8 s): refused at once.
+TEST(Backbone, CheckOfAnUnboundedInputAnswersAtOnce) {
+  for (const char* input : {"/dev/zero", "/dev/urandom"}) {
+    auto r = test::runProcess({test::bin("orchestrator"), "check", input}, 30s);
+    EXPECT_FALSE(r.timedOut) << input;
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(test::contains(r.output, std::string(input) + ": is a character device; expected a YAML file"))
+        << r.output;
+  }
+}
+
+// A bind address that is not this host's is refused by `check`, and `run` starts nothing:
+// it used to pass check with a warning, fail at run with exit 1 and leave a directory that
+// a fresh run then refused.
+TEST(Backbone, BindThatCannotWorkIsRefusedByCheckAndRunStartsNothing) {
+  test::TempDir dir("bad-bind");
+  const std::string file =
+      test::writeMockCase(dir, {{"services.fluid.endpoint", "tcp"}, {"services.fluid.bind", "1.2.3.4"}});
+  auto check = test::runProcess({test::bin("orchestrator"), "check", file}, 30s);
+  EXPECT_EQ(check.exitCode, 2) << check.output;
+  EXPECT_TRUE(test::contains(check.output, "services.fluid.bind: '1.2.3.4' is not an address of this host"))
+      << check.output;
+  RunOutcome r = runOrchestrator(file, dir / "out");
+  EXPECT_EQ(r.result.exitCode, 2) << r.result.output;
+  EXPECT_TRUE(test::contains(r.result.output, "nothing was started")) << r.result.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// --restart from something that is no usable checkpoint is a usage error found before
+// anything is created: it used to exit 1 after making a run skeleton in --out, which a
+// fresh run then refused ("ended before its first complete checkpoint").
+TEST(Backbone, RestartFromNoCheckpointStartsNothing) {
+  const RunOutcome& ref = referenceRun("serial", {});
+  ASSERT_EQ(ref.result.exitCode, 0);
+  test::TempDir dir("bad-restart");
+  const std::string file = test::writeMockCase(dir, {});
+  const std::string plain = dir / "plain-file";
+  writeFile(plain, "not a checkpoint\n");
+  const std::string other = test::writeMockCase(dir, {{"fluid.viscosity", "1.467"}}, "other.yaml");
+  const std::vector<std::pair<std::string, std::vector<std::string>>> tries{
+      {file, {"/nonexistent/checkpoint", "does not exist; expected a checkpoint directory"}},
+      {file, {plain, "is not a directory; expected a checkpoint directory"}},
+      {file, {dir.path(), "no manifest.json"}},
+      {other, {ref.out + "/checkpoints/200", "different configuration"}}};
+  for (const auto& [config, t] : tries) {
+    SCOPED_TRACE(t[0]);
+    RunOutcome r = runOrchestrator(config, dir / "out", {"--restart", t[0]});
+    EXPECT_EQ(r.result.exitCode, 2) << r.result.output;
+    EXPECT_TRUE(test::contains(r.result.output, t[1])) << r.result.output;
+    EXPECT_TRUE(test::contains(r.result.output, "(nothing was started)")) << r.result.output;
+    EXPECT_FALSE(fs::exists(dir / "out")) << "a run skeleton was left";
+  }
+  // The same --out then takes a fresh run.
+  RunOutcome fresh = runOrchestrator(file, dir / "out");
+  EXPECT_EQ(fresh.result.exitCode, 0) << fresh.result.output;
+}
+
+// The command line takes a number only when all of it is one, and each option once:
+// '--jobs 2abc' used to run with 2 jobs and a second --out silently won.
+TEST(Backbone, CommandLineRefusesPartNumbersAndRepeatedOptions) {
+  test::TempDir dir("cli");
+  const std::string missing = dir / "no-such.yaml";  // nothing may run, whatever is wrong
+  const std::vector<std::pair<std::vector<std::string>, std::string>> tries{
+      {{"sweep", missing, "--jobs", "2abc"}, "--jobs expects an integer 1..64, got '2abc'"},
+      {{"sweep", missing, "--jobs", "2.5"}, "--jobs expects an integer 1..64, got '2.5'"},
+      {{"sweep", missing, "--jobs", " 2"}, "--jobs expects an integer 1..64, got ' 2'"},
+      {{"sweep", missing, "--jobs", "+2"}, "--jobs expects an integer 1..64, got '+2'"},
+      {{"sweep", missing, "--out", dir / "a", "--out", dir / "b"}, "--out is given twice"},
+      {{"sweep", missing, "--engine", "local", "--engine", "slurm"}, "--engine is given twice"},
+      {{"run", missing, "--out", dir / "a", "--out", dir / "b"}, "--out is given twice"},
+      {{"run", missing, "--resume", "--resume"}, "--resume is given twice"},
+      {{"check", missing, "--out", dir / "a"}, "check takes one configuration file"},
+      {{"sweep", "task", dir.path(), "1x"}, "case index expects an integer >= 0, got '1x'"}};
+  for (const auto& [args, message] : tries) {
+    std::vector<std::string> argv{test::bin("orchestrator")};
+    argv.insert(argv.end(), args.begin(), args.end());
+    SCOPED_TRACE(join(argv, " "));
+    auto r = test::runProcess(argv, 30s);
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(test::contains(r.output, message)) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "a"));
+  EXPECT_FALSE(fs::exists(dir / "b"));
+}
+
+// `orchestrator check` warns when the fluid kernel of an inserted particle reaches past
+// the inlet (the config stays valid: exit 0).
+TEST(Backbone, CheckWarnsWhenTheKernelStraddlesTheInlet) {
+  test::TempDir dir("kernel-inlet");
+  const std::string file =
+      test::writeMockCase(dir, {{"fluid.kernel", "{bandwidth: 2.0e-6}"}, {"dem.insertion.plane_z", "4.0e-6"}});
+  auto r = test::runProcess({test::bin("orchestrator"), "check", file}, 30s);
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_TRUE(test::contains(r.output, "warning: " + file + ":")) << r.output;
+  EXPECT_TRUE(test::contains(r.output, "the inlet cuts the kernel of each particle inserted")) << r.output;
+}
+
 TEST(Backbone, FreshRunRefusesToOverwriteAnExistingRun) {
   const RunOutcome& ref = referenceRun("serial", {});
   ASSERT_EQ(ref.result.exitCode, 0);
   const std::string before = sha256File(ref.out + "/final/dem.h5");
   RunOutcome r = runOrchestrator(ref.out + "/config.yaml", ref.out);
-  EXPECT_EQ(r.result.exitCode, 1);
+  EXPECT_EQ(r.result.exitCode, 2) << "a usage refusal (README: exit status)";
   EXPECT_TRUE(test::contains(r.result.output, "already holds a run")) << r.result.output;
   EXPECT_EQ(sha256File(ref.out + "/final/dem.h5"), before);
 }
@@ -450,7 +764,7 @@ TEST(Backbone, ResumeWithDifferentPhysicsIsRefusedUnlessForced) {
   ASSERT_EQ(first.result.exitCode, 0) << first.result.output;
   const std::string longer = test::writeMockCase(dir, {{"fluid.viscosity", "1.467"}}, "other.yaml");
   RunOutcome refused = runOrchestrator(longer, dir / "out", {"--resume"});
-  EXPECT_EQ(refused.result.exitCode, 1);
+  EXPECT_EQ(refused.result.exitCode, 2) << "a usage refusal: the checkpoints are whole, the config is another";
   EXPECT_TRUE(test::contains(refused.result.output, "different configuration")) << refused.result.output;
   RunOutcome forced = runOrchestrator(longer, dir / "out", {"--resume", "--force"});
   EXPECT_EQ(forced.result.exitCode, 0) << forced.result.output;
@@ -474,6 +788,33 @@ TEST(Backbone, CorruptNewestCheckpointFallsBackToThePreviousOne) {
   EXPECT_TRUE(test::contains(resumed.result.output, "skipping checkpoint")) << resumed.result.output;
   EXPECT_TRUE(test::contains(resumed.log(), "restored both services from " + out + "/checkpoints/200")) << resumed.log();
   expectSameFinalState(referenceRun("serial", {}).out, out);
+}
+
+// A sweep of mock cases (mock_dem writes no contact network, so its summaries have no
+// porosity_eq17): complete cases count as done by their status. Running the finished sweep
+// again skips both (final/ untouched), and `sweep status` counts them done; they used to
+// be re-run every time and counted as "other".
+TEST(Backbone, FinishedMockSweepIsSkippedOnRerunAndCountedDone) {
+  test::TempDir dir("mock-sweep");
+  const std::string base = test::writeMockCase(dir, {{"run.end_time", "2.0e-6"}, {"output.plots", "false"}}, "base.yaml");
+  const std::string file = dir / "sweep.yaml";
+  writeFile(file, "sweep:\n  name: mocks\n  base: " + base + "\n  mu_r_pp: [0.5, 1.5]\n  mu_r_pm: [1.0]\n");
+  const std::string out = dir / "out";
+  auto first = test::runProcess({test::bin("orchestrator"), "sweep", file, "--out", out, "--quiet"}, 120s);
+  ASSERT_EQ(first.exitCode, 0) << first.output;
+  const std::string dem = out + "/cases/pp0.5_pm1/final/dem.h5";
+  ASSERT_TRUE(fs::exists(dem)) << first.output;
+  EXPECT_FALSE(nlohmann::json::parse(test::slurp(out + "/cases/pp0.5_pm1/summary.json")).contains("porosity_eq17"));
+  const auto before = fs::last_write_time(dem);
+  const std::string bytes = sha256File(dem);
+  auto again = test::runProcess({test::bin("orchestrator"), "sweep", file, "--out", out}, 120s);
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  EXPECT_TRUE(test::contains(again.output, "2 of 2 cases already complete, skipped")) << again.output;
+  EXPECT_EQ(fs::last_write_time(dem), before) << "a complete case was run again";
+  EXPECT_EQ(sha256File(dem), bytes);
+  auto st = test::runProcess({test::bin("orchestrator"), "sweep", "status", out}, 30s);
+  EXPECT_EQ(st.exitCode, 0) << st.output;
+  EXPECT_TRUE(test::contains(st.output, "2 done, 0 running, 0 pending, 0 failed, 0 other")) << st.output;
 }
 
 TEST(Backbone, ParallelSchemeOverTcpResumesBitIdentically) {

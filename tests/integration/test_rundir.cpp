@@ -12,6 +12,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 
 #include "TestSupport.hpp"
 #include "cfddem/common/Hdf5File.hpp"
@@ -133,6 +134,44 @@ TEST(RunDirectory, FullDiskIsNamedNotRelaunchedAndTheRunResumesOnceSpaceIsFree) 
   }
 }
 
+// A full disk at any point of the run (free space from 60 to 300 KiB, the disk filling in
+// a snapshot, a checkpoint or the diagnostics): no service crashes on its way out (mock_dem
+// used to die of SIGSEGV in HDF5's exit handler, H5F__close_cb, after a snapshot or state
+// file that could not be closed; the real services too), and no partial snapshot stays in
+// snapshots/ (every HDF5 file there is one the snapshot index lists).
+TEST(RunDirectory, FullDiskNeverCrashesAServiceAndLeavesNoPartialSnapshot) {
+  test::TempDir dir("diskfull-services");
+  const std::string file = test::writeMockCase(dir, {{"output.snapshot_every_windows", "100"}});
+  const std::string mnt = dir / "M";
+  TmpfsMount m(mnt, "size=3m");
+  if (!m.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (" << m.error() << "); the full-disk test needs root";
+  int full = 0;
+  for (uintmax_t leave = 60; leave <= 300; leave += 20) {
+    SCOPED_TRACE("free space left: " + std::to_string(leave) + " KiB");
+    const std::string out = mnt + "/run" + std::to_string(leave);
+    fillLeaving(mnt + "/filler", leave * 1024);
+    const auto r = runOrchestrator(file, out);
+    fs::remove(mnt + "/filler");
+    const std::string log = logOf(out);
+    EXPECT_TRUE(r.exitCode == 3 || r.exitCode == 0) << r.output;
+    full += r.exitCode == 3;
+    EXPECT_FALSE(test::contains(log, "killed by signal")) << log;
+    std::set<std::string> indexed;
+    for (const char* svc : {"dem", "fluid"}) {
+      const std::string index = out + "/snapshots/" + svc + "_index.json";
+      if (!fs::exists(index)) continue;
+      for (const auto& rec : nlohmann::json::parse(test::slurp(index)))
+        for (const auto& f : rec["files"]) indexed.insert(f.get<std::string>());
+    }
+    if (fs::exists(out + "/snapshots"))
+      for (const auto& e : fs::directory_iterator(out + "/snapshots"))
+        if (e.path().extension() == ".h5")
+          EXPECT_TRUE(indexed.count(e.path().filename().string())) << "partial snapshot left: " << e.path();
+    fs::remove_all(out);
+  }
+  EXPECT_GT(full, 5) << "the disk should have filled in most of these runs";
+}
+
 TEST(RunDirectory, KilledBeforeTheFirstCheckpointResumesFromWindowZero) {
   const Reference ref({});
   ASSERT_EQ(ref.result.exitCode, 0) << ref.result.output;
@@ -152,7 +191,7 @@ TEST(RunDirectory, KilledBeforeTheFirstCheckpointResumesFromWindowZero) {
   }
   ASSERT_FALSE(fs::exists(out + "/checkpoints/200"));
   const auto fresh = runOrchestrator(file, out);
-  EXPECT_EQ(fresh.exitCode, 1);
+  EXPECT_EQ(fresh.exitCode, 2) << "a usage refusal (README: exit status)";
   EXPECT_TRUE(test::contains(fresh.output, "ended before its first complete checkpoint; continue it with --resume"))
       << fresh.output;
   const auto resumed = runOrchestrator(file, out, {"--resume"});
@@ -175,7 +214,7 @@ TEST(RunDirectory, MissingServiceCommandLeavesADirectoryThatResumes) {
   EXPECT_EQ(summaryOf(out)["status"], "failed");
   EXPECT_EQ(summaryOf(out)["windows"], 0);
   const auto fresh = runOrchestrator(file, out);
-  EXPECT_EQ(fresh.exitCode, 1);
+  EXPECT_EQ(fresh.exitCode, 2) << "a usage refusal (README: exit status)";
   EXPECT_TRUE(test::contains(fresh.output, "continue it with --resume (it starts again from window 0)"))
       << fresh.output;
   const auto resumed = runOrchestrator(file, out, {"--resume"});
@@ -205,10 +244,10 @@ TEST(RunDirectory, SecondRunOnALockedDirectoryIsRefusedAndAKilledHolderDoesNotBl
   EXPECT_EQ(test::slurp(out + "/run.lock"), pid + "\n");
   const std::string diagBefore = sha256File(out + "/checkpoints/200/diagnostics.h5");
   const auto second = runOrchestrator(file, out, {"--resume"});
-  EXPECT_EQ(second.exitCode, 1) << second.output;
+  EXPECT_EQ(second.exitCode, 2) << second.output;
   EXPECT_TRUE(test::contains(second.output, "is in use by another orchestrator (pid " + pid)) << second.output;
   const auto report = test::runProcess({test::bin("orchestrator"), "report", out}, 30s);
-  EXPECT_EQ(report.exitCode, 1) << report.output;
+  EXPECT_EQ(report.exitCode, 2) << report.output;
   EXPECT_TRUE(test::contains(report.output, "(pid " + pid)) << report.output;
   EXPECT_EQ(sha256File(out + "/checkpoints/200/diagnostics.h5"), diagBefore);
   holder.signal(SIGKILL);
@@ -299,6 +338,69 @@ TEST(RunDirectory, EtaAfterARelaunchUsesThisProcessRate) {
     EXPECT_FALSE(test::contains(e, " h ") || test::contains(e, "min")) << "window " << (*it)[1] << ": ETA " << e;
   }
   EXPECT_GT(lines, 0u) << r.output;
+}
+
+// A symbolic link where a session writes one of its files (ln -s victim DIR/run.lock) is
+// never followed: the run is refused before anything is written, naming the link, and the
+// link's target is left as it was (the lock used to write its PID into it, the log and the
+// services' logs and snapshots to append or write through theirs). A dangling link is not
+// followed either (nothing is created at its target).
+TEST(RunDirectory, SymbolicLinksInTheRunDirectoryAreNeverFollowed) {
+  test::TempDir dir("symlinks");
+  const std::string file = test::writeMockCase(dir, {{"run.end_time", "2.0e-6"}});
+  const std::string precious = "precious contents\n";
+  int n = 0;
+  for (const std::string entry : {"run.lock", "orchestrator.log", "config.yaml", "logs/fluid.stderr.log",
+                                  "logs/dem.stdout.log", "snapshots/particles_000000000200.h5",
+                                  "plots/pressure_drop.png", "logs", "snapshots"}) {
+    SCOPED_TRACE(entry);
+    const std::string out = dir / ("out" + std::to_string(n)), victim = dir / ("victim" + std::to_string(n));
+    ++n;
+    const bool isDir = entry == "logs" || entry == "snapshots";
+    if (isDir) fs::create_directories(victim);
+    else std::ofstream(victim) << precious;
+    fs::create_directories(fs::path(out + "/" + entry).parent_path());
+    fs::create_symlink(victim, out + "/" + entry);
+    const auto r = runOrchestrator(file, out);
+    EXPECT_EQ(r.exitCode, 2) << r.output;
+    EXPECT_TRUE(test::contains(r.output, out + "/" + entry + "' is a symbolic link")) << r.output;
+    EXPECT_TRUE(test::contains(r.output, "nothing was changed")) << r.output;
+    if (isDir) EXPECT_TRUE(fs::is_empty(victim)) << "written into the linked directory";
+    else EXPECT_EQ(test::slurp(victim), precious) << "written through the link";
+    EXPECT_FALSE(fs::exists(out + "/summary.json"));
+  }
+  // A dangling link: its target must not come into existence.
+  const std::string out = dir / "dangling", target = dir / "created-through-the-link";
+  fs::create_directories(out);
+  fs::create_symlink(target, out + "/orchestrator.log");
+  const auto r = runOrchestrator(file, out);
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_FALSE(fs::exists(target));
+  // The same directory runs once the link is gone.
+  fs::remove(out + "/orchestrator.log");
+  EXPECT_EQ(runOrchestrator(file, out).exitCode, 0);
+}
+
+// The first progress line does not extrapolate from the start-up (here a DEM whose
+// launcher takes 2 s to start it; for the real fluid, its spin-up at configure): every ETA
+// of a run of seconds says seconds or '?'. The first one used to be the start-up time times
+// the windows left (about 20 min here; 55-67 h for the study's spin-up).
+TEST(RunDirectory, FirstEtaDoesNotExtrapolateFromTheStartUp) {
+  test::TempDir dir("eta-start");
+  const std::string file = test::writeMockCase(
+      dir, {{"services.dem.launcher", "[/bin/sh, -c, 'sleep 2; exec \"$@\"', launcher]"},
+            {"output.progress_interval", "0.001"}});
+  const auto r = runOrchestrator(file, dir / "out", {}, false);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::regex eta("window (\\d+)/600 .* ETA ([^|]*)\\|");
+  size_t lines = 0;
+  for (auto it = std::sregex_iterator(r.output.begin(), r.output.end(), eta); it != std::sregex_iterator(); ++it) {
+    ++lines;
+    const std::string e = (*it)[2];
+    EXPECT_FALSE(test::contains(e, " h ") || test::contains(e, "min")) << "window " << (*it)[1] << ": ETA " << e;
+    if (lines == 1) EXPECT_EQ(e, "? ") << "the first line (window " << (*it)[1] << ") has no rate to go by yet";
+  }
+  EXPECT_GT(lines, 2u) << r.output;
 }
 
 TEST(RunDirectory, OutOnAFileOrAReadOnlyFilesystemIsAUsageError) {

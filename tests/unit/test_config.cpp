@@ -2,10 +2,17 @@
 // that names the file, the key path, the value and what was expected (issue 2, item 3).
 #include <gtest/gtest.h>
 
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <fstream>
+#include <functional>
 
 #include "ConfigNode.hpp"
 #include "RunConfig.hpp"
+#include "Sweep.hpp"
 #include "TestSupport.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -204,6 +211,85 @@ TEST(Config, YamlSyntaxErrorNamesTheLine) {
     EXPECT_NE(std::string(e.what()).find("bad.yaml:"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos);
   }
+}
+
+namespace {
+std::string configErrorOf(const std::function<void()>& load) {
+  try {
+    load();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// Inputs are bounded before a byte is parsed (README, "Limits"): a config or sweep file
+// that is not a regular file (/dev/zero used to be read for ever, 4.2 GB after 8 s; a FIFO
+// would block) or that is larger than 1 MiB (a 50 MB one took 14 s and 2.5 GB) is refused
+// naming the file and what was expected. A file of exactly the limit is read.
+TEST(Config, NonRegularOrOversizedInputIsRefusedBeforeParsing) {
+  test::TempDir dir("config-limits");
+  ASSERT_EQ(::mkfifo((dir / "fifo.yaml").c_str(), 0600), 0);
+  for (const auto& [file, what] : std::vector<std::pair<std::string, std::string>>{
+           {"/dev/zero", "/dev/zero: is a character device; expected a YAML file"},
+           {dir / "fifo.yaml", "fifo.yaml: is a FIFO; expected a YAML file"},
+           {dir.path(), ": is a directory; expected a YAML file"}}) {
+    SCOPED_TRACE(file);
+    EXPECT_NE(configErrorOf([&] { loadRunConfig(file); }).find(what), std::string::npos);
+    EXPECT_NE(configErrorOf([&] { loadSweepConfig(file); }).find(what), std::string::npos);
+  }
+  // The mock base case padded with comments to the limit, and one byte more.
+  const std::string base = readFile(baseCase());
+  std::string atLimit = base;
+  while (atLimit.size() < kMaxConfigBytes) atLimit += std::string(std::min<size_t>(79, kMaxConfigBytes - atLimit.size() - 1), '#') + "\n";
+  ASSERT_EQ(atLimit.size(), kMaxConfigBytes);
+  writeFile(dir / "at_limit.yaml", atLimit);
+  EXPECT_NO_THROW(loadRunConfig(dir / "at_limit.yaml"));
+  writeFile(dir / "over.yaml", atLimit + "#");
+  const std::string msg = configErrorOf([&] { loadRunConfig(dir / "over.yaml"); });
+  EXPECT_NE(msg.find("over.yaml: 1048577 bytes; a configuration or sweep file holds at most 1048576 bytes"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(configErrorOf([&] { loadSweepConfig(dir / "over.yaml"); }).find("holds at most 1048576 bytes"),
+            std::string::npos);
+  EXPECT_NE(configErrorOf([&] { parseRunConfig(atLimit + "#", "text.yaml"); }).find("text.yaml: 1048577 bytes"),
+            std::string::npos);
+}
+
+// What YAML::Load would drop or cut without a word: a second document ('---' and more keys
+// after the first document) and a NUL byte ('seed: 2024\0 0601' read as seed 2024, the same
+// config hash as 'seed: 2024'); any other control byte. Each refused naming line and column.
+TEST(Config, SecondDocumentAndControlBytesAreRefused) {
+  const std::string base = readFile(baseCase());
+  const std::string secondDoc = base + "---\nrun: {seed: 7}\n";
+  const std::string lines = std::to_string(std::count(base.begin(), base.end(), '\n') + 1);
+  std::string msg = configErrorOf([&] { parseRunConfig(secondDoc, "two.yaml"); });
+  EXPECT_NE(msg.find("two.yaml:" + lines + ":1: a second YAML document begins here"), std::string::npos) << msg;
+  // A leading '---' before the one document, and a closing '...', are fine.
+  EXPECT_NO_THROW(parseRunConfig("---\n" + base + "...\n", "one.yaml"));
+  const size_t at = base.find("seed: 12345");
+  ASSERT_NE(at, std::string::npos);
+  const size_t line = static_cast<size_t>(std::count(base.begin(), base.begin() + static_cast<long>(at), '\n') + 1);
+  const size_t column = at - (base.rfind('\n', at) + 1) + 1;  // of the key
+  // Both used to be read as seed 12345, with the hash of 'seed: 12345'.
+  for (const std::string value : {std::string("\"12345\0 0601\"", 13), std::string("12345\0" "0601", 10)}) {
+    std::string nul = base;
+    nul.replace(at, 11, "seed: " + value);
+    msg = configErrorOf([&] { parseRunConfig(nul, "nul.yaml"); });
+    const size_t nulColumn = column + 6 + value.find('\0');
+    EXPECT_NE(msg.find(strformat("nul.yaml:%zu:%zu: a NUL byte (\\0) in the text", line, nulColumn)), std::string::npos)
+        << msg;
+  }
+  std::string bell = base;
+  bell.replace(bell.find("mock_base"), 9, "mock\x07" "base");
+  msg = configErrorOf([&] { parseRunConfig(bell, "bell.yaml"); });
+  EXPECT_NE(msg.find("the control byte 0x07 in the text"), std::string::npos) << msg;
+  // Tabs, CR LF line ends and UTF-8 stay accepted.
+  std::string crlf;
+  for (char c : base) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_NO_THROW(parseRunConfig(crlf, "crlf.yaml"));
+  EXPECT_NO_THROW(parseRunConfig(base + "# \u03bc_r, tab:\t.\n", "utf8.yaml"));
 }
 
 TEST(Config, ValidCaseBuildsBothSetups) {
@@ -482,13 +568,103 @@ TEST(Config, LauncherAndBindAreRead) {
   test::writeCase(baseCase(), {{"services.fluid.endpoint", "tcp"}, {"services.fluid.bind", "ib0"},
                                {"services.fluid.launcher", "[srun, --nodes=1, --ntasks=1, --exclusive]"}},
                   dir / "l.yaml");
-  const RunConfig rc = loadRunConfig(dir / "l.yaml");
+  // Read as on a login node: ib0 is an interface of the compute nodes, not necessarily here.
+  const RunConfig rc = loadRunConfig(dir / "l.yaml", HostChecks::Elsewhere);
   EXPECT_EQ(rc.fluid.launcher, (std::vector<std::string>{"srun", "--nodes=1", "--ntasks=1", "--exclusive"}));
   EXPECT_EQ(rc.fluid.bind, "ib0");
   EXPECT_TRUE(rc.dem.launcher.empty());
   ASSERT_EQ(rc.warnings.size(), 1u);
-  EXPECT_NE(rc.warnings[0].find("services.fluid.bind: 'ib0' listens beyond loopback"), std::string::npos)
+  const bool hasIb0 = if_nametoindex("ib0") != 0;
+  EXPECT_NE(rc.warnings[0].find(hasIb0 ? "services.fluid.bind: 'ib0' listens beyond loopback"
+                                       : "services.fluid.bind: 'ib0' is not a network interface of this host"),
+            std::string::npos)
       << rc.warnings[0];
   // Where the service runs is not physics: the config hash stays that of the local run.
   EXPECT_EQ(rc.configHash, loadRunConfig(baseCase()).configHash);
+}
+
+// services.NAME.bind is where the orchestrator listens: an IPv4 address or an interface of
+// the host it runs on. Values that cannot work (999.1.1.1, 12, nosuchif0, 1.2.3.4) used to
+// pass `check` with a "beyond loopback" warning and fail at run; 'lo' got that warning too.
+// Syntax is refused everywhere; what only this host can say is a problem here and a
+// warning for a configuration that runs elsewhere (a Slurm submission).
+TEST(Config, BindIsCheckedAgainstThisHostsInterfaces) {
+  test::TempDir dir("config-bind");
+  auto load = [&](const std::string& bind, HostChecks host) {
+    test::writeCase(baseCase(), {{"services.fluid.endpoint", "tcp"}, {"services.fluid.bind", bind}}, dir / "b.yaml");
+    return loadRunConfig(dir / "b.yaml", host);
+  };
+  auto problem = [&](const std::string& bind, HostChecks host = HostChecks::Here) {
+    return configErrorOf([&] { load(bind, host); });
+  };
+  for (const char* bad : {"999.1.1.1", "12", "1.2.3", "256.0.0.1"})
+    EXPECT_NE(problem(bad).find(std::string("services.fluid.bind: '") + bad + "' is not an IPv4 address"),
+              std::string::npos)
+        << bad << ": " << problem(bad);
+  EXPECT_NE(problem("999.1.1.1", HostChecks::Elsewhere).find("is not an IPv4 address"), std::string::npos);
+  EXPECT_NE(problem("nosuchif0").find("services.fluid.bind: 'nosuchif0' is not a network interface of this host; "
+                                      "its interfaces: "),
+            std::string::npos)
+      << problem("nosuchif0");
+  const std::string notHere = problem("1.2.3.4");
+  EXPECT_NE(notHere.find("'1.2.3.4' is not an address of this host, so the orchestrator cannot listen on it; this "
+                         "host's IPv4 addresses: "),
+            std::string::npos)
+      << notHere;
+  EXPECT_NE(notHere.find("127.0.0.1 (lo)"), std::string::npos) << notHere;
+  EXPECT_NE(problem("averylonginterfacename").find("is not an interface name (at most 15 characters)"),
+            std::string::npos);
+  for (const char* local : {"lo", "127.0.0.1", "127.0.0.2"}) {
+    SCOPED_TRACE(local);
+    const RunConfig rc = load(local, HostChecks::Here);
+    EXPECT_TRUE(rc.warnings.empty()) << rc.warnings.front();
+  }
+  // Elsewhere, what only that host can say is a warning.
+  for (const char* remote : {"nosuchif0", "1.2.3.4"}) {
+    const RunConfig rc = load(remote, HostChecks::Elsewhere);
+    ASSERT_EQ(rc.warnings.size(), 1u) << remote;
+    EXPECT_NE(rc.warnings[0].find("(checked again on the host where the run starts)"), std::string::npos)
+        << rc.warnings[0];
+  }
+  // An interface of this host beyond loopback, when it has one: accepted with the warning.
+  ifaddrs* list = nullptr;
+  std::string outside;
+  if (::getifaddrs(&list) == 0) {
+    for (const ifaddrs* i = list; i; i = i->ifa_next)
+      if (i->ifa_addr && i->ifa_addr->sa_family == AF_INET && !(i->ifa_flags & IFF_LOOPBACK)) outside = i->ifa_name;
+    ::freeifaddrs(list);
+  }
+  if (!outside.empty()) {
+    const RunConfig rc = load(outside, HostChecks::Here);
+    ASSERT_EQ(rc.warnings.size(), 1u);
+    EXPECT_NE(rc.warnings[0].find("'" + outside + "' listens beyond loopback"), std::string::npos) << rc.warnings[0];
+  }
+}
+
+// Particles inserted within the fluid kernel's reach of the inlet (cutoff x sigma + r) have
+// the inlet cut their kernel as they appear, which disturbs the pressure drop (364-700 Pa a
+// window with sigma 2 um at 4 um): accepted with a warning naming the numbers, except in a
+// one-way frozen run (no particle feedback). The study's 4 um clears the default kernel.
+TEST(Config, KernelReachingTheInletFromTheInsertionPlaneWarns) {
+  test::TempDir dir("config-kernel");
+  auto warnings = [&](const std::vector<std::pair<std::string, std::string>>& o) {
+    test::writeCase(baseCase(), o, dir / "k.yaml");
+    return loadRunConfig(dir / "k.yaml").warnings;
+  };
+  const auto w = warnings({{"fluid.kernel", "{bandwidth: 2.0e-6}"}, {"dem.insertion.plane_z", "4.0e-6"}});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("k.yaml:"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("dem.insertion.plane_z: particles are inserted 4e-06 m from the inlet, within the fluid "
+                      "kernel's reach (fluid.kernel.cutoff x bandwidth + radius = 3 x 2e-06 + 5e-07 = 6.5e-06 m)"),
+            std::string::npos)
+      << w[0];
+  EXPECT_EQ(warnings({{"fluid.kernel", "{bandwidth: 2.0e-6}"}, {"dem.insertion.plane_z", "7.0e-6"}}).size(), 0u);
+  EXPECT_EQ(warnings({{"fluid.kernel", "{bandwidth: 1.0e-6, cutoff: 2.0}"}, {"dem.insertion.plane_z", "2.0e-6"}}).size(),
+            1u);
+  EXPECT_EQ(warnings({{"fluid.kernel", "{bandwidth: 2.0e-6}"},
+                      {"dem.insertion.plane_z", "4.0e-6"},
+                      {"fluid.coupling_mode", "one_way_frozen"}})
+                .size(),
+            0u);
+  EXPECT_TRUE(warnings({}).empty()) << "the base case inserts beyond the default kernel's reach";
 }

@@ -44,6 +44,20 @@ TEST(SlurmEngine, TimeLimitsInEverySlurmFormat) {
     EXPECT_EQ(orch::parseSlurmTimeLimit(bad), -1) << bad;
 }
 
+// A field after the leading one stays within its clock range: "25:99:99" used to be taken
+// as 25 h 100 min 39 s. The leading field is free (90 minutes, 48 hours).
+TEST(SlurmEngine, TimeLimitFieldsAfterTheFirstAreInRange) {
+  for (const char* bad : {"25:99:99", "02:60:00", "02:00:60", "30:60", "1-24", "1-23:60", "1-00:00:60"})
+    EXPECT_EQ(orch::parseSlurmTimeLimit(bad), -1) << bad;
+  EXPECT_EQ(orch::parseSlurmTimeLimit("90:00"), 90 * 60);
+  EXPECT_EQ(orch::parseSlurmTimeLimit("48:00:00"), 48 * 3600);
+  EXPECT_EQ(orch::parseSlurmTimeLimit("1-23:59:59"), 86400 + 23 * 3600 + 59 * 60 + 59);
+  EXPECT_EQ(orch::parseSlurmTimeLimit("600"), 600 * 60);
+  test::TempDir dir("slurm-time");
+  const std::string msg = loadError(sweepFile(dir, "  time_limit: \"25:99:99\"\n"));
+  EXPECT_TRUE(test::contains(msg, "engine.time_limit: '25:99:99' is not a Slurm time limit")) << msg;
+}
+
 TEST(SlurmEngine, ArraySpecCompressesRunsAndAddsTheThrottle) {
   EXPECT_EQ(orch::slurmArraySpec({0, 1, 2, 3, 5, 7, 8}, 2), "0-3,5,7-8%2");
   EXPECT_EQ(orch::slurmArraySpec({4}, 0), "4");
@@ -118,4 +132,25 @@ TEST(SlurmEngine, BatchScriptIsOneArrayOfResumableTasks) {
   EXPECT_FALSE(test::contains(t, "--partition")) << t;
   EXPECT_FALSE(test::contains(t, "--account")) << t;
   EXPECT_FALSE(test::contains(t, "#   0 ")) << t;
+}
+
+// Each grid value is one case directory (named by the value at 6 significant digits): a
+// value given twice, or two that name the same case, would share one directory (one run
+// refused by the other's lock, yet both listed as complete). Refused, naming both.
+TEST(SweepGrid, RepeatedValuesAreRefusedNamingBoth) {
+  test::TempDir dir("sweep-grid");
+  auto grid = [&](const std::string& pp, const std::string& pm) {
+    const std::string f = dir / "grid.yaml";
+    writeFile(f, "sweep:\n  name: g\n  base: " + tinyCase() + "\n  mu_r_pp: " + pp + "\n  mu_r_pm: " + pm + "\n");
+    return loadError(f);
+  };
+  const std::string same = grid("[0.5, 0.5]", "[1.0]");
+  EXPECT_TRUE(test::contains(same, "grid.yaml:4:")) << same;
+  EXPECT_TRUE(test::contains(same, "sweep.mu_r_pp: [1] 0.5 repeats [0] 0.5; each value of the grid must be distinct"))
+      << same;
+  const std::string named = grid("[0.1, 0.3]", "[1.0, 2.0, 1.0000001]");
+  EXPECT_TRUE(test::contains(named, "sweep.mu_r_pm: [2] 1.0000001 repeats [0] 1 at the 6 significant digits that "
+                                    "name the case ('1')"))
+      << named;
+  EXPECT_EQ(grid("[0.1, 0.3, 3.0]", "[1.0, 2.0]"), "");
 }

@@ -41,7 +41,8 @@ class ChunkSchedule {
   struct alignas(64) Reaction {
     Vec3 force, torque;
     double roll = 0;
-    uint64_t on = 0;  // the pair interacted this step
+    uint32_t on = 0;     // the pair interacted this step
+    float approach = 0;  // the contact's normal approach speed (the partner's first-contact record)
   };
   struct Kinematics {
     Vec3 x, v, w;

@@ -35,6 +35,7 @@ struct ContactResult {
   double rollLimit = 0;         // cdt_relative: limit mu_r F_load R* (N m), applied after the kick
   Vec3 normal;                  // unit normal from i to j (for cdt_relative's tangent plane)
   double overlap = 0;
+  double approach = 0;          // normal relative velocity of the contact points (> 0 approaching)
 };
 
 class ContactLaw {
@@ -167,6 +168,7 @@ inline bool ContactLaw::evaluate(const PairParams& p, const Vec3& r, double dist
   out.torqueI = ti;
   out.torqueJ = tj;
   out.overlap = delta;
+  out.approach = vn;
   return true;
 }
 
