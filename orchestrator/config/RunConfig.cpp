@@ -126,7 +126,7 @@ void checkBind(ConfigNode& s, const std::string& b, HostChecks host) {
 /// 4 um). Accepted, with a warning naming the numbers.
 void checkKernelClearsTheInlet(const YAML::Node& root, ConfigContext& ctx, const pb::DemSetup& dem,
                                const pb::FluidSetup& fl, double inletZ) {
-  if (fl.coupling_mode() == "one_way_frozen" || !dem.has_insertion() || dem.insertion().total() == 0) return;
+  if (fl.coupling_mode() == pb::COUPLING_MODE_ONE_WAY_FROZEN || !dem.has_insertion() || dem.insertion().total() == 0) return;
   const double sigma = fl.kernel().bandwidth(), cutoff = fl.kernel().cutoff_sigmas(), r = 0.5 * dem.particle_diameter();
   const double reach = cutoff * sigma + r, gap = dem.insertion().plane_z() - inletZ;
   if (!(gap < reach)) return;
