@@ -2,6 +2,7 @@ add_library(cfddem_common
   src/Log.cpp
   src/Sha256.cpp
   src/Hdf5File.cpp
+  src/DiskFull.cpp
   src/PartialFile.cpp
   src/Strings.cpp
   src/Allocator.cpp)

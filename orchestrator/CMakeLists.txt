@@ -45,7 +45,6 @@ add_library(cfddem_orchestrator
   src/ExchangeStateFile.cpp
   src/RunDirectory.cpp
   src/RunLock.cpp
-  src/DiskSpace.cpp
   src/Signals.cpp
   src/SnapshotSchedule.cpp
   src/Orchestrator.cpp)

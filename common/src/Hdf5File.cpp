@@ -4,8 +4,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+
 #include <mutex>
 
+#include "cfddem/common/DiskFull.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem {
@@ -92,11 +95,20 @@ Hdf5File::Hdf5File(const std::string& path, Mode mode) : path_(path) {
   } else {
     file_ = H5Fopen(path.c_str(), mode == Mode::ReadOnly ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
   }
-  if (file_ < 0)
-    throw Hdf5Error(strformat("HDF5: cannot %s '%s'", mode == Mode::Create ? "create" : "open", path.c_str()));
+  if (file_ < 0) {
+    const int err = errno;
+    const std::string what = strformat("HDF5: cannot %s '%s'", mode == Mode::Create ? "create" : "open", path.c_str());
+    if (mode == Mode::Create) throwIfDiskFull(what, path, err);
+    throw Hdf5Error(what);
+  }
 }
 
 void disableHdf5ExitCleanup() { H5dont_atexit(); }
+
+void Hdf5File::writeFailed(int err, const std::string& what) const {
+  throwIfDiskFull(what, path_, err);
+  throw Hdf5Error(what);
+}
 
 Hdf5File::~Hdf5File() {
   if (file_ >= 0 && H5Fclose(file_) < 0 && created_) ::unlink(path_.c_str());
@@ -107,9 +119,10 @@ void Hdf5File::close() {
   const herr_t r = H5Fclose(file_);
   file_ = -1;
   if (r < 0) {
+    const int err = errno;
     if (created_) ::unlink(path_.c_str());
-    throw Hdf5Error(strformat("HDF5: cannot close '%s': its data could not all be written (a full disk?)%s",
-                              path_.c_str(), created_ ? "; the incomplete file was removed" : ""));
+    writeFailed(err, strformat("HDF5: cannot close '%s': its data could not all be written%s", path_.c_str(),
+                               created_ ? "; the incomplete file was removed" : ""));
   }
 }
 
@@ -132,7 +145,10 @@ void Hdf5File::createGroup(const std::string& name) {
   Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
   H5Pset_obj_track_times(gcpl.get(), 0);
   Handle g(H5Gcreate2(file_, name.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT), H5Gclose);
-  if (!g.ok()) throw Hdf5Error(strformat("HDF5: cannot create group '%s' in '%s'", name.c_str(), path_.c_str()));
+  if (!g.ok()) {
+    const int err = errno;
+    writeFailed(err, strformat("HDF5: cannot create group '%s' in '%s'", name.c_str(), path_.c_str()));
+  }
 }
 
 template <class T>
@@ -150,9 +166,14 @@ void Hdf5File::write(const std::string& name, const std::vector<T>& data, std::v
   if (exists(name)) H5Ldelete(file_, name.c_str(), H5P_DEFAULT);
   Handle ds(H5Dcreate2(file_, name.c_str(), fileType<T>(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
             H5Dclose);
-  if (!ds.ok()) throw Hdf5Error(strformat("HDF5: cannot create dataset '%s' in '%s'", name.c_str(), path_.c_str()));
-  if (!data.empty() && H5Dwrite(ds.get(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    throw Hdf5Error(strformat("HDF5: cannot write dataset '%s' in '%s'", name.c_str(), path_.c_str()));
+  if (!ds.ok()) {
+    const int err = errno;
+    writeFailed(err, strformat("HDF5: cannot create dataset '%s' in '%s'", name.c_str(), path_.c_str()));
+  }
+  if (!data.empty() && H5Dwrite(ds.get(), nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0) {
+    const int err = errno;
+    writeFailed(err, strformat("HDF5: cannot write dataset '%s' in '%s'", name.c_str(), path_.c_str()));
+  }
 }
 
 template <class T>
@@ -225,9 +246,13 @@ void writeAttr(hid_t file, const std::string& path, const std::string& object, c
   if (H5Aexists(obj.get(), attr.c_str()) > 0) H5Adelete(obj.get(), attr.c_str());
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle a(H5Acreate2(obj.get(), attr.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!a.ok() || H5Awrite(a.get(), type, value) < 0)
-    throw Hdf5Error(strformat("HDF5: cannot write attribute '%s' of '%s' in '%s'", attr.c_str(), object.c_str(),
-                              path.c_str()));
+  if (!a.ok() || H5Awrite(a.get(), type, value) < 0) {
+    const int err = errno;
+    const std::string what = strformat("HDF5: cannot write attribute '%s' of '%s' in '%s'", attr.c_str(),
+                                       object.c_str(), path.c_str());
+    throwIfDiskFull(what, path, err);
+    throw Hdf5Error(what);
+  }
 }
 Handle openAttr(hid_t file, const std::string& path, const std::string& object, const std::string& attr) {
   Handle obj = openObject(file, object, path);
@@ -296,7 +321,10 @@ void Hdf5File::createSeries(const std::string& name, size_t chunk) {
   Handle lcpl = linkCreatePlist();
   Handle ds(H5Dcreate2(file_, name.c_str(), H5T_IEEE_F64LE, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
             H5Dclose);
-  if (!ds.ok()) throw Hdf5Error(strformat("HDF5: cannot create series '%s' in '%s'", name.c_str(), path_.c_str()));
+  if (!ds.ok()) {
+    const int err = errno;
+    writeFailed(err, strformat("HDF5: cannot create series '%s' in '%s'", name.c_str(), path_.c_str()));
+  }
 }
 
 void Hdf5File::appendSeries(const std::string& name, const std::vector<double>& values) {
@@ -307,23 +335,29 @@ void Hdf5File::appendSeries(const std::string& name, const std::vector<double>& 
   hsize_t cur[1];
   H5Sget_simple_extent_dims(space.get(), cur, nullptr);
   hsize_t next[1] = {cur[0] + values.size()};
-  if (H5Dset_extent(ds.get(), next) < 0)
-    throw Hdf5Error(strformat("HDF5: cannot extend '%s' in '%s'", name.c_str(), path_.c_str()));
+  if (H5Dset_extent(ds.get(), next) < 0) {
+    const int err = errno;
+    writeFailed(err, strformat("HDF5: cannot extend '%s' in '%s'", name.c_str(), path_.c_str()));
+  }
   Handle fspace(H5Dget_space(ds.get()), H5Sclose);
   hsize_t start[1] = {cur[0]};
   hsize_t count[1] = {values.size()};
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
   Handle mspace(H5Screate_simple(1, count, nullptr), H5Sclose);
-  if (H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, values.data()) < 0)
-    throw Hdf5Error(strformat("HDF5: cannot append to '%s' in '%s'", name.c_str(), path_.c_str()));
+  if (H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, values.data()) < 0) {
+    const int err = errno;
+    writeFailed(err, strformat("HDF5: cannot append to '%s' in '%s'", name.c_str(), path_.c_str()));
+  }
 }
 
 void Hdf5File::resizeSeries(const std::string& name, uint64_t length) {
   Handle ds(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose);
   if (!ds.ok()) throw Hdf5Error(strformat("HDF5: '%s' has no series '%s'", path_.c_str(), name.c_str()));
   hsize_t next[1] = {length};
-  if (H5Dset_extent(ds.get(), next) < 0)
-    throw Hdf5Error(strformat("HDF5: cannot resize '%s' in '%s'", name.c_str(), path_.c_str()));
+  if (H5Dset_extent(ds.get(), next) < 0) {
+    const int err = errno;
+    writeFailed(err, strformat("HDF5: cannot resize '%s' in '%s'", name.c_str(), path_.c_str()));
+  }
 }
 
 #define CFDDEM_H5_INSTANTIATE(T)                                                                 \

@@ -14,6 +14,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "cfddem/common/DiskFull.hpp"
+
 namespace cfddem {
 
 std::string strformat(const char* fmt, ...) {
@@ -107,11 +109,18 @@ void writeFile(const std::string& path, const std::string& data) {
     if (n < 0) {
       const int err = errno;
       ::close(fd);
-      throw std::runtime_error(strformat("write to '%s' failed: %s", path.c_str(), std::strerror(err)));
+      const std::string what = strformat("write to '%s' failed: %s", path.c_str(), std::strerror(err));
+      throwIfDiskFull(what, path, err);
+      throw std::runtime_error(what);
     }
     done += static_cast<size_t>(n);
   }
-  if (::close(fd) != 0) throw std::runtime_error(strformat("write to '%s' failed: %s", path.c_str(), std::strerror(errno)));
+  if (::close(fd) != 0) {
+    const int err = errno;
+    const std::string what = strformat("write to '%s' failed: %s", path.c_str(), std::strerror(err));
+    throwIfDiskFull(what, path, err);
+    throw std::runtime_error(what);
+  }
 }
 
 std::string tailFile(const std::string& path, int n) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "cfddem/common/DiskFull.hpp"
 #include "cfddem/common/Strings.hpp"
 
 namespace cfddem::orch {
@@ -16,7 +17,9 @@ void writeFileAtomically(const std::string& path, const std::string& data) {
   auto fail = [&](const std::string& step, int err, int fd) {
     if (fd >= 0) ::close(fd);
     ::unlink(tmp.c_str());
-    throw WriteError(strformat("cannot %s '%s': %s", step.c_str(), path.c_str(), std::strerror(err)), path, err);
+    const std::string what = strformat("cannot %s '%s': %s", step.c_str(), path.c_str(), std::strerror(err));
+    throwIfDiskFull(what, path, err);
+    throw WriteError(what, path, err);
   };
   // A fresh temporary (whatever has its name is removed first, a symbolic link as a link),
   // created exclusively: nothing is written through a link. The rename replaces a link at

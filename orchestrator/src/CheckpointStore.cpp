@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "cfddem/common/DiskFull.hpp"
 #include "cfddem/common/Sha256.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -26,14 +27,16 @@ bool isWindowName(const std::string& s) {
 }
 }  // namespace
 
-CheckpointStore::CheckpointStore(std::string root) : root_(std::move(root)) { fs::create_directories(root_); }
+CheckpointStore::CheckpointStore(std::string root) : root_(std::move(root)) {
+  guardSpace(root_, [&] { return fs::create_directories(root_); });
+}
 
 std::string CheckpointStore::pathFor(uint64_t window) const { return root_ + "/" + std::to_string(window); }
 
 std::string CheckpointStore::beginTemp(uint64_t window) {
   const std::string tmp = root_ + "/.tmp-" + std::to_string(window) + "-" + std::to_string(::getpid());
   fs::remove_all(tmp);
-  fs::create_directories(tmp);
+  guardSpace(tmp, [&] { return fs::create_directories(tmp); });
   return tmp;
 }
 
@@ -50,16 +53,18 @@ void CheckpointStore::commit(const std::string& tempDir, const std::string& fina
   writeFile(mpath, manifest.dump(2) + "\n");
   syncPath(mpath, false);
   syncPath(tempDir, true);
-  if (fs::exists(finalDir)) {
-    // Replace atomically enough: move the old one aside first, then drop it.
-    const std::string old = finalDir + ".old-" + std::to_string(::getpid());
-    fs::remove_all(old);
-    fs::rename(finalDir, old);
-    fs::rename(tempDir, finalDir);
-    fs::remove_all(old);
-  } else {
-    fs::rename(tempDir, finalDir);
-  }
+  guardSpace(finalDir, [&] {
+    if (fs::exists(finalDir)) {
+      // Replace atomically enough: move the old one aside first, then drop it.
+      const std::string old = finalDir + ".old-" + std::to_string(::getpid());
+      fs::remove_all(old);
+      fs::rename(finalDir, old);
+      fs::rename(tempDir, finalDir);
+      fs::remove_all(old);
+    } else {
+      fs::rename(tempDir, finalDir);
+    }
+  });
   syncPath(fs::path(finalDir).parent_path().string(), true);
 }
 

@@ -16,7 +16,7 @@ namespace pb = ::cfddem::v1;
 /// A service that failed: died, hung, broke the protocol or answered with an error.
 class ServiceFailure : public std::runtime_error {
  public:
-  enum class Kind { Died, Timeout, Protocol, PeerError, Version, Launch };
+  enum class Kind { Died, Timeout, Protocol, PeerError, Version, Launch, DiskFull };
   ServiceFailure(std::string service, Kind kind, const std::string& what, bool retryable)
       : std::runtime_error(what), service_(std::move(service)), kind_(kind), retryable_(retryable) {}
   const std::string& service() const { return service_; }

@@ -12,12 +12,12 @@
 
 #include "AtomicFile.hpp"
 #include "CheckpointManifest.hpp"
-#include "DiskSpace.hpp"
 #include "ExchangeStateFile.hpp"
 #include "RunLayout.hpp"
 #include "StateRequests.hpp"
 #include "Summary.hpp"
 #include "cfddem/common/Log.hpp"
+#include "cfddem/common/DiskFull.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Codec.hpp"
 #include "cfddem/protocol/DataSchema.hpp"
@@ -61,7 +61,7 @@ Orchestrator::Orchestrator(RunConfig config, RunOptions options)
 Orchestrator::~Orchestrator() { killServices(); }
 
 void Orchestrator::prepareOutput() {
-  fs::create_directories(opts_.outDir);
+  guardSpace(opts_.outDir, [&] { return fs::create_directories(opts_.outDir); });
   lock_ = std::make_unique<RunLock>(opts_.outDir);  // before anything else in DIR is read or written
   prepareRunDirectory(opts_.outDir, opts_.start, cfg_.yamlText);
   store_ = std::make_unique<CheckpointStore>(layout::path(opts_.outDir, layout::kCheckpoints));
@@ -76,8 +76,10 @@ void Orchestrator::openDiagnostics(const std::optional<CheckpointInfo>& from) {
   if (from && from->manifest.at("files").contains(kDiagnosticsCopy)) {
     const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
     fs::remove(tmp);  // then created exclusively by the copy, never through a link
-    fs::copy_file(from->path + "/" + kDiagnosticsCopy, tmp);
-    fs::rename(tmp, path);
+    guardSpace(tmp, [&] {
+      fs::copy_file(from->path + "/" + kDiagnosticsCopy, tmp);
+      fs::rename(tmp, path);
+    });
     log::info(strformat("%s rebuilt from the checkpoint at window %llu", path.c_str(),
                         static_cast<unsigned long long>(from->window)));
   } else if (from && fs::exists(path)) {
@@ -234,7 +236,7 @@ std::string Orchestrator::writeState(uint64_t window, const std::string& finalDi
   files.push_back(kStateFile);
   if (finalDir.empty()) {
     series_->flush();
-    fs::copy_file(layout::path(opts_.outDir, layout::kDiagnostics), tmp + "/" + kDiagnosticsCopy);
+    guardSpace(tmp, [&] { return fs::copy_file(layout::path(opts_.outDir, layout::kDiagnostics), tmp + "/" + kDiagnosticsCopy); });
     files.push_back(kDiagnosticsCopy);
   }
   manifest["services"] = services;
@@ -339,18 +341,21 @@ bool Orchestrator::writeSummary(const std::string& status, const std::string& re
   j[summary::kFinalDiagnostics] = fin;
   try {
     summary::write(opts_.outDir, j);
-  } catch (const WriteError& e) {
+  } catch (const std::runtime_error& e) {  // WriteError, DiskFullError
     // Absent rather than stale or empty: an earlier session's summary would tell another story.
     std::error_code ec;
     fs::remove(layout::path(opts_.outDir, layout::kSummary), ec);
     log::warn(std::string("summary.json not written: ") + e.what());
     summaryError_ = e.what();
+    summaryDiskFull_ = dynamic_cast<const DiskFullError*>(&e) != nullptr;
     return false;
   }
   return true;
 }
 
-int Orchestrator::stopForDiskFull(const std::string& what, const std::string& detail) {
+int Orchestrator::stopForDiskFull(const std::string& what) {
+  std::string detail;
+  outOfSpace(opts_.outDir, &detail);
   const std::string msg =
       strformat("No space left on device: cannot write %s (the filesystem of '%s' has %s): %s", writing_.c_str(),
                 opts_.outDir.c_str(), detail.c_str(), what.c_str());
@@ -393,50 +398,20 @@ int Orchestrator::run() {
     prepareOutput();
     from = startingCheckpoint();
     openDiagnostics(from);
-  } catch (const RunError&) {
-    throw;
-  } catch (const std::exception& e) {
-    std::string detail;
-    if (lock_ && (outOfSpace(opts_.outDir, &detail) || namesFullDisk(e.what()))) {
-      if (writing_.empty()) writing_ = "the run directory";
-      return stopForDiskFull(e.what(), detail);
-    }
-    throw;
+  } catch (const DiskFullError& e) {
+    if (writing_.empty()) writing_ = "the run directory";
+    return stopForDiskFull(e.what());
   }
   windowReached_ = from ? from->window : 0;
   log::info(strformat("run '%s': %llu windows of %s s, %u DEM sub-steps each, %s coupling, config hash %s",
                       cfg_.name.c_str(), static_cast<unsigned long long>(cfg_.windows),
                       formatDouble(cfg_.dtFluid).c_str(), cfg_.substeps, cfg_.scheme.c_str(),
                       cfg_.configHash.substr(0, 12).c_str()));
-  int attempt = 0;
-  uint32_t failures = 0;
-  uint64_t failureWindow = 0;
-  uint64_t window = 0;
-  std::set<uint64_t> unrestorable;  // checkpoints that verified but did not restore
+  Recovery rec;
   while (true) {
     bool restoring = false;
-    // A checkpoint whose checksums match but that the services (or we) cannot restore is
-    // skipped like a corrupt one: the next older one, else window 0. Returns false when
-    // there is nothing to fall back to (a --restart checkpoint of the user's choice).
-    auto fallBack = [&](const std::string& why) {
-      log::warn(strformat("checkpoint '%s' verified but did not restore: %s", from->path.c_str(), why.c_str()));
-      for (auto* svc : {fluid_.get(), dem_.get()})
-        if (svc) svc->stop("restore failed", std::min(1.0, cfg_.shutdownGrace));
-      killServices();
-      if (fs::path(from->path).parent_path() != fs::path(store_->root())) return false;
-      unrestorable.insert(from->window);
-      std::vector<std::string> warnings;
-      const uint64_t below = from->window;
-      from = olderCheckpoint(below, warnings);
-      while (from && unrestorable.count(from->window)) from = olderCheckpoint(from->window, warnings);
-      for (auto& w : warnings) log::warn(w);
-      log::warn("falling back to " + (from ? "the older checkpoint at window " + std::to_string(from->window)
-                                           : std::string("window 0 (no older checkpoint)")));
-      ++attempt;
-      return true;
-    };
     try {
-      launchAndConfigure(attempt);
+      launchAndConfigure(rec.attempt);
       if (from) {
         restoring = true;
         restore(*from);
@@ -445,136 +420,170 @@ int Orchestrator::run() {
         resetFresh();
         if (snapshots_.due(0)) snapshots_.take(0, opts_.outDir, *dem_, *fluid_);
       }
-      window = startWindow_;
-      windowReached_ = window;
-      while (window < cfg_.windows) {
-        WindowTiming timing;
-        WindowResult result = scheme_->advance(window, *fluid_, *dem_, exchange_, timing);
-        ++window;
-        ++windowsThisSession_;
-        windowReached_ = window;
-        if (failures > 0 && window > failureWindow) failures = 0;
-        afterWindow(window, result, timing);
-        lastResult_ = std::move(result);
-        progress(window, lastResult_, window == cfg_.windows);
-        const bool periodic = cfg_.checkpointEvery > 0 && window % cfg_.checkpointEvery == 0 && window < cfg_.windows;
-        if (periodic || (stopRequested() && window < cfg_.windows)) {
-          const std::string p = writeState(window, "");
-          from = CheckpointStore::verify(p);
-          series_->flush();
-        }
-        if (stopRequested() && window < cfg_.windows) {
-          stopServices("interrupted");
-          writeSummary("stopped", "interrupted by a signal");
-          std::printf("stopped at window %llu (t = %s s) with a checkpoint in %s\nresume with: orchestrator run %s --out %s --resume\n",
-                      static_cast<unsigned long long>(window), formatDouble(cfg_.timeOf(window)).c_str(),
-                      store_->pathFor(window).c_str(), cfg_.file.c_str(), opts_.outDir.c_str());
-          std::fflush(stdout);
-          log::info("interrupted; checkpoint written at window " + std::to_string(window));
-          return 0;
-        }
-      }
-      writeState(cfg_.windows, layout::path(opts_.outDir, layout::kFinal));
-      writing_ = layout::path(opts_.outDir, layout::kDiagnostics);
-      series_->flush();
-      writing_.clear();
-      stopServices("run complete");
-      writing_ = layout::path(opts_.outDir, layout::kSummary);
-      if (!writeSummary("complete")) {
-        std::string detail;
-        series_.reset();
-        if (outOfSpace(opts_.outDir, &detail) || namesFullDisk(summaryError_)) {
-          log::error(strformat("No space left on device: the run is complete (final/ written) but %s could not be "
-                               "written (the filesystem of '%s' has %s)",
-                               writing_.c_str(), opts_.outDir.c_str(), detail.c_str()));
-          std::fprintf(stderr,
-                       "orchestrator: free space, then write the summary again with: orchestrator run %s --out %s "
-                       "--resume (it redoes the windows after the last checkpoint)\n",
-                       cfg_.file.c_str(), opts_.outDir.c_str());
-          return kExitDiskFull;
-        }
-        log::error("the run is complete (final/ written) but its summary is not: " + summaryError_);
-        return 1;
-      }
-      writing_.clear();
-      series_.reset();  // close diagnostics.h5 before the report reads it
-      if (opts_.afterComplete) {
-        try {
-          opts_.afterComplete(opts_.outDir, cfg_);
-        } catch (const std::exception& e) {
-          log::warn(std::string("report: ") + e.what() + " (the run itself is complete; rerun 'orchestrator report')");
-        }
-      }
-      log::info(strformat("run complete: %llu windows, t = %s s, wall %s", static_cast<unsigned long long>(cfg_.windows),
-                          formatDouble(cfg_.timeOf(cfg_.windows)).c_str(),
-                          formatDuration(nowSeconds() - wallStart_).c_str()));
-      return 0;
+      return runWindows(from, rec);
+    } catch (const DiskFullError& e) {
+      return stopForDiskFull(e.what());
     } catch (const ServiceFailure& f) {
+      if (f.kind() == ServiceFailure::Kind::DiskFull) return stopForDiskFull(f.what());
       if (restoring) {
-        if (fallBack(f.what())) continue;
-        writeSummary("failed", f.what());
-        log::error("the checkpoint given to --restart cannot be restored; stopping");
-        return 1;
+        if (fallBack(from, rec, f.what())) continue;
+        return failedRestart(f.what());
       }
-      std::string detail;
-      if (!writing_.empty() && (outOfSpace(opts_.outDir, &detail) || namesFullDisk(f.what())))
-        return stopForDiskFull(f.what(), detail);
-      log::error(f.what());
-      // Let live peers log the error we sent them and exit; a hung one is killed after 1 s.
-      for (auto* svc : {fluid_.get(), dem_.get()})
-        if (svc) svc->stop("failure: " + f.service() + " service", std::min(1.0, cfg_.shutdownGrace));
-      killServices();
-      if (!f.retryable()) {
-        writeSummary("failed", f.what());
-        log::error("this failure cannot be cured by a relaunch; stopping");
-        return 1;
-      }
-      ++failures;
-      failureWindow = std::max(failureWindow, window);
-      if (failures >= cfg_.maxFailures) {
-        writeSummary("failed", f.what());
-        log::error(strformat("stopping after %u consecutive failures; the last: %s", failures, f.what()));
-        return 1;
-      }
-      std::vector<std::string> warnings;
-      from = olderCheckpoint(UINT64_MAX, warnings);
-      while (from && unrestorable.count(from->window)) from = olderCheckpoint(from->window, warnings);
-      for (auto& w : warnings) log::warn(w);
-      if (from) {
-        try {
-          checkManifest(*from, cfg_, opts_.force, true);
-        } catch (const std::exception& e) {
-          log::error(e.what());
-          writeSummary("failed", e.what());
-          return 1;
-        }
-      }
-      ++attempt;
-      ++recoveries_;
-      log::warn(strformat("failure %u of at most %u: relaunching both services and restarting from %s", failures,
-                          cfg_.maxFailures,
-                          from ? ("the checkpoint at window " + std::to_string(from->window)).c_str() : "window 0"));
-      if (stopRequested()) {
-        log::info("interrupt received during recovery; stopping");
-        writeSummary("stopped", "interrupted by a signal during a recovery");
-        return 0;
-      }
+      if (const std::optional<int> code = recover(f, from, rec)) return *code;
     } catch (const std::exception& e) {
       // Our own reading or writing: the orchestrator state of a checkpoint (restore), the
       // diagnostics, a checkpoint's files, the snapshot index.
       if (restoring) {
-        if (fallBack(e.what())) continue;
-        writeSummary("failed", e.what());
-        log::error("the checkpoint given to --restart cannot be restored; stopping");
-        return 1;
+        if (fallBack(from, rec, e.what())) continue;
+        return failedRestart(e.what());
       }
-      std::string detail;
-      if (!writing_.empty() && (outOfSpace(opts_.outDir, &detail) || namesFullDisk(e.what())))
-        return stopForDiskFull(e.what(), detail);
       writeSummary("failed", e.what());
       throw;
     }
   }
+}
+
+int Orchestrator::runWindows(std::optional<CheckpointInfo>& from, Recovery& rec) {
+  uint64_t window = startWindow_;
+  windowReached_ = window;
+  while (window < cfg_.windows) {
+    WindowTiming timing;
+    WindowResult result = scheme_->advance(window, *fluid_, *dem_, exchange_, timing);
+    ++window;
+    ++windowsThisSession_;
+    windowReached_ = window;
+    if (rec.failures > 0 && window > rec.failureWindow) rec.failures = 0;
+    afterWindow(window, result, timing);
+    lastResult_ = std::move(result);
+    progress(window, lastResult_, window == cfg_.windows);
+    const bool periodic = cfg_.checkpointEvery > 0 && window % cfg_.checkpointEvery == 0 && window < cfg_.windows;
+    if (periodic || (stopRequested() && window < cfg_.windows)) {
+      const std::string p = writeState(window, "");
+      from = CheckpointStore::verify(p);
+      series_->flush();
+    }
+    if (stopRequested() && window < cfg_.windows) {
+      stopServices("interrupted");
+      writeSummary("stopped", "interrupted by a signal");
+      std::printf("stopped at window %llu (t = %s s) with a checkpoint in %s\nresume with: orchestrator run %s --out %s --resume\n",
+                  static_cast<unsigned long long>(window), formatDouble(cfg_.timeOf(window)).c_str(),
+                  store_->pathFor(window).c_str(), cfg_.file.c_str(), opts_.outDir.c_str());
+      std::fflush(stdout);
+      log::info("interrupted; checkpoint written at window " + std::to_string(window));
+      return 0;
+    }
+  }
+  return finishRun();
+}
+
+int Orchestrator::finishRun() {
+  writeState(cfg_.windows, layout::path(opts_.outDir, layout::kFinal));
+  writing_ = layout::path(opts_.outDir, layout::kDiagnostics);
+  series_->flush();
+  writing_.clear();
+  stopServices("run complete");
+  writing_ = layout::path(opts_.outDir, layout::kSummary);
+  if (!writeSummary("complete")) {
+    series_.reset();
+    if (summaryDiskFull_) {
+      std::string detail;
+      outOfSpace(opts_.outDir, &detail);
+      log::error(strformat("No space left on device: the run is complete (final/ written) but %s could not be "
+                           "written (the filesystem of '%s' has %s)",
+                           writing_.c_str(), opts_.outDir.c_str(), detail.c_str()));
+      std::fprintf(stderr,
+                   "orchestrator: free space, then write the summary again with: orchestrator run %s --out %s "
+                   "--resume (it redoes the windows after the last checkpoint)\n",
+                   cfg_.file.c_str(), opts_.outDir.c_str());
+      return kExitDiskFull;
+    }
+    log::error("the run is complete (final/ written) but its summary is not: " + summaryError_);
+    return 1;
+  }
+  writing_.clear();
+  series_.reset();  // close diagnostics.h5 before the report reads it
+  if (opts_.afterComplete) {
+    try {
+      opts_.afterComplete(opts_.outDir, cfg_);
+    } catch (const std::exception& e) {
+      log::warn(std::string("report: ") + e.what() + " (the run itself is complete; rerun 'orchestrator report')");
+    }
+  }
+  log::info(strformat("run complete: %llu windows, t = %s s, wall %s", static_cast<unsigned long long>(cfg_.windows),
+                      formatDouble(cfg_.timeOf(cfg_.windows)).c_str(), formatDuration(nowSeconds() - wallStart_).c_str()));
+  return 0;
+}
+
+bool Orchestrator::fallBack(std::optional<CheckpointInfo>& from, Recovery& rec, const std::string& why) {
+  // A checkpoint whose checksums match but that the services (or we) cannot restore is
+  // skipped like a corrupt one: the next older one, else window 0. False when there is
+  // nothing to fall back to (a --restart checkpoint of the user's choice).
+  log::warn(strformat("checkpoint '%s' verified but did not restore: %s", from->path.c_str(), why.c_str()));
+  for (auto* svc : {fluid_.get(), dem_.get()})
+    if (svc) svc->stop("restore failed", std::min(1.0, cfg_.shutdownGrace));
+  killServices();
+  if (fs::path(from->path).parent_path() != fs::path(store_->root())) return false;
+  rec.unrestorable.insert(from->window);
+  from = newestRestorable(from->window, rec);
+  log::warn("falling back to " + (from ? "the older checkpoint at window " + std::to_string(from->window)
+                                       : std::string("window 0 (no older checkpoint)")));
+  ++rec.attempt;
+  return true;
+}
+
+int Orchestrator::failedRestart(const std::string& why) {
+  writeSummary("failed", why);
+  log::error("the checkpoint given to --restart cannot be restored; stopping");
+  return 1;
+}
+
+std::optional<CheckpointInfo> Orchestrator::newestRestorable(uint64_t below, const Recovery& rec) const {
+  std::vector<std::string> warnings;
+  std::optional<CheckpointInfo> c = olderCheckpoint(below, warnings);
+  while (c && rec.unrestorable.count(c->window)) c = olderCheckpoint(c->window, warnings);
+  for (auto& w : warnings) log::warn(w);
+  return c;
+}
+
+std::optional<int> Orchestrator::recover(const ServiceFailure& f, std::optional<CheckpointInfo>& from, Recovery& rec) {
+  log::error(f.what());
+  // Let live peers log the error we sent them and exit; a hung one is killed after 1 s.
+  for (auto* svc : {fluid_.get(), dem_.get()})
+    if (svc) svc->stop("failure: " + f.service() + " service", std::min(1.0, cfg_.shutdownGrace));
+  killServices();
+  if (!f.retryable()) {
+    writeSummary("failed", f.what());
+    log::error("this failure cannot be cured by a relaunch; stopping");
+    return 1;
+  }
+  ++rec.failures;
+  rec.failureWindow = std::max(rec.failureWindow, windowReached_);
+  if (rec.failures >= cfg_.maxFailures) {
+    writeSummary("failed", f.what());
+    log::error(strformat("stopping after %u consecutive failures; the last: %s", rec.failures, f.what()));
+    return 1;
+  }
+  from = newestRestorable(UINT64_MAX, rec);
+  if (from) {
+    try {
+      checkManifest(*from, cfg_, opts_.force, true);
+    } catch (const std::exception& e) {
+      log::error(e.what());
+      writeSummary("failed", e.what());
+      return 1;
+    }
+  }
+  ++rec.attempt;
+  ++recoveries_;
+  log::warn(strformat("failure %u of at most %u: relaunching both services and restarting from %s", rec.failures,
+                      cfg_.maxFailures,
+                      from ? ("the checkpoint at window " + std::to_string(from->window)).c_str() : "window 0"));
+  if (stopRequested()) {
+    log::info("interrupt received during recovery; stopping");
+    writeSummary("stopped", "interrupted by a signal during a recovery");
+    return 0;
+  }
+  return std::nullopt;
 }
 
 }  // namespace cfddem::orch

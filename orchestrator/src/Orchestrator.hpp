@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -51,7 +52,28 @@ class Orchestrator {
   std::optional<CheckpointInfo> startingCheckpoint();
   std::optional<CheckpointInfo> olderCheckpoint(uint64_t below, std::vector<std::string>& warnings) const;
   void openDiagnostics(const std::optional<CheckpointInfo>& from);
-  int stopForDiskFull(const std::string& what, const std::string& detail);
+  /// What the failures since the run started left to go on with.
+  struct Recovery {
+    int attempt = 0;              // launches so far (names the services' logs)
+    uint32_t failures = 0;        // consecutive service failures
+    uint64_t failureWindow = 0;   // the latest window one of them reached
+    std::set<uint64_t> unrestorable;  // checkpoints that verified but did not restore
+  };
+  /// The windows from startWindow_ to the end, with periodic and stop checkpoints; the exit code.
+  int runWindows(std::optional<CheckpointInfo>& from, Recovery& rec);
+  /// The final state, summary and report of a complete run; the exit code.
+  int finishRun();
+  /// After a service failure: the services ended and the checkpoint to restart from chosen;
+  /// an exit code when the run cannot go on, nullopt to relaunch.
+  std::optional<int> recover(const ServiceFailure& f, std::optional<CheckpointInfo>& from, Recovery& rec);
+  /// A checkpoint that verified but did not restore: `from` becomes the next older restorable
+  /// one (or none: window 0); false for a --restart checkpoint outside the store.
+  bool fallBack(std::optional<CheckpointInfo>& from, Recovery& rec, const std::string& why);
+  int failedRestart(const std::string& why);
+  std::optional<CheckpointInfo> newestRestorable(uint64_t below, const Recovery& rec) const;
+  /// A write failed for want of space (DiskFullError, or a service's ERROR_CODE_DISK_FULL):
+  /// stops without relaunching, exit status kExitDiskFull.
+  int stopForDiskFull(const std::string& what);
   void launchAndConfigure(int attempt);
   void restore(const CheckpointInfo& info);
   void resetFresh();
@@ -81,6 +103,7 @@ class Orchestrator {
   uint64_t windowReached_ = 0;  // windows completed (what summary.json reports)
   std::string writing_;         // the output being written, for a disk-full message
   std::string summaryError_;    // why the last summary write failed
+  bool summaryDiskFull_ = false;  // ... and whether for want of space
   uint64_t windowsThisSession_ = 0;
   double wallStart_ = 0;
   double wallBase_ = 0;  // wall seconds of earlier sessions of this run

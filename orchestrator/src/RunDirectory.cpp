@@ -1,5 +1,7 @@
 #include "RunDirectory.hpp"
 
+#include "cfddem/common/DiskFull.hpp"
+
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/stat.h>
@@ -94,8 +96,10 @@ void prepareRunDirectory(const std::string& out, StartMode start, const std::str
   if (start == StartMode::Resume && !started && !fs::exists(path(out, kConfig)))
     throw UsageError("--resume: '" + out + "' holds no run to resume (no config.yaml, no checkpoints/); start one "
                    "without --resume");
-  fs::create_directories(path(out, kLogs));
-  fs::create_directories(path(out, kSnapshots));
+  guardSpace(out, [&] {
+    fs::create_directories(path(out, kLogs));
+    fs::create_directories(path(out, kSnapshots));
+  });
   try {
     log::setFile(path(out, kLog));
   } catch (const std::exception& e) {

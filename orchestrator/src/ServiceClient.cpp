@@ -214,6 +214,9 @@ protocol::pb::Envelope ServiceClient::await(uint64_t sequence, const std::string
         }
         fail(ServiceFailure::Kind::Protocol, detail);
       }
+      if (msg->has_error() && msg->error().code() == pb::ERROR_CODE_DISK_FULL)
+        fail(ServiceFailure::Kind::DiskFull,
+             strformat("answered %s: %s", what.c_str(), msg->error().message().c_str()), false);
       if (msg->has_error())
         fail(ServiceFailure::Kind::PeerError,
              strformat("answered %s with an error (%s): %s", what.c_str(), protocol::errorCodeName(msg->error().code()),

@@ -128,6 +128,7 @@ const char* errorCodeName(pb::ErrorCode code) {
     case pb::ERROR_CODE_STATE_IO: return "state-io";
     case pb::ERROR_CODE_PHYSICS: return "physics";
     case pb::ERROR_CODE_INTERNAL: return "internal";
+    case pb::ERROR_CODE_DISK_FULL: return "disk-full";
     default: return "unspecified";
   }
 }

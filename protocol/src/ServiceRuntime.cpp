@@ -11,6 +11,7 @@
 #include "cfddem/common/Allocator.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Log.hpp"
+#include "cfddem/common/DiskFull.hpp"
 #include "cfddem/common/Strings.hpp"
 #include "cfddem/protocol/Codec.hpp"
 #include "cfddem/protocol/Messages.hpp"
@@ -232,6 +233,10 @@ class Loop {
       return true;
     } catch (const ProtocolError& e) {
       replyError(req, e.code(), e.what());
+      return true;
+    } catch (const DiskFullError& e) {
+      // A state or snapshot write that failed for want of space (cfddem/common/DiskFull.hpp).
+      replyError(req, pb::ERROR_CODE_DISK_FULL, e.what());
       return true;
     } catch (const std::exception& e) {
       replyError(req, pb::ERROR_CODE_INTERNAL, e.what());

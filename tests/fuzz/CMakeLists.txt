@@ -21,7 +21,8 @@ add_library(decoder STATIC
   ${ROOT}/protocol/src/Codec.cpp
   ${ROOT}/protocol/src/Messages.cpp
   ${ROOT}/common/src/Log.cpp
-  ${ROOT}/common/src/Strings.cpp)
+  ${ROOT}/common/src/Strings.cpp
+  ${ROOT}/common/src/DiskFull.cpp)
 target_include_directories(decoder PUBLIC ${PROTO_OUT} ${ROOT}/protocol/include ${ROOT}/common/include)
 target_link_libraries(decoder PUBLIC protobuf::libprotobuf)
 target_compile_options(decoder PUBLIC -O1 -g -fsanitize=fuzzer-no-link,address,undefined)

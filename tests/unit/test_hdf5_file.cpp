@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <cerrno>
 #include <filesystem>
 
 #include "TestSupport.hpp"
+#include "cfddem/common/DiskFull.hpp"
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/Strings.hpp"
 
@@ -66,4 +68,16 @@ TEST(Hdf5File, WritingThroughASymbolicLinkIsRefused) {
   // A FIFO is not a regular file: refused at once, not waited on.
   ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
   EXPECT_THROW(writeFile(dir / "fifo", "x"), std::runtime_error);
+}
+
+// A failed write is decided to be for want of space where it fails: by its errno (ENOSPC,
+// EDQUOT), or by the filesystem's free space when the layer gave none (cfddem/common/DiskFull.hpp).
+TEST(DiskFull, AFailedWriteIsForWantOfSpaceByItsErrnoOrTheFreeSpace) {
+  test::TempDir dir("diskfull-errno");
+  const std::string file = dir / "x.h5";
+  EXPECT_TRUE(failedForSpace(file, ENOSPC));
+  EXPECT_TRUE(failedForSpace(file, EDQUOT));
+  EXPECT_FALSE(failedForSpace(file, EACCES)) << "a refused write on a filesystem with room is not a full disk";
+  EXPECT_THROW(throwIfDiskFull("write", file, ENOSPC), DiskFullError);
+  EXPECT_NO_THROW(throwIfDiskFull("write", file, EIO));
 }

@@ -8,6 +8,8 @@
 
 namespace cfddem {
 
+/// What an HDF5 read or write could not do. A write that failed for want of space throws
+/// DiskFullError instead (cfddem/common/DiskFull.hpp).
 class Hdf5Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -71,6 +73,8 @@ class Hdf5File {
   void flush();
 
  private:
+  /// Throws DiskFullError when the failed write (errno `err`) was for want of space, else Hdf5Error.
+  [[noreturn]] void writeFailed(int err, const std::string& what) const;
   std::string path_;
   long long file_ = -1;
   bool created_ = false;
