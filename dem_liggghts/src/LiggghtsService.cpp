@@ -565,8 +565,8 @@ void LiggghtsService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& d
     v.push_back(p.v);
     w.push_back(p.w);
   }
-  protocol::writeParticleSnapshot(ids, x, v, w, radius_, contacts(ps), statics_, insertion_.generated(), penetrated_,
-                                  req, done);
+  protocol::writeParticleSnapshot(ids, x, v, w, radius_, nullptr, contacts(ps), statics_, insertion_.generated(),
+                                  penetrated_, req, done);
 }
 
 }  // namespace cfddem::lig

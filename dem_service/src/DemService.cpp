@@ -100,7 +100,8 @@ uint64_t DemService::readState(const std::string& dir, const std::vector<std::st
 void DemService::writeSnapshot(const pb::Snapshot& req, pb::SnapshotDone& done) {
   const DemSystem& s = *system_;
   protocol::writeParticleSnapshot(s.ids(), s.positions(), s.velocities(), s.angularVelocities(), s.radius(),
-                                  s.contacts(), s.statics(), s.generated(), s.penetrated(), req, done);
+                                  &s.impactSpeeds(), s.contacts(), s.statics(), s.generated(), s.penetrated(), req,
+                                  done);
 }
 
 }  // namespace cfddem::dem

@@ -331,16 +331,22 @@ void DemSystem::computeChunk(size_t c) {
         fi += out.force;
         ti += out.torqueI;
         ri += out.rollI;
+        // The impact speed: the approach of the first touching contact (overlap >= 0); the
+        // partner's across chunks travels in the slot (a float: a read-out, not state).
+        const bool touching = out.overlap >= 0;
+        if (touching && parts_.impactSpeed[i] < 0) parts_.impactSpeed[i] = std::fabs(out.approach);
         if (slot == ChunkSchedule::kNoSlot) {
           parts_.f[j] -= out.force;
           parts_.t[j] += out.torqueJ;
           parts_.roll[j] += out.rollJ;
+          if (touching && parts_.impactSpeed[j] < 0) parts_.impactSpeed[j] = std::fabs(out.approach);
         } else {
           ChunkSchedule::Reaction& q = sched_.reaction(slot);
           q.force = -out.force;
           q.torque = out.torqueJ;
           q.roll = out.rollJ;
           q.on = 1;
+          q.approach = touching ? static_cast<float>(std::fabs(out.approach)) : -1.0f;
         }
       }
       if (r2 < lubReach2) {
@@ -371,6 +377,7 @@ void DemSystem::computeChunk(size_t c) {
         fi += out.force;
         ti += out.torqueI;
         ri += out.rollI;
+        if (out.overlap >= 0 && parts_.impactSpeed[i] < 0) parts_.impactSpeed[i] = std::fabs(out.approach);
       }
       if (r2 < p.lubReach * p.lubReach) {
         const double beta = contact::lubricationCoefficient(p, dist - p.Ri - p.Rj);
@@ -393,6 +400,7 @@ void DemSystem::gatherChunk(size_t c) {
       f += in.force;
       t += in.torque;
       r += in.roll;
+      if (in.approach >= 0 && parts_.impactSpeed[j] < 0) parts_.impactSpeed[j] = in.approach;
     }
     parts_.f[j] = f;
     parts_.t[j] = t;

@@ -307,6 +307,7 @@ Packing readParticleSnapshot(const std::string& file) {
   const auto gr = f.read<double>(P::kStaticRadius.path);
   const auto gc = f.readExact<double>(P::kStaticCentre.path, 3 * gr.size());
   const auto plane = f.readExact<int32_t>(P::kStaticPlane.path, gr.size());
+  if (f.exists(P::kImpactSpeed.path)) p.impactSpeed = f.readExact<double>(P::kImpactSpeed.path, n);
   const bool haveOverlap = f.exists(P::kContactOverlap.path);
   const auto overlap = haveOverlap ? f.readExact<double>(P::kContactOverlap.path, ci.size()) : std::vector<double>{};
   // Grains are the non-plane statics; map static index -> grain index.

@@ -58,6 +58,9 @@ struct Packing {
   std::vector<double> ppOverlap, pgOverlap;
   std::vector<std::array<double, 3>> grainCentre;
   std::vector<double> grainRadius;
+  // Per particle, the normal approach speed when it first touched another body (m/s; -1:
+  // not yet), where the snapshot has /impact_speed; empty otherwise.
+  std::vector<double> impactSpeed;
 };
 
 /// What counts as a contact in the coordination number, histograms and pm share.

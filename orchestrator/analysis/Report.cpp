@@ -142,6 +142,37 @@ nlohmann::json writeReport(const std::string& runDir, const RunConfig& cfg) {
   r[summary::kPorosityEq17] = num(last.porosityEq17);
   r[summary::kPorosityYang] = num(last.porosityYang);
   r[summary::kPorosityGeometric] = num(last.porosityGeometric);
+  // The impact speeds of the deposited particles (the snap-in of adhesive contacts, the
+  // lubrication's effect): a histogram on decades split in three, and its quantiles.
+  {
+    std::vector<double> v;
+    for (size_t i = 0; i < lastPacking.impactSpeed.size() && i < last.isDeposited.size(); ++i)
+      if (last.isDeposited[i] && lastPacking.impactSpeed[i] >= 0) v.push_back(lastPacking.impactSpeed[i]);
+    std::sort(v.begin(), v.end());
+    auto quantile = [&](double q) {
+      if (v.empty()) return std::nan("");
+      const double rank = q * static_cast<double>(v.size() - 1);
+      const size_t lo = static_cast<size_t>(std::floor(rank)), hi = std::min(lo + 1, v.size() - 1);
+      return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
+    };
+    const std::vector<double> edges{0.0, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0};
+    std::vector<size_t> counts(edges.size(), 0);  // the last bin: >= 100 m/s
+    for (double x : v) {
+      size_t b = 0;
+      while (b + 1 < edges.size() && x >= edges[b + 1]) ++b;
+      ++counts[b];
+    }
+    r[summary::kImpactSpeed] = {
+        {"particles", v.size()},
+        {"median", num(quantile(0.5))},
+        {"p95", num(quantile(0.95))},
+        {"max", v.empty() ? nlohmann::json(nullptr) : num(v.back())},
+        {"bin_lower_edges", edges},
+        {"bin_counts", counts},
+        {"definition", "over deposited particles: the normal approach speed of the contact points (m/s) when the "
+                       "particle first touched another body (overlap >= 0); bin k counts speeds in [edge k, edge k+1) "
+                       "(the last: >= its edge)"}};
+  }
   r[summary::kMorphology] = {
       {"height_mean", num(last.heightMean)},
       {"height_p95", num(last.heightP95)},

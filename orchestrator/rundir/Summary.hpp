@@ -30,6 +30,7 @@ inline constexpr const char* kPorosityYang = "porosity_yang";
 inline constexpr const char* kPorosityGeometric = "porosity_geometric";
 inline constexpr const char* kPmContactShare = "pm_contact_share";
 inline constexpr const char* kMorphology = "morphology";
+inline constexpr const char* kImpactSpeed = "impact_speed";
 inline constexpr const char* kPressureDropFinal = "pressure_drop_final";
 
 /// The summary in `runDir`, or an empty object when there is none. With `tolerant`, an

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "cfddem/common/Hdf5File.hpp"
 #include "cfddem/common/PartialFile.hpp"
@@ -204,9 +205,9 @@ void addDemDiagnostics(const DemCounters& c, double overlapWarn, uint64_t& overl
 // ---------------------------------------------------------------- snapshot
 
 void writeParticleSnapshot(const std::vector<uint64_t>& ids, const std::vector<Vec3>& xs, const std::vector<Vec3>& vs,
-                           const std::vector<Vec3>& ws, double radius, const std::vector<ContactRecord>& contacts,
-                           const std::vector<dem::StaticPartner>& statics, uint64_t generated, uint64_t penetrated,
-                           const pb::Snapshot& req, pb::SnapshotDone& done) {
+                           const std::vector<Vec3>& ws, double radius, const std::vector<double>* impactSpeed,
+                           const std::vector<ContactRecord>& contacts, const std::vector<dem::StaticPartner>& statics,
+                           uint64_t generated, uint64_t penetrated, const pb::Snapshot& req, pb::SnapshotDone& done) {
   const std::string file = req.stem() + ".h5";
   const size_t n = ids.size();
   std::vector<double> x, v, w;
@@ -266,6 +267,9 @@ void writeParticleSnapshot(const std::vector<uint64_t>& ids, const std::vector<V
     writeDataset(f, P::kCoordination, coord, ext, done, file);
     writeDataset(f, P::kGrainContacts, grainContacts, ext, done, file);
     writeDataset(f, P::kDeposited, deposited, ext, done, file);
+    writeDataset(f, P::kImpactSpeed,
+                 impactSpeed ? *impactSpeed : std::vector<double>(n, std::numeric_limits<double>::quiet_NaN()), ext,
+                 done, file);
     writeDataset(f, P::kContactI, ci, ext, done, file);
     writeDataset(f, P::kContactJ, cj, ext, done, file);
     writeDataset(f, P::kContactStatic, cpartner, ext, done, file);

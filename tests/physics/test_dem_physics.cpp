@@ -85,6 +85,26 @@ TEST(DemPhysics, HertzCollisionReturnsTheInputRestitution) {
   }
 }
 
+TEST(DemPhysics, TheImpactSpeedIsTheApproachWhenAParticleFirstTouches) {
+  // ParticleStore::impactSpeed: the normal approach speed of the contact points when the
+  // particle first touches another body. 70 head-on pairs closing at v0, spread along y so
+  // that after the spatial ordering some pairs lie in two chunks of 64 (the partner's record
+  // then travels in the reaction slot): every particle records v0 (to the float of the slot).
+  pb::Configure c = baseSetup();
+  setContact(c, "hertz", "none", "none", "none");
+  DemSystem s(c);
+  const double R = s.radius(), v0 = 0.3;
+  for (int k = 0; k < 70; ++k) {
+    const Vec3 centre{10e-6, 1.5e-6 * (1 + k % 10), 1.5e-6 * (1 + k / 10)};
+    s.addParticle(centre - Vec3{R + 2e-9, 0, 0}, {0.5 * v0, 0, 0});
+    s.addParticle(centre + Vec3{R + 2e-9, 0, 0}, {-0.5 * v0, 0, 0});
+  }
+  for (const double x : s.impactSpeeds()) EXPECT_EQ(x, -1.0) << "no contact yet";
+  s.run(200);  // the gaps close in 2e-9 / 0.3 s = 67 steps
+  ASSERT_EQ(s.impactSpeeds().size(), 140u);
+  for (size_t i = 0; i < 140; ++i) EXPECT_NEAR(s.impactSpeeds()[i], v0, 1e-6 * v0) << "particle " << s.ids()[i];
+}
+
 TEST(DemPhysics, HertzContactTimeMatchesTheClosedForm) {
   // Elastic Hertz impact, t_c = 2.868 (m*^2/(R* E*^2 v))^(1/5) (Johnson 1985, sec. 11.2).
   pb::Configure c = baseSetup();

@@ -61,6 +61,9 @@ class DemSystem {
   const std::vector<Vec3>& positions() const { return parts_.x; }
   const std::vector<Vec3>& velocities() const { return parts_.v; }
   const std::vector<Vec3>& angularVelocities() const { return parts_.w; }
+  /// Per particle: the normal approach speed when it first touched another body (m/s; -1:
+  /// not yet), ParticleStore::impactSpeed.
+  const std::vector<double>& impactSpeeds() const { return parts_.impactSpeed; }
   std::vector<Vec3>& mutableVelocities() { return parts_.v; }
   std::vector<Vec3>& mutableAngularVelocities() { return parts_.w; }
   std::vector<Vec3>& mutablePositions() { return parts_.x; }

@@ -19,9 +19,11 @@ struct ParticleStore {
   std::vector<Vec3> dragImpulse;    // integral of the drag over the window
   // The kind of the contact through which the particle joined the deposit
   // (DemSystem::CaptureContact, set when it is first found deposited) and whether that has
-  // been counted (0/1). The state keeps the dataset name "first_contact" from when the
-  // first contact of any kind was recorded, so that older checkpoints restore.
+  // been counted (0/1).
   std::vector<uint64_t> captureContact, captureCounted;
+  // The normal approach speed of the contact points when the particle first touched another
+  // body (overlap >= 0), m/s; -1 while it has touched none (DemSystem::impactSpeeds()).
+  std::vector<double> impactSpeed;
 
   /// Calls `visit(array, stateName)` for every array; `stateName` is the dataset under
   /// /particles/ of the state file, or nullptr for the window's fluid data and
@@ -35,8 +37,9 @@ struct ParticleStore {
     visit(f, "force");
     visit(t, "torque");
     visit(roll, "rolling_resistance");
-    visit(captureContact, "first_contact");
+    visit(captureContact, "capture_contact");
     visit(captureCounted, "capture_counted");
+    visit(impactSpeed, "impact_speed");
     visit(beta, nullptr);
     visit(uf, nullptr);
     visit(fp, nullptr);
@@ -58,6 +61,7 @@ struct ParticleStore {
     const size_t n = size();
     resize(n + 1);
     id[n] = newId;
+    impactSpeed[n] = -1.0;
     x[n] = x0;
     v[n] = v0;
     w[n] = w0;

@@ -71,6 +71,9 @@ inline constexpr Dataset kGrainContacts{"/grain_contacts", "int32", {D::Particle
                                         "contacts of the particle with statics (grains and planes)"};
 inline constexpr Dataset kDeposited{"/deposited", "int32", {D::Particles}, "flag", "deposited", "Node",
                                     "1 when deposited (SCHEMA.md \"deposited\")"};
+inline constexpr Dataset kImpactSpeed{"/impact_speed", "float64", {D::Particles}, "m/s", "impact_speed", "Node",
+                                      "normal approach speed of the contact points when the particle first touched "
+                                      "another body (overlap >= 0); -1: not yet; NaN: not recorded by the engine"};
 // The contact network (capability "contacts").
 inline constexpr Dataset kContactI{"/contacts/id_i", "uint64", {D::Contacts}, "id", "", "",
                                    "particle id of the contact's first body"};
@@ -90,10 +93,11 @@ inline constexpr Dataset kStaticPlane{"/statics/plane", "int32", {D::Statics}, "
 inline constexpr Dataset kCounters{"/counters", "float64", {D::Counters}, "count", "", "",
                                    "generated, penetrated, in domain, deposited (cumulative)"};
 
-inline constexpr std::array<Dataset, 16> kAll{kPosition,      kVelocity,     kAngularVelocity, kId,
+inline constexpr std::array<Dataset, 17> kAll{kPosition,      kVelocity,     kAngularVelocity, kId,
                                               kRadius,        kCoordination, kGrainContacts,   kDeposited,
-                                              kContactI,      kContactJ,     kContactStatic,   kContactOverlap,
-                                              kStaticCentre,  kStaticRadius, kStaticPlane,     kCounters};
+                                              kImpactSpeed,   kContactI,     kContactJ,        kContactStatic,
+                                              kContactOverlap, kStaticCentre, kStaticRadius,   kStaticPlane,
+                                              kCounters};
 /// What the deposit analysis reads.
 inline constexpr std::array<Dataset, 9> kForDeposit{kId,       kPosition,      kRadius,       kContactI,   kContactJ,
                                                     kContactStatic, kStaticRadius, kStaticCentre, kStaticPlane};

@@ -82,10 +82,12 @@ void addDemDiagnostics(const DemCounters& c, double overlapWarn, uint64_t& overl
 
 // ---------------------------------------------------------------- snapshot
 /// The particle snapshot of the data schema (schema::particles) from the engine's state;
+/// `impactSpeed` per particle where the engine records it (nullptr: NaN, not recorded);
 /// throws ServiceError(STATE_IO) when the file cannot be written.
 void writeParticleSnapshot(const std::vector<uint64_t>& ids, const std::vector<dem::Vec3>& x,
                            const std::vector<dem::Vec3>& v, const std::vector<dem::Vec3>& w, double radius,
-                           const std::vector<ContactRecord>& contacts, const std::vector<dem::StaticPartner>& statics,
-                           uint64_t generated, uint64_t penetrated, const pb::Snapshot& request, pb::SnapshotDone& done);
+                           const std::vector<double>* impactSpeed, const std::vector<ContactRecord>& contacts,
+                           const std::vector<dem::StaticPartner>& statics, uint64_t generated, uint64_t penetrated,
+                           const pb::Snapshot& request, pb::SnapshotDone& done);
 
 }  // namespace cfddem::protocol
