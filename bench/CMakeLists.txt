@@ -12,6 +12,10 @@ target_compile_definitions(dem_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CU
 add_executable(lockstep_bench lockstep_bench.cpp)
 target_link_libraries(lockstep_bench PRIVATE cfddem_common Threads::Threads cfddem_warnings)
 
+# The memory bandwidth of this machine, 1 and 2 threads (the roofline of docs/benchmarks.md).
+add_executable(stream_bench stream_bench.cpp)
+target_link_libraries(stream_bench PRIVATE OpenMP::OpenMP_CXX cfddem_warnings)
+
 add_executable(fluid_bench fluid_bench.cpp)
 target_link_libraries(fluid_bench PRIVATE cfddem_fluid cfddem_config cfddem_warnings)
 target_compile_definitions(fluid_bench PRIVATE CFDDEM_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
