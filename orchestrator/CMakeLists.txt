@@ -14,6 +14,7 @@ target_link_libraries(cfddem_config PUBLIC cfddem_models cfddem_protocol cfddem_
 # and XDMF descriptors, summary.json keys and writing, the directory layout.
 add_library(cfddem_rundir
   rundir/AtomicFile.cpp
+  rundir/RunDirectory.cpp
   rundir/DiagnosticsSeries.cpp
   rundir/Summary.cpp
   rundir/Xdmf.cpp)
@@ -43,7 +44,7 @@ add_library(cfddem_orchestrator
   src/CheckpointStore.cpp
   src/CheckpointManifest.cpp
   src/ExchangeStateFile.cpp
-  src/RunDirectory.cpp
+  src/SocketDirectory.cpp
   src/RunLock.cpp
   src/Signals.cpp
   src/SnapshotSchedule.cpp

@@ -153,7 +153,7 @@ std::optional<CheckpointInfo> Orchestrator::olderCheckpoint(uint64_t below, std:
 
 void Orchestrator::launchAndConfigure(int attempt) {
   SupervisionSettings s{cfg_.replyTimeout, cfg_.startupTimeout, cfg_.shutdownGrace};
-  const std::string logDir = opts_.outDir + "/logs";
+  const std::string logDir = layout::path(opts_.outDir, layout::kLogs);
   fluid_ = std::make_unique<ServiceClient>("fluid", pb::SERVICE_KIND_FLUID, cfg_.fluid, s, logDir, sockets_->path(),
                                            opts_.exeDir);
   dem_ = std::make_unique<ServiceClient>("dem", pb::SERVICE_KIND_DEM, cfg_.dem, s, logDir, sockets_->path(), opts_.exeDir);

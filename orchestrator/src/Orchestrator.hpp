@@ -16,6 +16,7 @@
 #include "DiagnosticsSeries.hpp"
 #include "RunConfig.hpp"
 #include "RunDirectory.hpp"
+#include "SocketDirectory.hpp"
 #include "RunError.hpp"
 #include "RunLock.hpp"
 #include "ServiceClient.hpp"

@@ -15,6 +15,7 @@
 #include "DepositAnalysis.hpp"
 #include "Report.hpp"
 #include "RunDirectory.hpp"
+#include "RunLayout.hpp"
 #include "RunLock.hpp"
 #include "RunConfig.hpp"
 #include "Sweep.hpp"
@@ -100,11 +101,13 @@ int main(int argc, char** argv) {
     const std::string dir = args[1];
     try {
       const orch::RunLock lock(dir, "report");  // the report writes summary.json and plots/
-      const orch::RunConfig cfg = orch::loadRunConfig(dir + "/config.yaml", orch::HostChecks::Elsewhere);
+      const orch::RunConfig cfg =
+          orch::loadRunConfig(orch::layout::path(dir, orch::layout::kConfig), orch::HostChecks::Elsewhere);
       const auto r = orch::writeReport(dir, cfg);
-      std::printf("%s: %s deposited, %s penetrated, %s suspended of %s generated; plots in %s/plots\n", dir.c_str(),
+      std::printf("%s: %s deposited, %s penetrated, %s suspended of %s generated; plots in %s\n", dir.c_str(),
                   r["particles_deposited"].dump().c_str(), r["particles_penetrated"].dump().c_str(),
-                  r["particles_suspended"].dump().c_str(), r["particles_generated"].dump().c_str(), dir.c_str());
+                  r["particles_suspended"].dump().c_str(), r["particles_generated"].dump().c_str(),
+                  orch::layout::path(dir, orch::layout::kPlots).c_str());
       return 0;
     } catch (const orch::ConfigError& e) {
       std::fprintf(stderr, "%s", e.what());
@@ -247,9 +250,10 @@ int main(int argc, char** argv) {
       else log::warn(std::string("report: no deposit analysis: ") + e.what());
       return;
     }
-    log::info(strformat("deposit: %s deposited, %s penetrated of %s generated; plots in %s/plots",
+    log::info(strformat("deposit: %s deposited, %s penetrated of %s generated; plots in %s",
                         rep["particles_deposited"].dump().c_str(), rep["particles_penetrated"].dump().c_str(),
-                        rep["particles_generated"].dump().c_str(), outDir.c_str()));
+                        rep["particles_generated"].dump().c_str(),
+                        orch::layout::path(outDir, orch::layout::kPlots).c_str()));
   };
   orch::installStopHandlers();
   try {

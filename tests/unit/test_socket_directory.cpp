@@ -7,7 +7,7 @@
 
 #include <filesystem>
 
-#include "RunDirectory.hpp"
+#include "SocketDirectory.hpp"
 #include "TestSupport.hpp"
 #include "cfddem/common/Strings.hpp"
 
