@@ -53,8 +53,8 @@ ConfigError::ConfigError(const std::vector<std::string>& problems)
 ConfigNode::ConfigNode(YAML::Node node, std::string path, std::shared_ptr<ConfigContext> ctx)
     : node_(std::move(node)), path_(std::move(path)), ctx_(std::move(ctx)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
-    ctx_->problems.push_back(strformat("%s%s: expected a mapping of keys, got %s", where(node_).c_str(),
-                                       path_.empty() ? "(top level)" : path_.c_str(), scalarText(node_).c_str()));
+    ctx_->problems.push_back(located(node_, path_.empty() ? "(top level)" : path_) + ": expected a mapping of keys, got " +
+                             scalarText(node_));
 }
 
 ConfigNode::ConfigNode(ConfigNode&& o) noexcept
@@ -67,10 +67,30 @@ ConfigNode::~ConfigNode() {
   if (!finished_) finish();
 }
 
-std::string ConfigNode::where(const YAML::Node& n) const {
+std::string ConfigNode::where(const YAML::Node& n) const { return whereIn(n, ctx_->file); }
+
+std::string ConfigNode::whereIn(const YAML::Node& n, const std::string& file) const {
   const auto m = n.Mark();
-  if (m.is_null()) return ctx_->file + ": ";
-  return strformat("%s:%d:%d: ", ctx_->file.c_str(), m.line + 1, m.column + 1);
+  if (m.is_null()) return file + ": ";
+  return strformat("%s:%d:%d: ", file.c_str(), m.line + 1, m.column + 1);
+}
+
+std::string ConfigNode::located(const YAML::Node& n, const std::string& path) const {
+  return whereIn(n, ctx_->fileFor(path)) + path;
+}
+
+std::string ConfigContext::fileFor(const std::string& path) const {
+  // The longest key path of `origin` that is `path` or a prefix of it at a '.' or '['.
+  std::string best = file;
+  size_t bestLen = 0;
+  for (const auto& [key, from] : origin) {
+    if (key.size() <= bestLen || path.compare(0, key.size(), key) != 0) continue;
+    if (path.size() == key.size() || path[key.size()] == '.' || path[key.size()] == '[') {
+      best = from;
+      bestLen = key.size();
+    }
+  }
+  return best;
 }
 
 std::string ConfigNode::keyPath(const std::string& key) const {
@@ -80,12 +100,12 @@ std::string ConfigNode::keyPath(const std::string& key) const {
 
 void ConfigNode::problem(const std::string& key, const std::string& message) const {
   YAML::Node n = (!key.empty() && node_.IsMap() && node_[key]) ? node_[key] : node_;
-  ctx_->problems.push_back(where(n) + keyPath(key) + ": " + message);
+  ctx_->problems.push_back(located(n, keyPath(key)) + ": " + message);
 }
 
 void ConfigNode::warning(const std::string& key, const std::string& message) const {
   YAML::Node n = (!key.empty() && node_.IsMap() && node_[key]) ? node_[key] : node_;
-  ctx_->warnings.push_back(where(n) + keyPath(key) + ": " + message);
+  ctx_->warnings.push_back(located(n, keyPath(key)) + ": " + message);
 }
 
 bool ConfigNode::isWord(const std::string& key, const std::string& value) const {
@@ -106,12 +126,12 @@ std::vector<std::string> ConfigNode::keys() const {
 YAML::Node ConfigNode::lookup(const std::string& key, bool required) {
   used_.insert(key);
   if (!node_.IsMap()) {
-    if (required) ctx_->problems.push_back(where(node_) + keyPath(key) + ": missing (required)");
+    if (required) ctx_->problems.push_back(located(node_, keyPath(key)) + ": missing (required)");
     return YAML::Node();
   }
   YAML::Node n = node_[key];
   if (!n.IsDefined()) {
-    if (required) ctx_->problems.push_back(where(node_) + keyPath(key) + ": missing (required)");
+    if (required) ctx_->problems.push_back(located(node_, keyPath(key)) + ": missing (required)");
     return YAML::Node();
   }
   return n;
@@ -132,11 +152,11 @@ double ConfigNode::number(const std::string& key, Range r) {
   if (!n.IsDefined()) return 0.0;
   auto v = parseNumber(n);
   if (!v) {
-    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected " + r.describe());
+    ctx_->problems.push_back(located(n, keyPath(key)) + ": got " + scalarText(n) + "; expected " + r.describe());
     return 0.0;
   }
   if (!r.contains(*v)) {
-    ctx_->problems.push_back(where(n) + keyPath(key) + ": " + formatDouble(*v) + " is out of range; expected " +
+    ctx_->problems.push_back(located(n, keyPath(key)) + ": " + formatDouble(*v) + " is out of range; expected " +
                              r.describe());
   }
   return *v;
@@ -156,12 +176,12 @@ int64_t ConfigNode::integer(const std::string& key, int64_t lo, int64_t hi) {
   auto v = parseNumber(n);
   const std::string expected = strformat("an integer in [%lld, %lld]", static_cast<long long>(lo), static_cast<long long>(hi));
   if (!v || std::floor(*v) != *v || std::fabs(*v) > 9.0e15) {
-    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected " + expected);
+    ctx_->problems.push_back(located(n, keyPath(key)) + ": got " + scalarText(n) + "; expected " + expected);
     return lo;
   }
   const auto i = static_cast<int64_t>(*v);
   if (i < lo || i > hi) {
-    ctx_->problems.push_back(where(n) + keyPath(key) + ": " + std::to_string(i) + " is out of range; expected " + expected);
+    ctx_->problems.push_back(located(n, keyPath(key)) + ": " + std::to_string(i) + " is out of range; expected " + expected);
     return lo;
   }
   return i;
@@ -186,7 +206,7 @@ bool ConfigNode::boolean(const std::string& key, bool fallback) {
     if (s == "true" || s == "yes" || s == "on") return true;
     if (s == "false" || s == "no" || s == "off") return false;
   }
-  ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected true or false");
+  ctx_->problems.push_back(located(n, keyPath(key)) + ": got " + scalarText(n) + "; expected true or false");
   return fallback;
 }
 
@@ -194,7 +214,7 @@ std::string ConfigNode::text(const std::string& key) {
   YAML::Node n = lookup(key, true);
   if (!n.IsDefined()) return {};
   if (!n.IsScalar()) {
-    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected a string");
+    ctx_->problems.push_back(located(n, keyPath(key)) + ": got " + scalarText(n) + "; expected a string");
     return {};
   }
   return n.Scalar();
@@ -214,7 +234,7 @@ std::string ConfigNode::choice(const std::string& key, const std::vector<std::st
   const std::string v = n.IsScalar() ? n.Scalar() : std::string();
   for (const auto& a : allowed)
     if (a == v) return v;
-  ctx_->problems.push_back(where(n) + keyPath(key) + ": unknown " + scalarText(n) + "; expected " + join(allowed, "|"));
+  ctx_->problems.push_back(located(n, keyPath(key)) + ": unknown " + scalarText(n) + "; expected " + join(allowed, "|"));
   return allowed.front();
 }
 
@@ -232,18 +252,18 @@ std::vector<double> ConfigNode::numbers(const std::string& key, Range r) {
   std::vector<double> out;
   if (!n.IsDefined()) return out;
   if (!n.IsSequence()) {
-    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected a list of numbers");
+    ctx_->problems.push_back(located(n, keyPath(key)) + ": got " + scalarText(n) + "; expected a list of numbers");
     return out;
   }
   for (size_t i = 0; i < n.size(); ++i) {
     auto v = parseNumber(n[i]);
     const std::string p = keyPath(key) + strformat("[%zu]", i);
     if (!v) {
-      ctx_->problems.push_back(where(n[i]) + p + ": got " + scalarText(n[i]) + "; expected " + r.describe());
+      ctx_->problems.push_back(located(n[i], p) + ": got " + scalarText(n[i]) + "; expected " + r.describe());
       out.push_back(0.0);
     } else {
       if (!r.contains(*v))
-        ctx_->problems.push_back(where(n[i]) + p + ": " + formatDouble(*v) + " is out of range; expected " + r.describe());
+        ctx_->problems.push_back(located(n[i], p) + ": " + formatDouble(*v) + " is out of range; expected " + r.describe());
       out.push_back(*v);
     }
   }
@@ -254,7 +274,7 @@ std::array<double, 3> ConfigNode::vec3(const std::string& key, Range r) {
   auto v = numbers(key, r);
   if (v.size() != 3) {
     if (has(key) && node_[key].IsSequence())
-      ctx_->problems.push_back(where(node_[key]) + keyPath(key) + strformat(": has %zu entries; expected [x, y, z]", v.size()));
+      ctx_->problems.push_back(located(node_[key], keyPath(key)) + strformat(": has %zu entries; expected [x, y, z]", v.size()));
     return {0, 0, 0};
   }
   return {v[0], v[1], v[2]};
@@ -273,12 +293,12 @@ std::vector<std::string> ConfigNode::texts(const std::string& key) {
   std::vector<std::string> out;
   if (!n.IsDefined()) return out;
   if (!n.IsSequence()) {
-    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected a list of strings");
+    ctx_->problems.push_back(located(n, keyPath(key)) + ": got " + scalarText(n) + "; expected a list of strings");
     return out;
   }
   for (size_t i = 0; i < n.size(); ++i) {
     if (!n[i].IsScalar()) {
-      ctx_->problems.push_back(where(n[i]) + keyPath(key) + strformat("[%zu]", i) + ": expected a string");
+      ctx_->problems.push_back(located(n[i], keyPath(key)) + strformat("[%zu]", i) + ": expected a string");
       continue;
     }
     out.push_back(n[i].Scalar());
@@ -301,7 +321,7 @@ std::vector<ConfigNode> ConfigNode::list(const std::string& key) {
   std::vector<ConfigNode> out;
   if (!n.IsDefined()) return out;
   if (!n.IsSequence()) {
-    ctx_->problems.push_back(where(n) + keyPath(key) + ": got " + scalarText(n) + "; expected a list");
+    ctx_->problems.push_back(located(n, keyPath(key)) + ": got " + scalarText(n) + "; expected a list");
     return out;
   }
   out.reserve(n.size());
@@ -325,7 +345,7 @@ void ConfigNode::finish() {
       }
     }
     std::string known = join(std::vector<std::string>(used_.begin(), used_.end()), ", ");
-    ctx_->problems.push_back(where(it->first) + keyPath(k) + ": unknown key" +
+    ctx_->problems.push_back(located(it->first, keyPath(k)) + ": unknown key" +
                              (hint.empty() ? "; known keys here: " + known : hint));
   }
 }

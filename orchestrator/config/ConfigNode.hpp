@@ -7,6 +7,7 @@
 
 #include <array>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -30,6 +31,11 @@ class ConfigError : public std::runtime_error {
 
 struct ConfigContext {
   std::string file;
+  /// A case over a base (`base:` key, CaseOverrides.hpp): the file that sets each dotted key
+  /// path, so that a problem names the file its line is in; empty: every key is `file`'s.
+  std::map<std::string, std::string> origin;
+  /// The file of the key path `path` (the longest of `origin` it lies under, else `file`).
+  std::string fileFor(const std::string& path) const;
   std::vector<std::string> problems;
   /// Accepted but probably not meant (the run starts; check and run print them).
   std::vector<std::string> warnings;
@@ -86,6 +92,9 @@ class ConfigNode {
  private:
   YAML::Node lookup(const std::string& key, bool required);
   std::string where(const YAML::Node& n) const;
+  /// "FILE:LINE:COL: PATH" for node n at key path `path` (FILE by ConfigContext::fileFor).
+  std::string located(const YAML::Node& n, const std::string& path) const;
+  std::string whereIn(const YAML::Node& n, const std::string& file) const;
   std::string keyPath(const std::string& key) const;
   std::optional<double> parseNumber(const YAML::Node& n) const;
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 
+#include "CaseOverrides.hpp"
 #include "ConfigNode.hpp"
 #include "DemSetupFactory.hpp"
 #include "FluidSetupFactory.hpp"
@@ -236,12 +237,17 @@ std::string hashInputs(const RunConfig& rc) {
 }  // namespace
 
 RunConfig parseRunConfig(const std::string& yamlText, const std::string& file, HostChecks host) {
-  const YAML::Node rootYaml = loadYamlText(yamlText, file);
   auto ctx = std::make_shared<ConfigContext>();
   ctx->file = file;
   RunConfig rc;
   rc.file = file;
   rc.yamlText = yamlText;
+  YAML::Node rootYaml = loadYamlText(yamlText, file);
+  if (rootYaml.IsMap() && rootYaml["base"]) {
+    // A case over a base (CaseOverrides.hpp): the whole case is validated, and kept as run.
+    rootYaml = resolveBase(rootYaml, file, &ctx->origin);
+    rc.yamlText = "# " + file + " resolved over its base (the case as run)\n" + emitCase(rootYaml);
+  }
   rc.directory = std::filesystem::path(file).parent_path().string();
   if (!rootYaml.IsMap()) throw ConfigError({file + ": expected a mapping of sections at the top level"});
 

@@ -43,6 +43,7 @@ add_library(config_loader STATIC
   ${ROOT}/orchestrator/config/RunConfig.cpp
   ${ROOT}/orchestrator/config/DemSetupFactory.cpp
   ${ROOT}/orchestrator/config/FluidSetupFactory.cpp
+  ${ROOT}/orchestrator/config/CaseOverrides.cpp
   ${ROOT}/models/src/Range.cpp
   ${ROOT}/models/src/ContactKernels.cpp
   ${ROOT}/models/src/ContactRegistry.cpp

@@ -668,3 +668,45 @@ TEST(Config, KernelReachingTheInletFromTheInsertionPlaneWarns) {
             0u);
   EXPECT_TRUE(warnings({}).empty()) << "the base case inserts beyond the default kernel's reach";
 }
+
+// A case over a base (`base:`, CaseOverrides.hpp): the base's keys with the case's applied
+// over them, mapping by mapping; a problem names the file its line is in; a missing base
+// and a cycle are refused naming the key.
+TEST(Config, ACaseOverABaseIsTheBaseWithItsKeysApplied) {
+  test::TempDir dir("config-base");
+  const std::string base = test::sourceDir() + "/configs/study.yaml";
+  const RunConfig printed = loadRunConfig(test::sourceDir() + "/configs/study_printed_viscosity.yaml");
+  test::writeCase(base, {{"run.name", "study_printed_viscosity"}, {"fluid.viscosity", "1.467"}}, dir / "full.yaml");
+  EXPECT_EQ(printed.configHash, loadRunConfig(dir / "full.yaml").configHash)
+      << "the overlay is study.yaml with the viscosity changed";
+  EXPECT_DOUBLE_EQ(printed.fluidConfigure.fluid().viscosity(), 1.467);
+  EXPECT_EQ(printed.fluidConfigure.fluid().grid_z().cells(), 80u) << "a key the overlay leaves is the base's";
+  EXPECT_NE(printed.yamlText.find("viscosity: 1.467"), std::string::npos) << "the case as run is the whole case";
+  EXPECT_EQ(printed.yamlText.find("base:"), std::string::npos);
+
+  const std::string badBase = dir / "bad_base.yaml";
+  test::writeCase(base, {{"fluid.density", "-1"}}, badBase);
+  const std::string over = dir / "over.yaml";
+  writeFile(over, "base: bad_base.yaml\nfluid:\n  viscosity: -2\n");
+  try {
+    loadRunConfig(over);
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(over + ":3:14: fluid.viscosity: -2 is out of range"), std::string::npos) << m;
+    EXPECT_NE(m.find(badBase + ":"), std::string::npos) << "the base's problem names the base file: " << m;
+    EXPECT_NE(m.find(": fluid.density: -1 is out of range"), std::string::npos) << m;
+  }
+  writeFile(dir / "cycle.yaml", "base: cycle.yaml\n");
+  writeFile(dir / "missing.yaml", "base: nothere.yaml\n");
+  for (const auto& [file, expected] : {std::pair<std::string, std::string>{"cycle.yaml", "is this case or one of its bases"},
+                                       {"missing.yaml", "does not exist or is not a file"}}) {
+    try {
+      loadRunConfig(dir / file);
+      ADD_FAILURE() << file << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(":1:7: base: "), std::string::npos) << e.what();
+    }
+  }
+}
