@@ -31,6 +31,28 @@ uint64_t integerRatio(double a, double b) {
   return static_cast<uint64_t>(n);
 }
 
+/// A cadence given in windows (`windowsKey`) or in simulated seconds (`secondsKey`, a whole
+/// number of fluid steps), not both: the seconds form keeps a case's output at the same
+/// simulated times when only its window changes. Returns `fallback` when neither is given;
+/// `lo` is the smallest number of windows accepted.
+uint64_t cadence(ConfigNode& node, const std::string& windowsKey, const std::string& secondsKey, uint64_t fallback,
+                 int64_t lo, double dtFluid) {
+  if (!node.has(secondsKey)) return static_cast<uint64_t>(node.integer(windowsKey, static_cast<int64_t>(fallback), lo, kMaxInt));
+  const double seconds = node.number(secondsKey, Range::positive());
+  if (node.has(windowsKey)) {
+    node.markUsed(windowsKey);
+    node.problem(secondsKey, "is given beside " + windowsKey + "; expected one of the two");
+    return fallback;
+  }
+  if (!(seconds > 0) || !(dtFluid > 0)) return fallback;
+  const uint64_t n = integerRatio(seconds, dtFluid);
+  if (n == 0)
+    node.problem(secondsKey, strformat("%s s is not a whole number of fluid steps of %s s; expected a multiple of "
+                                       "time.dt_fluid",
+                                       formatDouble(seconds).c_str(), formatDouble(dtFluid).c_str()));
+  return n;
+}
+
 /// tcp://HOST:PORT with HOST a loopback address (127.0.0.0/8, ::1, localhost).
 bool isLoopbackTcp(const std::string& endpoint) {
   std::string host = endpoint.substr(6);
@@ -335,8 +357,8 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file, H
         cp.markUsed("every_windows");
         rc.checkpointEvery = 0;
       } else {
-        rc.checkpointEvery = static_cast<uint64_t>(cp.integer("every_windows", 0, 0, kMaxInt));
-        if (cp.has("every_windows") && rc.checkpointEvery == 0)
+        rc.checkpointEvery = cadence(cp, "every_windows", "every_seconds", 0, 0, rc.dtFluid);
+        if (cp.has("every_windows") && !cp.has("every_seconds") && rc.checkpointEvery == 0)
           cp.problem("every_windows", "0 is out of range; expected a number of windows >= 1, or 'off' for a run "
                                       "without periodic checkpoints");
       }
@@ -351,8 +373,8 @@ RunConfig parseRunConfig(const std::string& yamlText, const std::string& file, H
     }
     {
       ConfigNode out = root.childOrEmpty("output");
-      rc.diagnosticsEvery = static_cast<uint64_t>(out.integer("diagnostics_every_windows", 100, 1, kMaxInt));
-      rc.snapshotEvery = static_cast<uint64_t>(out.integer("snapshot_every_windows", 0, 0, kMaxInt));
+      rc.diagnosticsEvery = cadence(out, "diagnostics_every_windows", "diagnostics_every_seconds", 100, 1, rc.dtFluid);
+      rc.snapshotEvery = cadence(out, "snapshot_every_windows", "snapshot_every_seconds", 0, 0, rc.dtFluid);
       rc.progressInterval = out.number("progress_interval", 5.0, Range::positive());
       rc.plots = out.boolean("plots", true);
       if (out.has("picture_times")) rc.pictureTimes = out.numbers("picture_times", Range::nonNegative());

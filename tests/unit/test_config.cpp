@@ -173,6 +173,13 @@ const std::vector<BadCase>& badCases() {
        {"fluid.particle_forces: unknown 'viscous'; expected pressure|pressure_and_viscous"}},
       {"pressure_guess_order_too_high", {{"fluid.solver.pressure_guess_order", "3"}},
        {"fluid.solver.pressure_guess_order: 3 is out of range"}},
+      {"cadence_in_windows_and_seconds", {{"output.diagnostics_every_seconds", "1.0e-7"}},
+       {"output.diagnostics_every_seconds: is given beside diagnostics_every_windows; expected one of the two"}},
+      {"cadence_not_a_whole_number_of_steps",
+       {{"checkpoint.every_windows", "<delete>"}, {"checkpoint.every_seconds", "1.5e-8"}},
+       {"checkpoint.every_seconds: 1.5e-08 s is not a whole number of fluid steps of 1e-08 s"}},
+      {"cadence_seconds_negative", {{"output.snapshot_every_windows", "<delete>"}, {"output.snapshot_every_seconds", "-1.0e-6"}},
+       {"output.snapshot_every_seconds: -1e-06 is out of range"}},
   };
   return cases;
 }
@@ -529,6 +536,30 @@ TEST(Config, CheckpointsOffIsExplicit) {
   EXPECT_EQ(loadRunConfig(test::sourceDir() + "/configs/deposition_fast.yaml").checkpointEvery, 0u);
   const std::string msg = errorFor({{"checkpoint.every_windows", "never"}}, "cp-never");
   EXPECT_NE(msg.find("checkpoint.every_windows: got 'never'"), std::string::npos) << msg;
+}
+
+// Cadences in simulated seconds: the same output times at any window.
+TEST(Config, CadencesMayBeGivenInSimulatedSeconds) {
+  test::TempDir dir("config-cadence");
+  const std::vector<std::pair<std::string, std::string>> seconds = {
+      {"checkpoint.every_windows", "<delete>"},          {"checkpoint.every_seconds", "2.0e-6"},
+      {"output.diagnostics_every_windows", "<delete>"}, {"output.diagnostics_every_seconds", "1.0e-7"},
+      {"output.snapshot_every_windows", "<delete>"},    {"output.snapshot_every_seconds", "2.0e-6"}};
+  test::writeCase(baseCase(), seconds, dir / "s.yaml");
+  const RunConfig a = loadRunConfig(dir / "s.yaml");
+  const RunConfig windows = loadRunConfig(baseCase());
+  EXPECT_EQ(a.checkpointEvery, windows.checkpointEvery);
+  EXPECT_EQ(a.diagnosticsEvery, windows.diagnosticsEvery);
+  EXPECT_EQ(a.snapshotEvery, windows.snapshotEvery);
+  // A window ten times longer: a tenth of the windows, the same simulated times.
+  auto longer = seconds;
+  longer.push_back({"time.dt_fluid", "1.0e-7"});
+  longer.push_back({"run.end_time", "1.0e-5"});
+  test::writeCase(baseCase(), longer, dir / "l.yaml");
+  const RunConfig b = loadRunConfig(dir / "l.yaml");
+  EXPECT_EQ(b.checkpointEvery * 10, windows.checkpointEvery);
+  EXPECT_EQ(b.diagnosticsEvery * 10, windows.diagnosticsEvery);
+  EXPECT_EQ(b.snapshotEvery * 10, windows.snapshotEvery);
 }
 
 // dem.insertion.total far above what the insertion places (issue 13, item 9): accepted,
