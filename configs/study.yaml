@@ -16,15 +16,15 @@ services:
   fluid: {command: [fluid_service], endpoint: ipc}
   dem: {command: [dem_service], endpoint: ipc}
 checkpoint:
-  every_windows: 10000      # every 1e-4 s of simulated time
+  every_seconds: 1.0e-4     # of simulated time (every_windows: N counts windows instead)
   keep: 3
 supervision:
   reply_timeout: 120
   startup_timeout: 30
   max_consecutive_failures: 3
 output:
-  diagnostics_every_windows: 1000
-  snapshot_every_windows: 20000
+  diagnostics_every_seconds: 1.0e-5   # simulated time: the same record at any window
+  snapshot_every_seconds: 2.0e-4
   progress_interval: 10
   picture_times: [5.0e-4, 1.0e-3, 1.5e-3, 2.2e-3]
   contact_definition: interacting  # what Q, the histogram and the pm share count: every live contact,
